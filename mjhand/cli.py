@@ -1,0 +1,154 @@
+"""The ``mjhand`` command: a thin layer over the library.
+
+Each subcommand parses its arguments and calls one library function. Bad input exits with
+status 2 and a one-line message naming the field, the value and what is accepted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+import mjhand
+from mjhand.errors import MjhandError
+
+EXIT_OK = 0
+EXIT_FAILED = 1
+EXIT_BAD_INPUT = 2
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors: ``mjhand build: error: ...``."""
+
+    def error(self, message: str):
+        self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="mjhand", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"mjhand {mjhand.__version__}")
+    commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    build = commands.add_parser(
+        "build",
+        help="generate the MJCF model folder of a hand",
+        description="Write hand.xml, scene.xml, README.md (model card), spec.toml and hand.png.",
+    )
+    build.add_argument("--spec", type=Path, help="hand spec TOML (default: the child hand)")
+    build.add_argument("--out", type=Path, help="output folder (default: models/<spec name>)")
+    build.add_argument("--json", action="store_true", help="print a JSON summary")
+    build.set_defaults(run=_build)
+
+    render = commands.add_parser(
+        "render",
+        help="render a hand pose to PNG",
+        description="Render a named camera of a hand at a keyframe or joint angles.",
+    )
+    source = render.add_mutually_exclusive_group()
+    source.add_argument("--model", type=Path, help="an MJCF file (hand.xml or scene.xml)")
+    source.add_argument("--spec", type=Path, help="hand spec TOML (default: the child hand)")
+    render.add_argument("--camera", default="perspective", help="camera name")
+    pose = render.add_mutually_exclusive_group()
+    pose.add_argument(
+        "--qpos",
+        type=float,
+        nargs="+",
+        metavar="DEG",
+        help="all joint angles in qpos order [deg]",
+    )
+    pose.add_argument("--key", default=None, help="keyframe name (default: home)")
+    render.add_argument("--width", type=int, default=640, help="image width [px]")
+    render.add_argument("--height", type=int, default=480, help="image height [px]")
+    render.add_argument("--out", type=Path, required=True, help="PNG file to write")
+    render.set_defaults(run=_render)
+    return parser
+
+
+def _load_spec(path: Path | None):
+    from mjhand.spec import default_spec, load_spec
+
+    return default_spec() if path is None else load_spec(path)
+
+
+def _build(args: argparse.Namespace) -> int:
+    from mjhand.build import build_model_dir
+
+    spec = _load_spec(args.spec)
+    out = args.out if args.out is not None else Path("models") / spec.name
+    out, summary = build_model_dir(spec, out)
+    if args.json:
+        print(json.dumps({**summary.as_dict(), "out": str(out)}, indent=2))
+    else:
+        print(
+            f"{summary.name}: {summary.dofs} DoFs, {summary.joints} joints, "
+            f"{summary.actuators} actuators, {summary.mass_kg * 1000:.1f} g, "
+            f"{summary.length_mm:.1f} mm long, {summary.breadth_mm:.1f} mm broad"
+        )
+        print(f"wrote {out}/hand.xml, scene.xml, README.md, spec.toml, hand.png")
+    return EXIT_OK
+
+
+def _render(args: argparse.Namespace) -> int:
+    import mujoco
+    import numpy as np
+
+    from mjhand.render import render_configuration, write_png
+    from mjhand.units import rad_from_deg
+
+    if args.out.suffix.lower() != ".png":
+        raise MjhandError(f"--out {args.out}: accepted: a file name ending in .png")
+    model = _compile(args)
+    if args.qpos is not None:
+        if len(args.qpos) != model.nq:
+            raise MjhandError(
+                f"--qpos: {len(args.qpos)} values given; accepted: {model.nq} joint angles [deg]"
+            )
+        qpos = rad_from_deg(np.array(args.qpos))
+    else:
+        key = args.key or "home"
+        key_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, key)
+        if key_id < 0:
+            names = [model.key(i).name for i in range(model.nkey)]
+            raise MjhandError(f"--key {key!r} does not exist; available: {', '.join(names)}")
+        qpos = model.key_qpos[key_id]
+    image = render_configuration(model, qpos, args.camera, args.width, args.height)
+    write_png(image, args.out)
+    print(f"wrote {args.out} ({args.width}x{args.height}, camera {args.camera})")
+    return EXIT_OK
+
+
+def _compile(args: argparse.Namespace):
+    import mujoco
+
+    from mjhand.errors import ModelError
+    from mjhand.model import build_model
+
+    if args.model is None:
+        return build_model(_load_spec(args.spec)).compile()
+    if not args.model.is_file():
+        raise ModelError(f"--model {args.model}: no such file")
+    try:
+        return mujoco.MjModel.from_xml_path(str(args.model))
+    except ValueError as exc:
+        message = " ".join(str(exc).split())
+        raise ModelError(f"--model {args.model}: does not compile: {message}") from None
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the exit status."""
+    args = _parser().parse_args(argv)
+    try:
+        return args.run(args)
+    except MjhandError as exc:
+        print(f"mjhand {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print(f"mjhand {args.command}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,71 @@
+"""Signed distances between the hand's geoms, measured by MuJoCo's collision detection.
+
+:func:`collision_pairs` lists the geom pairs MuJoCo's broad phase would test (contype /
+conaffinity, no pair within one welded body, no parent-child pair unless one is welded to the
+world,
+explicit ``<exclude>``), and :func:`pair_distances` measures each with ``mj_geomDistance``:
+negative values are penetration depths [m].
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import mujoco
+import numpy as np
+
+
+class GeomPair(NamedTuple):
+    geom1: int
+    geom2: int
+
+
+def collision_pairs(model: mujoco.MjModel) -> list[GeomPair]:
+    """Geom pairs that MuJoCo's collision detection considers, in index order."""
+    excluded = {
+        tuple(sorted(pair))
+        for pair in zip(
+            model.exclude_signature >> 16, model.exclude_signature & 0xFFFF, strict=True
+        )
+    }
+    filter_parent = not (model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_FILTERPARENT)
+    pairs = []
+    for g1 in range(model.ngeom):
+        for g2 in range(g1 + 1, model.ngeom):
+            if not (
+                model.geom_contype[g1] & model.geom_conaffinity[g2]
+                or model.geom_contype[g2] & model.geom_conaffinity[g1]
+            ):
+                continue
+            b1, b2 = int(model.geom_bodyid[g1]), int(model.geom_bodyid[g2])
+            if b1 == b2 or tuple(sorted((b1, b2))) in excluded:
+                continue
+            w1, w2 = int(model.body_weldid[b1]), int(model.body_weldid[b2])
+            if w1 == w2:
+                continue
+            # MuJoCo skips parent-child pairs only when neither body is welded to the world.
+            if filter_parent and w1 != 0 and w2 != 0:
+                p1 = int(model.body_weldid[model.body_parentid[w1]])
+                p2 = int(model.body_weldid[model.body_parentid[w2]])
+                if w2 == p1 or w1 == p2:
+                    continue
+            pairs.append(GeomPair(g1, g2))
+    return pairs
+
+
+def pair_distances(
+    model: mujoco.MjModel, data: mujoco.MjData, pairs: list[GeomPair], distmax: float
+) -> np.ndarray:
+    """Signed distance of each pair, capped at ``distmax`` [m] (needs ``mj_forward`` first)."""
+    fromto = np.zeros(6)
+    return np.array(
+        [mujoco.mj_geomDistance(model, data, g1, g2, distmax, fromto) for g1, g2 in pairs]
+    )
+
+
+def min_pair_distance(model: mujoco.MjModel, data: mujoco.MjData, distmax: float) -> float:
+    """Smallest signed distance over all collision pairs, capped at ``distmax`` [m]."""
+    pairs = collision_pairs(model)
+    if not pairs:
+        return distmax
+    return float(pair_distances(model, data, pairs, distmax).min())

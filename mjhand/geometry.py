@@ -1,0 +1,376 @@
+"""The hand's geometry in SI units, derived once from a :class:`~mjhand.spec.HandSpec`.
+
+Both the MJCF generator (:mod:`mjhand.model`) and the analytic kinematics
+(:mod:`mjhand.kinematics`) read this description, so the model and the numpy forward
+kinematics cannot disagree about where a joint or a site is. Lengths in [m], angles in [rad].
+
+Each finger is a chain of three bodies (proximal, middle, distal) whose hinge sits at the
+body origin; each link points along its body's x axis. The thumb's metacarpal body carries
+two hinges (CMC abduction, then CMC flexion), its proximal and distal one each.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Literal
+
+import numpy as np
+
+from mjhand.spec import (
+    ACTUATOR_NAMES,
+    FINGER_JOINTS,
+    FINGER_LINKS,
+    THUMB_JOINTS,
+    THUMB_LINKS,
+    FingerSpec,
+    HandSpec,
+)
+from mjhand.units import kg_from_g, m_from_mm, rad_from_deg
+
+# The hand frame in the world: the wrist 0.1 m above the floor, the fingers pointing up
+# (hand x -> world z), the thumb side toward world x and the palm facing world -y, where a
+# person facing the robot stands.
+MOUNT_POS = np.array([0.0, 0.0, 0.1])
+MOUNT_ROT = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
+
+FINGER_AXIS = np.array([0.0, 1.0, 0.0])
+"""Finger hinge axis in the finger frame: positive angles flex toward the palmar side -z."""
+
+TARGET_POSITIONS = ("mcp", "pip", "dip", "tip")
+"""The four Kapandji target positions on each finger."""
+
+
+@dataclass(frozen=True)
+class Joint:
+    name: str
+    axis: np.ndarray
+    """Unit axis in the body frame."""
+    range: tuple[float, float]
+    """[rad]"""
+
+
+@dataclass(frozen=True)
+class Site:
+    name: str
+    pos: np.ndarray
+    """Position in the body frame [m]."""
+
+
+@dataclass(frozen=True)
+class Link:
+    """One rigid link: a body whose joints sit at its origin and whose axis is its x axis."""
+
+    body: str
+    pos: np.ndarray
+    """Body origin in the parent body frame [m]."""
+    rot: np.ndarray
+    """Body orientation in the parent body frame (3x3)."""
+    joints: tuple[Joint, ...]
+    length: float
+    """Joint to next joint, or joint to tip for the last link [m]."""
+    radius: float
+    """Collision capsule radius: half the link width [m]."""
+    capsule_end: float
+    """The capsule axis runs from the origin to this point on x [m]."""
+    palmar: np.ndarray
+    """Unit vector in the body frame toward the flexion (palmar) side."""
+    sites: tuple[Site, ...]
+
+
+@dataclass(frozen=True)
+class Chain:
+    name: str
+    """``index``, ``middle``, ``ring``, ``little`` or ``thumb``."""
+    links: tuple[Link, ...]
+    """From the base to the tip; the first link's parent is the palm."""
+
+    @property
+    def joints(self) -> tuple[Joint, ...]:
+        return tuple(joint for link in self.links for joint in link.joints)
+
+
+@dataclass(frozen=True)
+class Coupling:
+    """``follower = ratio * leader``, held by a joint equality or by a tendon equality."""
+
+    follower: str
+    leader: str
+    ratio: float
+    kind: Literal["joint", "tendon"]
+
+
+@dataclass(frozen=True)
+class Actuator:
+    name: str
+    joint: str
+    range: tuple[float, float]
+    """Control range = the joint's range [rad]."""
+    force_limit: float
+    """[N m]"""
+    kp: float
+    """[N m / rad]"""
+
+
+@dataclass(frozen=True)
+class Box:
+    name: str
+    center: np.ndarray
+    """[m], palm frame"""
+    half: np.ndarray
+    """Half sizes [m]."""
+
+
+@dataclass(frozen=True)
+class LumpedMass:
+    """A mass carried inside the palm (motors, electronics), as a box of that mass."""
+
+    name: str
+    center: np.ndarray
+    half: np.ndarray
+    mass: float
+    """[kg]"""
+
+
+@dataclass(frozen=True)
+class HandGeometry:
+    spec: HandSpec
+    chains: tuple[Chain, ...]
+    couplings: tuple[Coupling, ...]
+    actuators: tuple[Actuator, ...]
+    palm_boxes: tuple[Box, ...]
+    lumped_masses: tuple[LumpedMass, ...]
+    flexed_tops: dict[str, float]
+    """Per finger, the highest z of its middle and distal links fully flexed [m]."""
+    fingertip_plane: float
+    """z of the plane where the fully flexed fingertips land (highest of the four) [m]."""
+    palm_face: float
+    """z of the palm's palmar face: the fingertip plane plus the clearance [m]."""
+
+    @cached_property
+    def joints(self) -> tuple[Joint, ...]:
+        """All 16 hinges in qpos order."""
+        return tuple(joint for chain in self.chains for joint in chain.joints)
+
+    @cached_property
+    def joint_names(self) -> tuple[str, ...]:
+        return tuple(joint.name for joint in self.joints)
+
+    @cached_property
+    def site_names(self) -> tuple[str, ...]:
+        return tuple(
+            site.name for chain in self.chains for link in chain.links for site in link.sites
+        )
+
+    def chain(self, name: str) -> Chain:
+        for chain in self.chains:
+            if chain.name == name:
+                return chain
+        raise KeyError(name)
+
+
+def rot_z(angle: float) -> np.ndarray:
+    """Rotation about z by ``angle`` [rad]."""
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def hand_geometry(spec: HandSpec) -> HandGeometry:
+    """Derive the SI geometry of ``spec``."""
+    chains = (*(_finger_chain(f) for f in spec.fingers), _thumb_chain(spec))
+    couplings = []
+    for finger in spec.fingers:
+        for joint, ratio in zip(FINGER_JOINTS[1:], finger.coupling, strict=True):
+            couplings.append(
+                Coupling(f"{finger.name}_{joint}", f"{finger.name}_mcp", ratio, "joint")
+            )
+    couplings.append(Coupling("thumb_ip", "thumb_mcp", spec.thumb.coupling_ip, "tendon"))
+
+    joint_ranges = {j.name: j.range for c in chains for j in c.joints}
+    actuated = [f"{f.name}_mcp" for f in spec.fingers] + ["thumb_cmc_abd", "thumb_cmc_flex"]
+    actuated.append("thumb_mcp")
+    actuators = tuple(
+        Actuator(
+            name=name,
+            joint=joint,
+            range=joint_ranges[joint],
+            force_limit=spec.actuators.force_limit_nm[name],
+            kp=spec.actuators.kp_nm_per_rad,
+        )
+        for name, joint in zip(ACTUATOR_NAMES, actuated, strict=True)
+    )
+
+    tops = {f.name: _flexed_top(f) for f in spec.fingers}
+    plane = max(tops.values())
+    bottom = plane + m_from_mm(spec.palm.clearance_mm)
+    top = m_from_mm(spec.palm.dorsal_mm)
+    boxes = _palm_boxes(spec, bottom, top)
+    return HandGeometry(
+        spec=spec,
+        chains=chains,
+        couplings=tuple(couplings),
+        actuators=actuators,
+        palm_boxes=boxes,
+        lumped_masses=_lumped_masses(spec, boxes, bottom, top),
+        flexed_tops=tops,
+        fingertip_plane=plane,
+        palm_face=bottom,
+    )
+
+
+def _finger_chain(finger: FingerSpec) -> Chain:
+    lengths = m_from_mm(np.array(finger.length_mm))
+    radii = m_from_mm(np.array(finger.width_mm)) / 2.0
+    palmar = np.cross(FINGER_AXIS, [1.0, 0.0, 0.0])
+    # A target at a joint lies on the surface of the thicker of the two links meeting there.
+    joint_radius = (radii[0], max(radii[0], radii[1]), max(radii[1], radii[2]))
+    links = []
+    for k, (link, joint) in enumerate(zip(FINGER_LINKS, FINGER_JOINTS, strict=True)):
+        last = k == 2
+        sites = [Site(f"{finger.name}_{joint}_target", palmar * joint_radius[k])]
+        if last:
+            pad = np.array([lengths[k] - radii[k], 0.0, 0.0])
+            sites.append(Site(f"{finger.name}_tip_target", pad + palmar * radii[k]))
+            sites.append(Site(f"{finger.name}_tip", np.array([lengths[k], 0.0, 0.0])))
+        links.append(
+            Link(
+                body=f"{finger.name}_{link}",
+                pos=m_from_mm(np.array(finger.base_mm))
+                if k == 0
+                else np.array([lengths[k - 1], 0.0, 0.0]),
+                rot=rot_z(rad_from_deg(finger.orientation_deg)) if k == 0 else np.eye(3),
+                joints=(
+                    Joint(
+                        f"{finger.name}_{joint}",
+                        FINGER_AXIS.copy(),
+                        tuple(rad_from_deg(np.array(finger.range_deg[k]))),
+                    ),
+                ),
+                length=float(lengths[k]),
+                radius=float(radii[k]),
+                capsule_end=float(lengths[k] - radii[k] if last else lengths[k]),
+                palmar=palmar,
+                sites=tuple(sites),
+            )
+        )
+    return Chain(finger.name, tuple(links))
+
+
+def _thumb_chain(spec: HandSpec) -> Chain:
+    thumb = spec.thumb
+    lengths = m_from_mm(np.array(thumb.length_mm))
+    radii = m_from_mm(np.array(thumb.width_mm)) / 2.0
+    axes = {name: np.array(axis) for name, axis in zip(THUMB_JOINTS, thumb.axis, strict=True)}
+    ranges = {
+        name: tuple(rad_from_deg(np.array(r)))
+        for name, r in zip(THUMB_JOINTS, thumb.range_deg, strict=True)
+    }
+    joints_of_link = (("cmc_abd", "cmc_flex"), ("mcp",), ("ip",))
+    x = np.array([1.0, 0.0, 0.0])
+    links = []
+    for k, (link, joint_names) in enumerate(zip(THUMB_LINKS, joints_of_link, strict=True)):
+        last = k == 2
+        flexion = axes[joint_names[-1]]
+        palmar = np.cross(flexion, x)
+        palmar /= np.linalg.norm(palmar)
+        sites = []
+        if last:
+            pad = np.array([lengths[k] - radii[k], 0.0, 0.0])
+            sites.append(Site("thumb_pulp", pad + palmar * radii[k]))
+            sites.append(Site("thumb_tip", np.array([lengths[k], 0.0, 0.0])))
+        links.append(
+            Link(
+                body=f"thumb_{link}",
+                pos=m_from_mm(np.array(thumb.base_mm))
+                if k == 0
+                else np.array([lengths[k - 1], 0.0, 0.0]),
+                rot=rot_z(rad_from_deg(thumb.theta_z_deg)) if k == 0 else np.eye(3),
+                joints=tuple(
+                    Joint(f"thumb_{name}", axes[name].copy(), ranges[name]) for name in joint_names
+                ),
+                length=float(lengths[k]),
+                radius=float(radii[k]),
+                capsule_end=float(lengths[k] - radii[k] if last else lengths[k]),
+                palmar=palmar,
+                sites=tuple(sites),
+            )
+        )
+    return Chain("thumb", tuple(links))
+
+
+def _flexed_top(finger: FingerSpec) -> float:
+    """Highest z of the middle and distal capsules of ``finger`` fully flexed [m].
+
+    The finger is planar in its own x-z plane: that is where its tip lands on the palm.
+    """
+    lengths = m_from_mm(np.array(finger.length_mm))
+    radii = m_from_mm(np.array(finger.width_mm)) / 2.0
+    q_mcp = rad_from_deg(finger.range_deg.mcp.hi)
+    angles = np.cumsum([q_mcp, finger.coupling.pip * q_mcp, finger.coupling.dip * q_mcp])
+    z = m_from_mm(finger.base_mm[2])
+    ends = [z]
+    for length, angle in zip((lengths[0], lengths[1], lengths[2] - radii[2]), angles, strict=True):
+        z = z - length * math.sin(angle)
+        ends.append(z)
+    # ends: MCP, PIP, DIP, distal capsule end. Middle capsule PIP..DIP, distal DIP..end.
+    return max(max(ends[1], ends[2]) + radii[1], max(ends[2], ends[3]) + radii[2])
+
+
+def _palm_boxes(spec: HandSpec, bottom: float, top: float) -> tuple[Box, ...]:
+    """One box per finger metacarpal, from the wrist (x = 0) to just behind the MCP.
+
+    Each box stops one proximal radius short of its finger's MCP so that the MCP target on
+    the palmar surface stays exposed, and spans in y to halfway to its neighbours.
+    """
+    ys = [m_from_mm(f.base_mm[1]) for f in spec.fingers]
+    radii = [m_from_mm(f.width_mm.proximal) / 2.0 for f in spec.fingers]
+    boxes = []
+    for i, finger in enumerate(spec.fingers):
+        y_hi = ys[i] + radii[i] if i == 0 else (ys[i] + ys[i - 1]) / 2.0
+        y_lo = ys[i] - radii[i] if i == len(ys) - 1 else (ys[i] + ys[i + 1]) / 2.0
+        x_hi = m_from_mm(finger.base_mm[0]) - radii[i]
+        lo = np.array([0.0, y_lo, bottom])
+        hi = np.array([x_hi, y_hi, top])
+        boxes.append(Box(f"palm_{finger.name}", (lo + hi) / 2.0, (hi - lo) / 2.0))
+    return tuple(boxes)
+
+
+# Pololu micro metal gearmotor body: 10 x 12 x 26 mm (plus shaft), lying along x.
+_MOTOR_SIZE_MM = np.array([26.0, 10.0, 12.0])
+
+
+def _lumped_masses(
+    spec: HandSpec, boxes: tuple[Box, ...], bottom: float, top: float
+) -> tuple[LumpedMass, ...]:
+    """Motors in two rows across the palm, the electronics board above them.
+
+    Four finger motors side by side behind the finger bases, the three thumb motors in a
+    row nearer the wrist; each row is a box with the row's total mass.
+    """
+    motor = m_from_mm(_MOTOR_SIZE_MM)
+    mass = kg_from_g(spec.actuators.mass_g)
+    x_front = min(b.center[0] + b.half[0] for b in boxes)
+    y_mid = (
+        max(b.center[1] + b.half[1] for b in boxes) + min(b.center[1] - b.half[1] for b in boxes)
+    ) / 2
+    z_mid = (bottom + top) / 2.0
+    rows = (("motors_fingers", 4, x_front - motor[0] / 2.0), ("motors_thumb", 3, motor[0] / 2.0))
+    masses = [
+        LumpedMass(
+            name,
+            np.array([x, y_mid, z_mid]),
+            np.array([motor[0], count * motor[1], motor[2]]) / 2.0,
+            count * mass,
+        )
+        for name, count, x in rows
+    ]
+    masses.append(
+        LumpedMass(
+            "electronics",
+            np.array([x_front / 2.0, y_mid, top - m_from_mm(2.0)]),
+            np.array([x_front / 2.0 * 0.8, m_from_mm(20.0), m_from_mm(1.0)]),
+            kg_from_g(spec.materials.electronics_mass_g),
+        )
+    )
+    return tuple(masses)

@@ -1,0 +1,88 @@
+"""Vectorised forward kinematics of a hand, in numpy.
+
+A batch of joint configurations in, site positions out, in the hand frame or the world.
+It reads the same :class:`~mjhand.geometry.HandGeometry` the MJCF generator reads, and a
+test holds it equal to MuJoCo's ``site_xpos``; the thumb-base search relies on it for speed.
+Joint vectors are in qpos order (:attr:`HandGeometry.joint_names`) [rad]; positions in [m].
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+
+from mjhand.geometry import MOUNT_POS, MOUNT_ROT, HandGeometry
+
+
+def axis_angle(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
+    """Rotation matrices (N, 3, 3) about the unit ``axis`` by ``angles`` (N,) [rad]."""
+    x, y, z = axis
+    k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+    s = np.sin(angles)[:, None, None]
+    c = np.cos(angles)[:, None, None]
+    return np.eye(3) + s * k + (1.0 - c) * (k @ k)
+
+
+def site_positions(
+    geometry: HandGeometry,
+    q: np.ndarray,
+    frame: Literal["hand", "world"] = "hand",
+    sites: tuple[str, ...] | None = None,
+) -> dict[str, np.ndarray]:
+    """Positions of the hand's sites for each configuration.
+
+    Args:
+        geometry: the hand.
+        q: joint angles, shape (N, 16) or (16,) [rad].
+        frame: ``hand`` (the palm frame) or ``world`` (through the fixed mount).
+        sites: the sites wanted; all by default.
+
+    Returns:
+        site name -> positions (N, 3) [m] (or (3,) for a single configuration).
+    """
+    q = np.asarray(q, dtype=float)
+    single = q.ndim == 1
+    q = np.atleast_2d(q)
+    if q.shape[1] != len(geometry.joint_names):
+        raise ValueError(f"q has {q.shape[1]} columns; expected {len(geometry.joint_names)}")
+    wanted = set(geometry.site_names if sites is None else sites)
+    n = q.shape[0]
+    out: dict[str, np.ndarray] = {}
+    column = 0
+    for chain in geometry.chains:
+        rot = np.broadcast_to(np.eye(3), (n, 3, 3))
+        pos = np.zeros((n, 3))
+        for link in chain.links:
+            pos = pos + rot @ link.pos
+            rot = rot @ link.rot
+            for joint in link.joints:
+                rot = rot @ axis_angle(joint.axis, q[:, column])
+                column += 1
+            for site in link.sites:
+                if site.name in wanted:
+                    out[site.name] = pos + rot @ site.pos
+    if frame == "world":
+        out = {name: p @ MOUNT_ROT.T + MOUNT_POS for name, p in out.items()}
+    if single:
+        out = {name: p[0] for name, p in out.items()}
+    return out
+
+
+def expand_actuated(geometry: HandGeometry, u: np.ndarray) -> np.ndarray:
+    """Joint angles (N, 16) from actuated joint angles (N, 7), through the couplings [rad]."""
+    u = np.atleast_2d(np.asarray(u, dtype=float))
+    index = {name: i for i, name in enumerate(geometry.joint_names)}
+    q = np.zeros((u.shape[0], len(index)))
+    for k, actuator in enumerate(geometry.actuators):
+        q[:, index[actuator.joint]] = u[:, k]
+    for coupling in geometry.couplings:
+        q[:, index[coupling.follower]] = coupling.ratio * q[:, index[coupling.leader]]
+    return q
+
+
+def sample_configurations(geometry: HandGeometry, n: int, rng: np.random.Generator) -> np.ndarray:
+    """``n`` configurations (n, 16) uniform over the actuated ranges, couplings exact [rad]."""
+    lo = np.array([a.range[0] for a in geometry.actuators])
+    hi = np.array([a.range[1] for a in geometry.actuators])
+    return expand_actuated(geometry, rng.uniform(lo, hi, size=(n, len(lo))))

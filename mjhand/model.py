@@ -1,0 +1,441 @@
+"""MJCF generator: a :class:`~mjhand.spec.HandSpec` to a MuJoCo hand model.
+
+The model is built with ``dm_control.mjcf`` from :func:`mjhand.geometry.hand_geometry`, in
+metres and radians (``<compiler angle="radian"/>``), laid out like a MuJoCo Menagerie model:
+one top-level default class, visual geoms in group 2 without contacts, primitive collision
+geoms in group 3, sites in hidden group 4, a collision-free ``home`` keyframe, named
+cameras, and a ``scene.xml`` that includes the hand and adds a floor, a light and a skybox.
+
+Names are stable: joints ``<finger>_<mcp|pip|dip>`` and ``thumb_<cmc_abd|cmc_flex|mcp|ip>``,
+actuators ``index, middle, ring, little, thumb_abd, thumb_flex, thumb_curl``, sites
+``<finger>_<mcp|pip|dip|tip>_target``, ``<finger>_tip``, ``thumb_pulp``, ``thumb_tip``.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+from dm_control import mjcf
+
+from mjhand.contacts import collision_pairs, pair_distances
+from mjhand.geometry import MOUNT_POS, MOUNT_ROT, Chain, HandGeometry, hand_geometry
+from mjhand.kinematics import expand_actuated, site_positions
+from mjhand.spec import HandSpec
+from mjhand.units import m_from_mm, rad_from_deg
+
+TIMESTEP = 0.002
+"""Simulation timestep [s]."""
+
+HAND_FILE = "hand.xml"
+SCENE_FILE = "scene.xml"
+
+CAMERAS = ("front", "palm", "side", "back", "perspective")
+"""Named cameras, fixed to the palm so that they follow the hand."""
+
+_PRECISION = 10
+_SITE_SIZE = 0.0015
+_MATERIALS = {
+    "shell": (0.92, 0.92, 0.9, 1.0),
+    "palm": (0.85, 0.86, 0.88, 1.0),
+    "joint": (0.25, 0.27, 0.3, 1.0),
+    "pad": (0.12, 0.12, 0.13, 1.0),
+}
+_COLLISION_RGBA = (0.55, 0.25, 0.75, 0.4)
+
+
+@dataclass(frozen=True)
+class HandModel:
+    """A generated hand: its geometry, its MJCF (the robot only) and its scene."""
+
+    geometry: HandGeometry
+    hand_xml: str
+    scene_xml: str
+
+    def compile(self, scene: bool = True) -> mujoco.MjModel:
+        """Compile the scene (or the hand alone) into an ``MjModel``."""
+        assets = {HAND_FILE: self.hand_xml.encode()}
+        xml = self.scene_xml if scene else self.hand_xml
+        return mujoco.MjModel.from_xml_string(xml, assets)
+
+
+def build_model(spec: HandSpec) -> HandModel:
+    """Generate the MJCF hand and scene of ``spec``."""
+    geometry = hand_geometry(spec)
+    root = _hand_root(geometry)
+    hand_xml = _xml_text(root)
+    # The home pose is found on the compiled model: it must be free of contacts there.
+    home = _home_configuration(geometry, hand_xml)
+    root.keyframe.add(
+        "key",
+        name="home",
+        qpos=expand_actuated(geometry, home)[0],
+        ctrl=home,
+    )
+    hand_xml = _xml_text(root)
+    return HandModel(geometry, hand_xml, scene_xml(spec.name))
+
+
+def _xml_text(root: mjcf.RootElement) -> str:
+    return root.to_xml_string(precision=_PRECISION) + "\n"
+
+
+def _hand_root(geometry: HandGeometry) -> mjcf.RootElement:
+    spec = geometry.spec
+    root = mjcf.RootElement(model=spec.name)
+    root.compiler.angle = "radian"
+    root.compiler.autolimits = True
+    root.option.timestep = TIMESTEP
+    root.option.integrator = "implicitfast"
+    root.option.cone = "elliptic"
+    root.option.impratio = 10
+
+    top = root.default.add("default", dclass=spec.name)
+    top.joint.type = "hinge"
+    top.joint.armature = spec.joints.armature_kg_m2
+    top.joint.damping = spec.joints.damping_nms_per_rad
+    top.geom.density = spec.materials.link_density_kg_m3
+    top.site.group = 4
+    top.site.size = [_SITE_SIZE]
+    top.site.rgba = [1.0, 0.3, 0.1, 1.0]
+    top.position.kp = spec.actuators.kp_nm_per_rad
+    top.equality.solref = [0.004, 1.0]
+    visual = top.add("default", dclass="visual")
+    visual.geom.group = 2
+    visual.geom.contype = 0
+    visual.geom.conaffinity = 0
+    visual.geom.density = 0
+    collision = top.add("default", dclass="collision")
+    collision.geom.group = 3
+    collision.geom.type = "capsule"
+    collision.geom.condim = 3
+    collision.geom.friction = [1.0, 0.005, 0.0001]
+    collision.geom.rgba = list(_COLLISION_RGBA)
+    palm_collision = collision.add("default", dclass="palm_collision")
+    palm_collision.geom.type = "box"
+    palm_collision.geom.density = spec.materials.palm_density_kg_m3
+    lumped = top.add("default", dclass="lumped_mass")
+    lumped.geom.type = "box"
+    lumped.geom.group = 5
+    lumped.geom.contype = 0
+    lumped.geom.conaffinity = 0
+    lumped.geom.rgba = [0.2, 0.2, 0.8, 0.5]
+    # Menagerie habit: a joint class sets the range and its actuator class the ctrlrange.
+    range_classes: dict[tuple[float, float], str] = {}
+    for joint in geometry.joints:
+        if joint.range not in range_classes:
+            lo, hi = np.degrees(joint.range)
+            name = f"range_{lo:g}_{hi:g}"
+            cls = top.add("default", dclass=name)
+            cls.joint.range = list(joint.range)
+            cls.position.ctrlrange = list(joint.range)
+            range_classes[joint.range] = name
+
+    for name, rgba in _MATERIALS.items():
+        root.asset.add("material", name=name, rgba=list(rgba), specular=0.3, shininess=0.4)
+
+    palm = root.worldbody.add(
+        "body",
+        name="palm",
+        childclass=spec.name,
+        pos=MOUNT_POS,
+        xyaxes=np.concatenate([MOUNT_ROT[:, 0], MOUNT_ROT[:, 1]]),
+    )
+    for box in geometry.palm_boxes:
+        palm.add(
+            "geom",
+            name=f"{box.name}_collision",
+            dclass="palm_collision",
+            pos=box.center,
+            size=box.half,
+        )
+        palm.add(
+            "geom",
+            name=f"{box.name}_visual",
+            dclass="visual",
+            type="box",
+            material="palm",
+            pos=box.center,
+            size=box.half,
+        )
+    wrist_radius = min(b.half[2] for b in geometry.palm_boxes) * 1.6
+    palm.add(
+        "geom",
+        name="wrist_visual",
+        dclass="visual",
+        type="cylinder",
+        material="joint",
+        pos=[-0.01, np.mean([b.center[1] for b in geometry.palm_boxes]), 0.0],
+        size=[wrist_radius, 0.01],
+        zaxis=[1.0, 0.0, 0.0],
+    )
+    for lumped_mass in geometry.lumped_masses:
+        palm.add(
+            "geom",
+            name=lumped_mass.name,
+            dclass="lumped_mass",
+            pos=lumped_mass.center,
+            size=lumped_mass.half,
+            mass=lumped_mass.mass,
+        )
+    palm.add("site", name="palm_center", pos=_palm_center(geometry))
+    for camera in _cameras(geometry):
+        palm.add("camera", **camera)
+
+    for chain in geometry.chains:
+        _add_chain(palm, chain, range_classes)
+        # Each chain's first link turns about a hinge at the palm's edge and overlaps it
+        # there. MuJoCo does not filter that parent-child pair while the palm is welded to the
+        # world, so it is excluded explicitly; no other pair is.
+        root.contact.add(
+            "exclude", name=f"palm_{chain.links[0].body}", body1="palm", body2=chain.links[0].body
+        )
+
+    for coupling in geometry.couplings:
+        if coupling.kind == "joint":
+            root.equality.add(
+                "joint",
+                name=f"{coupling.follower}_coupling",
+                dclass=spec.name,
+                joint1=coupling.follower,
+                joint2=coupling.leader,
+                polycoef=[0.0, coupling.ratio, 0.0, 0.0, 0.0],
+            )
+        else:
+            tendon = root.tendon.add(
+                "fixed", name=f"{coupling.follower}_coupling", dclass=spec.name
+            )
+            tendon.add("joint", joint=coupling.leader, coef=coupling.ratio)
+            tendon.add("joint", joint=coupling.follower, coef=-1.0)
+            # Tendon length ratio * q_leader - q_follower held at its zero-pose value, 0.
+            root.equality.add(
+                "tendon",
+                name=f"{coupling.follower}_coupling",
+                dclass=spec.name,
+                tendon1=tendon,
+                polycoef=[0.0, 0.0, 0.0, 0.0, 0.0],
+            )
+
+    joint_classes = {j.name: range_classes[j.range] for j in geometry.joints}
+    for actuator in geometry.actuators:
+        root.actuator.add(
+            "position",
+            name=actuator.name,
+            dclass=joint_classes[actuator.joint],
+            joint=actuator.joint,
+            forcerange=[-actuator.force_limit, actuator.force_limit],
+        )
+    return root
+
+
+def _add_chain(palm: mjcf.Element, chain: Chain, range_classes: dict) -> None:
+    parent = palm
+    for k, link in enumerate(chain.links):
+        body = parent.add("body", name=link.body, pos=_clean(link.pos))
+        if not np.allclose(link.rot, np.eye(3)):
+            body.xyaxes = _clean(np.concatenate([link.rot[:, 0], link.rot[:, 1]]))
+        for joint in link.joints:
+            body.add("joint", name=joint.name, dclass=range_classes[joint.range], axis=joint.axis)
+        fromto = [0.0, 0.0, 0.0, link.capsule_end, 0.0, 0.0]
+        body.add(
+            "geom",
+            name=f"{link.body}_collision",
+            dclass="collision",
+            fromto=fromto,
+            size=[link.radius],
+        )
+        last = k == len(chain.links) - 1
+        body.add(
+            "geom",
+            name=f"{link.body}_visual",
+            dclass="visual",
+            type="capsule",
+            fromto=fromto,
+            size=[link.radius * 0.98],
+            material="shell",
+        )
+        # The joint's axle, drawn across the link at its origin.
+        axle = link.joints[-1].axis * link.radius * 1.02
+        body.add(
+            "geom",
+            name=f"{link.body}_axle_visual",
+            dclass="visual",
+            type="cylinder",
+            fromto=_clean(np.concatenate([-axle, axle])),
+            size=[link.radius * 0.45],
+            material="joint",
+        )
+        if last:
+            pad_center = np.array([link.capsule_end, 0.0, 0.0]) + link.palmar * link.radius * 0.35
+            body.add(
+                "geom",
+                name=f"{link.body}_pad_visual",
+                dclass="visual",
+                type="ellipsoid",
+                pos=pad_center,
+                size=[link.radius * 0.75, link.radius * 0.75, link.radius * 0.72],
+                zaxis=link.palmar,
+                material="pad",
+            )
+        for site in link.sites:
+            body.add("site", name=site.name, pos=site.pos)
+        parent = body
+
+
+def _palm_center(geometry: HandGeometry) -> np.ndarray:
+    lo = np.min([b.center - b.half for b in geometry.palm_boxes], axis=0)
+    hi = np.max([b.center + b.half for b in geometry.palm_boxes], axis=0)
+    center = (lo + hi) / 2.0
+    center[2] = lo[2]
+    return center
+
+
+def _extent(geometry: HandGeometry) -> tuple[np.ndarray, np.ndarray]:
+    """Bounding box of the hand at the zero pose, in the hand frame [m]."""
+    zero = np.zeros(len(geometry.joint_names))
+    tips = np.array(list(site_positions(geometry, zero).values()))
+    boxes = [b.center + s * b.half for b in geometry.palm_boxes for s in (-1, 1)]
+    points = np.vstack([tips, boxes])
+    return points.min(axis=0), points.max(axis=0)
+
+
+def _look_at(eye: np.ndarray, target: np.ndarray, up: np.ndarray) -> dict:
+    z = eye - target
+    z /= np.linalg.norm(z)
+    x = np.cross(up, z)
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    return {"pos": _clean(eye), "xyaxes": _clean(np.concatenate([x, y]))}
+
+
+def _cameras(geometry: HandGeometry) -> list[dict]:
+    """Cameras framing the whole hand, in the palm frame; image up is toward the fingers."""
+    lo, hi = _extent(geometry)
+    center = (lo + hi) / 2.0
+    size = float(np.max(hi - lo))
+    fovy = 45.0
+    distance = 0.62 * size / np.tan(np.radians(fovy / 2.0)) + 0.02
+    up = np.array([1.0, 0.0, 0.0])
+    views = {
+        # A person facing the robot: the palm faces them.
+        "front": np.array([0.0, 0.0, -1.0]),
+        # Up into the palm, from the wrist side below: where the thumb meets the fingers.
+        "palm": np.array([-0.55, 0.25, -1.0]),
+        # The thumb (radial) side.
+        "side": np.array([0.0, 1.0, -0.05]),
+        "back": np.array([0.0, 0.0, 1.0]),
+        "perspective": np.array([-0.3, 1.0, -0.6]),
+    }
+    cameras = []
+    for name in CAMERAS:
+        direction = views[name] / np.linalg.norm(views[name])
+        scale = 0.7 if name == "palm" else 1.0
+        camera = _look_at(center + direction * distance * scale, center, up)
+        cameras.append({"name": name, "fovy": fovy, **camera})
+    return cameras
+
+
+def _home_configuration(geometry: HandGeometry, hand_xml: str) -> np.ndarray:
+    """Actuated joint angles of the ``home`` pose [rad].
+
+    Fingers extended (0 deg). The thumb swings toward the palmar side (cmc_abd at the top of
+    its range) and opens out of the palm (cmc_flex) by the smallest angle, in 1 deg steps,
+    that keeps it at least 1 mm from every other geom both at home and with the four fingers
+    fully flexed: from home every finger can close without touching the thumb.
+    """
+    model = mujoco.MjModel.from_xml_string(hand_xml)
+    data = mujoco.MjData(model)
+    pairs = collision_pairs(model)
+    thumb_bodies = {model.body(link.body).id for link in geometry.chain("thumb").links}
+    thumb_pairs = [
+        p
+        for p in pairs
+        if (model.geom_bodyid[p.geom1] in thumb_bodies)
+        != (model.geom_bodyid[p.geom2] in thumb_bodies)
+    ]
+    names = [a.name for a in geometry.actuators]
+    abd, flex = names.index("thumb_abd"), names.index("thumb_flex")
+    fingers = [names.index(f.name) for f in geometry.spec.fingers]
+    home = np.array([a.range[0] for a in geometry.actuators])
+    home[abd] = geometry.actuators[abd].range[1]
+    lo, hi = geometry.actuators[flex].range
+    margin = m_from_mm(1.0)
+    for angle in np.arange(lo, hi + 1e-9, rad_from_deg(1.0)):
+        home[flex] = angle
+        fist = home.copy()
+        fist[fingers] = [geometry.actuators[k].range[1] for k in fingers]
+        clear = True
+        for u, checked in ((home, pairs), (fist, thumb_pairs)):
+            data.qpos[:] = expand_actuated(geometry, u)[0]
+            mujoco.mj_forward(model, data)
+            clear = clear and pair_distances(model, data, checked, margin).min() >= margin
+        if clear:
+            return home.copy()
+    raise RuntimeError(f"no contact-free home pose for hand {geometry.spec.name!r}")
+
+
+def scene_xml(model_name: str, hand_file: str = HAND_FILE) -> str:
+    """A Menagerie-style scene that includes ``hand_file`` and adds floor, light, skybox."""
+    root = ET.Element("mujoco", model=f"{model_name} scene")
+    ET.SubElement(root, "include", file=hand_file)
+    center = MOUNT_POS + MOUNT_ROT @ np.array([0.06, 0.0, 0.0])
+    ET.SubElement(root, "statistic", center=_vec(center), extent="0.3")
+    visual = ET.SubElement(root, "visual")
+    ET.SubElement(
+        visual, "headlight", diffuse="0.6 0.6 0.6", ambient="0.3 0.3 0.3", specular="0 0 0"
+    )
+    ET.SubElement(visual, "rgba", haze="0.15 0.25 0.35 1")
+    ET.SubElement(
+        visual, "global", azimuth="-90", elevation="-15", offwidth="1920", offheight="1080"
+    )
+    asset = ET.SubElement(root, "asset")
+    ET.SubElement(
+        asset,
+        "texture",
+        type="skybox",
+        builtin="gradient",
+        rgb1="0.3 0.5 0.7",
+        rgb2="0 0 0",
+        width="512",
+        height="3072",
+    )
+    ET.SubElement(
+        asset,
+        "texture",
+        type="2d",
+        name="groundplane",
+        builtin="checker",
+        mark="edge",
+        rgb1="0.2 0.3 0.4",
+        rgb2="0.1 0.2 0.3",
+        markrgb="0.8 0.8 0.8",
+        width="300",
+        height="300",
+    )
+    ET.SubElement(
+        asset,
+        "material",
+        name="groundplane",
+        texture="groundplane",
+        texuniform="true",
+        texrepeat="5 5",
+        reflectance="0.2",
+    )
+    worldbody = ET.SubElement(root, "worldbody")
+    ET.SubElement(worldbody, "light", pos="0 -0.4 1.2", dir="0 0.3 -1", directional="true")
+    ET.SubElement(
+        worldbody, "geom", name="floor", size="0 0 0.05", type="plane", material="groundplane"
+    )
+    ET.indent(root, "  ")
+    return ET.tostring(root, encoding="unicode") + "\n"
+
+
+def _clean(values: np.ndarray) -> np.ndarray:
+    """Round away float noise (and negative zeros) so the MJCF reads cleanly."""
+    return np.round(np.asarray(values, dtype=float), 12) + 0.0
+
+
+def _vec(values) -> str:
+    return " ".join(f"{v:g}" for v in values)

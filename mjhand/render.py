@@ -1,0 +1,89 @@
+"""Off-screen rendering through EGL, written to PNG by imageio.
+
+``MUJOCO_GL`` must be chosen before ``mujoco`` is first imported; ``import mjhand`` does it
+(``egl`` unless the user already set a value). On machines without a GPU, EGL renders on the
+CPU through Mesa.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import imageio.v3 as iio
+import mujoco
+import numpy as np
+
+from mjhand.errors import RenderError
+from mjhand.io import atomic_path
+
+DEFAULT_SIZE = (640, 480)
+"""Default image (width, height) [px]."""
+
+
+class Renderer:
+    """Renders named cameras of one model; reuse it for many frames (the GL context is kept).
+
+    Args:
+        model: the compiled model; its off-screen buffer is enlarged if needed.
+        width, height: image size [px].
+    """
+
+    def __init__(self, model: mujoco.MjModel, width: int = 640, height: int = 480):
+        if width < 1 or height < 1 or width > 8192 or height > 8192:
+            raise RenderError(f"image size {width}x{height}: accepted 1..8192 px per side")
+        model.vis.global_.offwidth = max(model.vis.global_.offwidth, width)
+        model.vis.global_.offheight = max(model.vis.global_.offheight, height)
+        self.model = model
+        try:
+            self._renderer = mujoco.Renderer(model, height=height, width=width)
+        except Exception as exc:  # GL back ends fail in many ways; all mean the same here.
+            backend = os.environ.get("MUJOCO_GL", "(unset)")
+            raise RenderError(
+                f"off-screen rendering failed with MUJOCO_GL={backend}: {exc}; "
+                "install EGL (Debian: libegl1 libgl1-mesa-dri) or set MUJOCO_GL=osmesa"
+            ) from None
+
+    def camera_id(self, name: str) -> int:
+        camera = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_CAMERA, name)
+        if camera < 0:
+            names = [self.model.camera(i).name for i in range(self.model.ncam)]
+            raise RenderError(f"camera {name!r} does not exist; available: {', '.join(names)}")
+        return camera
+
+    def render(self, data: mujoco.MjData, camera: str) -> np.ndarray:
+        """An RGB image (height, width, 3) of ``data`` seen from ``camera``."""
+        self._renderer.update_scene(data, camera=self.camera_id(camera))
+        return self._renderer.render().copy()
+
+    def close(self) -> None:
+        self._renderer.close()
+
+    def __enter__(self) -> Renderer:
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def render_configuration(
+    model: mujoco.MjModel,
+    qpos: np.ndarray,
+    camera: str,
+    width: int = 640,
+    height: int = 480,
+) -> np.ndarray:
+    """Render ``model`` at joint configuration ``qpos`` [rad] from ``camera``."""
+    data = mujoco.MjData(model)
+    data.qpos[:] = qpos
+    mujoco.mj_forward(model, data)
+    with Renderer(model, width, height) as renderer:
+        return renderer.render(data, camera)
+
+
+def write_png(image: np.ndarray, path: str | Path) -> Path:
+    """Write ``image`` to ``path`` atomically (a temporary file, then a rename)."""
+    path = Path(path)
+    with atomic_path(path) as tmp:
+        iio.imwrite(tmp, image, extension=".png")
+    return path

@@ -1,0 +1,576 @@
+"""Hand specification: the proportions a designer gives mjhand, in the paper's units.
+
+A spec is a TOML file (see ``mjhand/specs/child_hand.toml``, the built-in default) that
+:func:`load_spec` reads into a frozen :class:`HandSpec`. Lengths are in [mm], angles in
+[deg], densities in [kg/m^3], masses in [g], torques in [N m]; :mod:`mjhand.units` turns them
+into SI where the model is built. Every validation error is a :class:`SpecError` whose one-line
+message names the file, the field path, the value and what is accepted.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any, NamedTuple
+
+from mjhand.errors import SpecError
+
+FINGER_NAMES = ("index", "middle", "ring", "little")
+FINGER_LINKS = ("proximal", "middle", "distal")
+FINGER_JOINTS = ("mcp", "pip", "dip")
+THUMB_LINKS = ("metacarpal", "proximal", "distal")
+THUMB_JOINTS = ("cmc_abd", "cmc_flex", "mcp", "ip")
+ACTUATOR_NAMES = ("index", "middle", "ring", "little", "thumb_abd", "thumb_flex", "thumb_curl")
+
+DEFAULT_SPEC = "child_hand"
+
+# Sanity bounds: they catch unit slips (metres typed as millimetres) and typos, not designs.
+_MAX_LENGTH_MM = 1000.0
+_MAX_DENSITY = 25000.0
+
+
+class Range(NamedTuple):
+    """A closed joint range in [deg]."""
+
+    lo: float
+    hi: float
+
+
+class FingerLinks(NamedTuple):
+    proximal: float
+    middle: float
+    distal: float
+
+
+class FingerRanges(NamedTuple):
+    mcp: Range
+    pip: Range
+    dip: Range
+
+
+class FingerCoupling(NamedTuple):
+    """Transmission ratios: q_pip = pip * q_mcp, q_dip = dip * q_mcp."""
+
+    pip: float
+    dip: float
+
+
+class ThumbLinks(NamedTuple):
+    metacarpal: float
+    proximal: float
+    distal: float
+
+
+class ThumbRanges(NamedTuple):
+    cmc_abd: Range
+    cmc_flex: Range
+    mcp: Range
+    ip: Range
+
+
+class ThumbAxes(NamedTuple):
+    """Unit joint axes in the thumb base frame at the zero pose."""
+
+    cmc_abd: tuple[float, float, float]
+    cmc_flex: tuple[float, float, float]
+    mcp: tuple[float, float, float]
+    ip: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class FingerSpec:
+    """One finger: 3 parallel hinges (MCP, PIP, DIP) coupled to the MCP.
+
+    Attributes:
+        name: one of ``index, middle, ring, little``.
+        base_mm: MCP joint position in the hand frame [mm].
+        orientation_deg: rotation of the finger base about the hand z axis [deg].
+        length_mm: link lengths joint to joint; the distal one joint to fingertip [mm].
+        width_mm: link widths, the diameters of their collision capsules [mm].
+        range_deg: joint ranges [deg].
+        coupling: PIP and DIP transmission ratios to the MCP.
+    """
+
+    name: str
+    base_mm: tuple[float, float, float]
+    orientation_deg: float
+    length_mm: FingerLinks
+    width_mm: FingerLinks
+    range_deg: FingerRanges
+    coupling: FingerCoupling
+
+
+@dataclass(frozen=True)
+class ThumbSpec:
+    """The thumb: 4 joints, 3 DoFs (CMC abduction and flexion, MCP with the IP coupled).
+
+    Attributes:
+        base_mm: CMC joint position in the hand frame [mm].
+        theta_z_deg: rotation of the thumb base about the hand z axis [deg].
+        length_mm: metacarpal, proximal and distal lengths (distal: joint to tip) [mm].
+        width_mm: link widths [mm].
+        range_deg: joint ranges [deg].
+        coupling_ip: IP transmission ratio to the MCP (through a tendon).
+        axis: joint axes in the thumb base frame at the zero pose (unit vectors).
+    """
+
+    base_mm: tuple[float, float, float]
+    theta_z_deg: float
+    length_mm: ThumbLinks
+    width_mm: ThumbLinks
+    range_deg: ThumbRanges
+    coupling_ip: float
+    axis: ThumbAxes
+
+
+@dataclass(frozen=True)
+class PalmSpec:
+    """Palm shape.
+
+    Attributes:
+        clearance_mm: gap between the palmar face and the plane where the fully flexed
+            fingertips land [mm].
+        dorsal_mm: height of the dorsal face above the finger base plane z = 0 [mm].
+    """
+
+    clearance_mm: float
+    dorsal_mm: float
+
+
+@dataclass(frozen=True)
+class MaterialSpec:
+    """Densities [kg/m^3] and lumped masses [g]."""
+
+    link_density_kg_m3: float
+    palm_density_kg_m3: float
+    electronics_mass_g: float
+
+
+@dataclass(frozen=True)
+class ActuatorSpec:
+    """Motors: one per DoF, carried in the palm.
+
+    Attributes:
+        mass_g: mass of one motor [g].
+        force_limit_nm: torque limit per actuator [N m], keyed by actuator name.
+        kp_nm_per_rad: position servo stiffness [N m / rad].
+    """
+
+    mass_g: float
+    force_limit_nm: Mapping[str, float]
+    kp_nm_per_rad: float
+
+
+@dataclass(frozen=True)
+class JointSpec:
+    """Joint dynamics shared by all 16 hinges."""
+
+    armature_kg_m2: float
+    damping_nms_per_rad: float
+
+
+@dataclass(frozen=True)
+class HandSpec:
+    """A whole hand. ``source`` says where it was read from (a path or the built-in name)."""
+
+    name: str
+    description: str
+    fingers: tuple[FingerSpec, ...]
+    thumb: ThumbSpec
+    palm: PalmSpec
+    materials: MaterialSpec
+    actuators: ActuatorSpec
+    joints: JointSpec
+    source: str
+
+    def finger(self, name: str) -> FingerSpec:
+        """The finger called ``name``."""
+        for finger in self.fingers:
+            if finger.name == name:
+                return finger
+        raise SpecError(f"finger {name!r} does not exist; accepted: {', '.join(FINGER_NAMES)}")
+
+    def with_thumb_base(
+        self, x_mm: float, y_mm: float, z_mm: float, theta_z_deg: float
+    ) -> HandSpec:
+        """The same hand with another thumb base [mm] and orientation [deg]."""
+        values = {"x": x_mm, "y": y_mm, "z": z_mm, "theta_z": theta_z_deg}
+        for key, value in values.items():
+            if not (isinstance(value, int | float) and math.isfinite(value)):
+                raise SpecError(f"thumb base {key} = {value!r}: expected a finite number")
+        if abs(theta_z_deg) > 180.0:
+            raise SpecError(f"thumb base theta_z = {theta_z_deg!r}: accepted -180..180 deg")
+        for key in ("x", "y", "z"):
+            if abs(values[key]) > _MAX_LENGTH_MM:
+                raise SpecError(
+                    f"thumb base {key} = {values[key]!r}: accepted -{_MAX_LENGTH_MM:g}.."
+                    f"{_MAX_LENGTH_MM:g} mm"
+                )
+        thumb = dataclasses.replace(
+            self.thumb, base_mm=(float(x_mm), float(y_mm), float(z_mm)), theta_z_deg=theta_z_deg
+        )
+        return dataclasses.replace(self, thumb=thumb)
+
+
+# --------------------------------------------------------------------------------------
+# Loading
+
+
+def default_spec() -> HandSpec:
+    """The built-in child hand (thumb base (12, 2, -5) mm, 45 deg)."""
+    return builtin_spec(DEFAULT_SPEC)
+
+
+def builtin_spec(name: str) -> HandSpec:
+    """A spec shipped inside the package, by name."""
+    available = builtin_spec_names()
+    if name not in available:
+        raise SpecError(f"built-in spec {name!r} does not exist; available: {', '.join(available)}")
+    text = resources.files("mjhand.specs").joinpath(f"{name}.toml").read_text(encoding="utf-8")
+    return parse_spec(text, source=f"{name} (built-in)")
+
+
+def builtin_spec_names() -> list[str]:
+    """Names of the specs shipped inside the package."""
+    files = resources.files("mjhand.specs").iterdir()
+    return sorted(f.name[: -len(".toml")] for f in files if f.name.endswith(".toml"))
+
+
+def spec_text(spec: HandSpec) -> str:
+    """The TOML text ``spec`` was read from."""
+    if spec.source.endswith(" (built-in)"):
+        name = spec.source[: -len(" (built-in)")]
+        return resources.files("mjhand.specs").joinpath(f"{name}.toml").read_text("utf-8")
+    return Path(spec.source).read_text(encoding="utf-8")
+
+
+def load_spec(path: str | Path) -> HandSpec:
+    """Read and validate a spec file."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise SpecError(f"spec {path}: no such file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise SpecError(f"spec {path}: cannot be read ({exc})") from None
+    return parse_spec(text, source=str(path))
+
+
+def parse_spec(text: str, source: str = "<string>") -> HandSpec:
+    """Validate the TOML ``text`` of a spec; ``source`` names it in error messages."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise SpecError(f"spec {source}: not valid TOML: {exc}") from None
+    return _Reader(source).hand(data)
+
+
+class _Reader:
+    """Validates the parsed TOML tree, naming each field by its path."""
+
+    def __init__(self, source: str):
+        self.source = source
+
+    def fail(self, path: str, message: str) -> SpecError:
+        return SpecError(f"spec {self.source}: {path}{message}")
+
+    def table(self, value: Any, path: str, required: tuple, optional: tuple = ()) -> dict:
+        if not isinstance(value, dict):
+            raise self.fail(path, f" = {value!r}: expected a table")
+        accepted = required + optional
+        for key in value:
+            if key not in accepted:
+                raise self.fail(_join(path, key), f": unknown key; accepted: {', '.join(accepted)}")
+        for key in required:
+            if key not in value:
+                raise self.fail(_join(path, key), f": missing; required: {', '.join(required)}")
+        return value
+
+    def number(
+        self,
+        value: Any,
+        path: str,
+        lo: float | None = None,
+        hi: float | None = None,
+        *,
+        lo_open: bool = False,
+        unit: str = "",
+    ) -> float:
+        accepted = self._accepted(lo, hi, lo_open, unit)
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise self.fail(path, f" = {value!r}: expected a number; accepted: {accepted}")
+        value = float(value)
+        if (
+            not math.isfinite(value)
+            or (lo is not None and (value <= lo if lo_open else value < lo))
+            or (hi is not None and value > hi)
+        ):
+            raise self.fail(path, f" = {value!r}: out of range; accepted: {accepted}")
+        return value
+
+    @staticmethod
+    def _accepted(lo, hi, lo_open, unit) -> str:
+        unit = f" {unit}" if unit else ""
+        if lo is not None and hi is not None:
+            return f"{'>' if lo_open else '>='} {lo:g} and <= {hi:g}{unit}"
+        if lo is not None:
+            return f"finite {'>' if lo_open else '>='} {lo:g}{unit}"
+        if hi is not None:
+            return f"finite <= {hi:g}{unit}"
+        return f"a finite number{unit}"
+
+    def string(self, value: Any, path: str, pattern: str | None = None) -> str:
+        if not isinstance(value, str):
+            raise self.fail(path, f" = {value!r}: expected a string")
+        if pattern is not None and not re.fullmatch(pattern, value):
+            raise self.fail(path, f" = {value!r}: accepted: strings matching {pattern}")
+        return value
+
+    def vector(self, value: Any, path: str, size: int, bound: float, unit: str) -> tuple:
+        if not isinstance(value, list) or len(value) != size:
+            raise self.fail(path, f" = {value!r}: expected a list of {size} numbers ({unit})")
+        return tuple(
+            self.number(v, f"{path}[{i}]", -bound, bound, unit=unit) for i, v in enumerate(value)
+        )
+
+    def joint_range(self, value: Any, path: str) -> Range:
+        lo, hi = self.vector(value, path, 2, 180.0, "deg")
+        if lo >= hi:
+            raise self.fail(path, f" = {value!r}: min >= max; accepted: [min, max] with min < max")
+        return Range(lo, hi)
+
+    def links(self, value: Any, path: str, names: tuple, what: str) -> tuple[float, ...]:
+        table = self.table(value, path, names)
+        return tuple(
+            self.number(table[n], _join(path, n), 0.0, _MAX_LENGTH_MM, lo_open=True, unit=what)
+            for n in names
+        )
+
+    # The spec's sections ------------------------------------------------------------
+
+    def hand(self, data: dict) -> HandSpec:
+        required = ("name", "fingers", "thumb", "palm", "materials", "actuators", "joints")
+        self.table(data, "", required, ("description",))
+        fingers = self.fingers(data["fingers"])
+        return HandSpec(
+            name=self.string(data["name"], "name", r"[A-Za-z][A-Za-z0-9_]*"),
+            description=self.string(data.get("description", ""), "description"),
+            fingers=fingers,
+            thumb=self.thumb(data["thumb"]),
+            palm=self.palm(data["palm"]),
+            materials=self.materials(data["materials"]),
+            actuators=self.actuators(data["actuators"]),
+            joints=self.joint_dynamics(data["joints"]),
+            source=self.source,
+        )
+
+    def fingers(self, value: Any) -> tuple[FingerSpec, ...]:
+        if not isinstance(value, list):
+            raise self.fail("fingers", f" = {value!r}: expected an array of [[fingers]] tables")
+        by_name: dict[str, FingerSpec] = {}
+        for i, item in enumerate(value):
+            finger = self.finger(item, f"fingers[{i}]")
+            if finger.name in by_name:
+                raise self.fail(
+                    f"fingers[{i}].name",
+                    f" = {finger.name!r}: listed twice; each of {', '.join(FINGER_NAMES)} once",
+                )
+            by_name[finger.name] = finger
+        missing = [name for name in FINGER_NAMES if name not in by_name]
+        if missing:
+            raise self.fail(
+                "fingers", f": {missing[0]!r} is missing; required: {', '.join(FINGER_NAMES)}"
+            )
+        return tuple(by_name[name] for name in FINGER_NAMES)
+
+    def finger(self, value: Any, path: str) -> FingerSpec:
+        required = ("name", "base_mm", "orientation_deg", "length_mm", "width_mm")
+        required += ("range_deg", "coupling")
+        table = self.table(value, path, required)
+        name = self.string(table["name"], f"{path}.name")
+        if name not in FINGER_NAMES:
+            raise self.fail(f"{path}.name", f" = {name!r}: accepted: {', '.join(FINGER_NAMES)}")
+        length = FingerLinks(
+            *self.links(table["length_mm"], f"{path}.length_mm", FINGER_LINKS, "mm")
+        )
+        width = FingerLinks(*self.links(table["width_mm"], f"{path}.width_mm", FINGER_LINKS, "mm"))
+        self.tip_fits(length.distal, width.distal, f"{path}.length_mm.distal")
+        ranges_table = self.table(table["range_deg"], f"{path}.range_deg", FINGER_JOINTS)
+        ranges = FingerRanges(
+            *(self.joint_range(ranges_table[j], f"{path}.range_deg.{j}") for j in FINGER_JOINTS)
+        )
+        coupling_table = self.table(table["coupling"], f"{path}.coupling", ("pip", "dip"))
+        coupling = FingerCoupling(
+            *(
+                self.coupling(coupling_table[j], f"{path}.coupling.{j}", ranges.mcp, ranges[k])
+                for k, j in ((1, "pip"), (2, "dip"))
+            )
+        )
+        return FingerSpec(
+            name=name,
+            base_mm=self.vector(table["base_mm"], f"{path}.base_mm", 3, _MAX_LENGTH_MM, "mm"),
+            orientation_deg=self.number(
+                table["orientation_deg"], f"{path}.orientation_deg", -90.0, 90.0, unit="deg"
+            ),
+            length_mm=length,
+            width_mm=width,
+            range_deg=ranges,
+            coupling=coupling,
+        )
+
+    def tip_fits(self, length: float, width: float, path: str) -> None:
+        if length <= width / 2.0:
+            raise self.fail(
+                path,
+                f" = {length!r}: shorter than the link's half width ({width / 2.0:g} mm); "
+                "accepted: longer than half the width",
+            )
+
+    def coupling(self, value: Any, path: str, leader: Range, follower: Range) -> float:
+        ratio = self.number(value, path, 0.0, 5.0, lo_open=True)
+        lo, hi = ratio * leader.lo, ratio * leader.hi
+        if lo < follower.lo - 1e-9 or hi > follower.hi + 1e-9:
+            raise self.fail(
+                path,
+                f" = {ratio!r}: drives the joint over [{lo:g}, {hi:g}] deg, outside its range "
+                f"[{follower.lo:g}, {follower.hi:g}]; accepted: ratios keeping it inside",
+            )
+        return ratio
+
+    def thumb(self, value: Any) -> ThumbSpec:
+        required = ("base_mm", "theta_z_deg", "length_mm", "width_mm", "range_deg")
+        required += ("coupling", "axis")
+        table = self.table(value, "thumb", required)
+        length = ThumbLinks(*self.links(table["length_mm"], "thumb.length_mm", THUMB_LINKS, "mm"))
+        width = ThumbLinks(*self.links(table["width_mm"], "thumb.width_mm", THUMB_LINKS, "mm"))
+        self.tip_fits(length.distal, width.distal, "thumb.length_mm.distal")
+        ranges_table = self.table(table["range_deg"], "thumb.range_deg", THUMB_JOINTS)
+        ranges = ThumbRanges(
+            *(self.joint_range(ranges_table[j], f"thumb.range_deg.{j}") for j in THUMB_JOINTS)
+        )
+        coupling_table = self.table(table["coupling"], "thumb.coupling", ("ip",))
+        coupling_ip = self.coupling(
+            coupling_table["ip"], "thumb.coupling.ip", ranges.mcp, ranges.ip
+        )
+        axis_table = self.table(table["axis"], "thumb.axis", THUMB_JOINTS)
+        axes = ThumbAxes(*(self.axis(axis_table[j], f"thumb.axis.{j}", j) for j in THUMB_JOINTS))
+        return ThumbSpec(
+            base_mm=self.vector(table["base_mm"], "thumb.base_mm", 3, _MAX_LENGTH_MM, "mm"),
+            theta_z_deg=self.number(
+                table["theta_z_deg"], "thumb.theta_z_deg", -180.0, 180.0, unit="deg"
+            ),
+            length_mm=length,
+            width_mm=width,
+            range_deg=ranges,
+            coupling_ip=coupling_ip,
+            axis=axes,
+        )
+
+    def axis(self, value: Any, path: str, joint: str) -> tuple[float, float, float]:
+        x, y, z = self.vector(value, path, 3, 1e6, "unitless")
+        norm = math.sqrt(x * x + y * y + z * z)
+        if norm < 1e-9:
+            raise self.fail(path, f" = {value!r}: zero vector; accepted: a non-zero 3-vector")
+        # A flexion axis along the link would turn the link about itself: no flexion, and no
+        # palmar side for the pulp and the targets.
+        if joint != "cmc_abd" and math.hypot(y, z) / norm < 0.1:
+            raise self.fail(
+                path,
+                f" = {value!r}: (nearly) parallel to the thumb's long axis x; accepted: axes "
+                "at least 6 deg away from x",
+            )
+        return (x / norm, y / norm, z / norm)
+
+    def palm(self, value: Any) -> PalmSpec:
+        table = self.table(value, "palm", ("clearance_mm", "dorsal_mm"))
+        return PalmSpec(
+            clearance_mm=self.number(
+                table["clearance_mm"], "palm.clearance_mm", 0.0, 50.0, unit="mm"
+            ),
+            dorsal_mm=self.number(
+                table["dorsal_mm"], "palm.dorsal_mm", 0.0, 200.0, lo_open=True, unit="mm"
+            ),
+        )
+
+    def materials(self, value: Any) -> MaterialSpec:
+        keys = ("link_density_kg_m3", "palm_density_kg_m3", "electronics_mass_g")
+        table = self.table(value, "materials", keys)
+        return MaterialSpec(
+            link_density_kg_m3=self.number(
+                table[keys[0]],
+                f"materials.{keys[0]}",
+                0.0,
+                _MAX_DENSITY,
+                lo_open=True,
+                unit="kg/m^3",
+            ),
+            palm_density_kg_m3=self.number(
+                table[keys[1]],
+                f"materials.{keys[1]}",
+                0.0,
+                _MAX_DENSITY,
+                lo_open=True,
+                unit="kg/m^3",
+            ),
+            electronics_mass_g=self.number(
+                table[keys[2]], f"materials.{keys[2]}", 0.0, 10000.0, unit="g"
+            ),
+        )
+
+    def actuators(self, value: Any) -> ActuatorSpec:
+        table = self.table(value, "actuators", ("mass_g", "force_limit_nm", "kp_nm_per_rad"))
+        limits = self.table(table["force_limit_nm"], "actuators.force_limit_nm", ACTUATOR_NAMES)
+        return ActuatorSpec(
+            mass_g=self.number(table["mass_g"], "actuators.mass_g", 0.0, 5000.0, unit="g"),
+            force_limit_nm={
+                name: self.number(
+                    limits[name],
+                    f"actuators.force_limit_nm.{name}",
+                    0.0,
+                    100.0,
+                    lo_open=True,
+                    unit="N m",
+                )
+                for name in ACTUATOR_NAMES
+            },
+            kp_nm_per_rad=self.number(
+                table["kp_nm_per_rad"],
+                "actuators.kp_nm_per_rad",
+                0.0,
+                1000.0,
+                lo_open=True,
+                unit="N m/rad",
+            ),
+        )
+
+    def joint_dynamics(self, value: Any) -> JointSpec:
+        table = self.table(value, "joints", ("armature_kg_m2", "damping_nms_per_rad"))
+        return JointSpec(
+            # Light links without armature diverge: both must be strictly positive.
+            armature_kg_m2=self.number(
+                table["armature_kg_m2"],
+                "joints.armature_kg_m2",
+                0.0,
+                1.0,
+                lo_open=True,
+                unit="kg m^2",
+            ),
+            damping_nms_per_rad=self.number(
+                table["damping_nms_per_rad"],
+                "joints.damping_nms_per_rad",
+                0.0,
+                100.0,
+                lo_open=True,
+                unit="N m s/rad",
+            ),
+        )
+
+
+def _join(path: str, key: str) -> str:
+    return f"{path}.{key}" if path else key

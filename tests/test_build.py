@@ -1,0 +1,140 @@
+"""``mjhand build`` and ``mjhand render``; the committed model folder must not drift."""
+
+import json
+
+import imageio.v3 as iio
+import numpy as np
+import pytest
+from conftest import REPO
+
+from mjhand.build import build_model_dir
+from mjhand.cli import main
+
+COMMITTED = REPO / "models" / "child_hand"
+TEXT_FILES = ("hand.xml", "scene.xml", "README.md", "spec.toml")
+
+
+@pytest.fixture(scope="module")
+def fresh_build(tmp_path_factory, spec):
+    out, summary = build_model_dir(spec, tmp_path_factory.mktemp("build") / "child_hand")
+    return out, summary
+
+
+def test_committed_model_matches_a_fresh_build(fresh_build):
+    out, _ = fresh_build
+    for name in TEXT_FILES:
+        assert (COMMITTED / name).read_text() == (out / name).read_text(), (
+            f"models/child_hand/{name} drifted: run `mjhand build --out models/child_hand`"
+        )
+    committed = iio.imread(COMMITTED / "hand.png").astype(int)
+    fresh = iio.imread(out / "hand.png").astype(int)
+    assert committed.shape == fresh.shape
+    assert np.abs(committed - fresh).mean() < 1.0, "models/child_hand/hand.png drifted"
+
+
+def test_summary(fresh_build):
+    _, summary = fresh_build
+    assert (summary.dofs, summary.joints, summary.actuators) == (7, 16, 7)
+    assert summary.mass_kg < 0.6
+    assert 115 < summary.length_mm < 135
+
+
+def test_model_card_states_the_figures(fresh_build):
+    out, summary = fresh_build
+    card = (out / "README.md").read_text()
+    assert card.splitlines()[0] == "# child_hand"
+    assert f"| mass | {summary.mass_kg * 1000:.1f} g |" in card
+    for name in ("index_mcp", "thumb_ip", "thumb_curl", "hand.png", "tendon"):
+        assert name in card
+
+
+def test_build_json(tmp_path, capsys):
+    out = tmp_path / "hand"
+    assert main(["build", "--out", str(out), "--json"]) == 0
+    result = json.loads(capsys.readouterr().out)
+    assert set(result) == {
+        "dofs",
+        "joints",
+        "actuators",
+        "mass_kg",
+        "length_mm",
+        "breadth_mm",
+        "out",
+    }
+    assert result["dofs"] == 7 and result["out"] == str(out)
+    assert sorted(p.name for p in out.iterdir()) == sorted([*TEXT_FILES, "hand.png"])
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")], "staging left behind"
+
+
+def test_render_cli(tmp_path, capsys):
+    out = tmp_path / "fist.png"
+    qpos = ["60"] * 12 + ["90", "62", "0", "0"]
+    assert (
+        main(
+            [
+                "render",
+                "--camera",
+                "side",
+                "--qpos",
+                *qpos,
+                "--out",
+                str(out),
+                "--width",
+                "200",
+                "--height",
+                "150",
+            ]
+        )
+        == 0
+    )
+    assert iio.imread(out).shape == (150, 200, 3)
+    model_out = tmp_path / "model.png"
+    assert (
+        main(
+            [
+                "render",
+                "--model",
+                str(COMMITTED / "scene.xml"),
+                "--key",
+                "home",
+                "--out",
+                str(model_out),
+            ]
+        )
+        == 0
+    )
+    assert iio.imread(model_out).shape == (480, 640, 3)
+
+
+@pytest.mark.parametrize(
+    ("argv", "expected"),
+    [
+        (["render", "--qpos", "1", "2", "--out", "x.png"], "--qpos: 2 values given; accepted: 16"),
+        (["render", "--key", "nope", "--out", "x.png"], "--key 'nope' does not exist"),
+        (["render", "--camera", "nope", "--out", "x.png"], "camera 'nope' does not exist"),
+        (["render", "--out", "x.jpg"], "accepted: a file name ending in .png"),
+        (["render", "--model", "missing.xml", "--out", "x.png"], "missing.xml: no such file"),
+        (["render", "--qpos", "a", "--out", "x.png"], "invalid float value: 'a'"),
+        (["build", "--colour"], "unrecognized arguments: --colour"),
+    ],
+)
+def test_cli_bad_input(tmp_path, monkeypatch, capsys, argv, expected):
+    monkeypatch.chdir(tmp_path)
+    try:
+        status = main(argv)
+    except SystemExit as exit_:
+        status = exit_.code
+    assert status == 2
+    err = capsys.readouterr().err
+    assert expected in err and err.count("\n") == 1, err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_model_without_required_structure_is_a_clear_error(tmp_path, capsys):
+    bad = tmp_path / "bad.xml"
+    bad.write_text(
+        "<mujoco><worldbody><geom size='1' type='sphere' bogus='1'/></worldbody></mujoco>"
+    )
+    assert main(["render", "--model", str(bad), "--out", str(tmp_path / "x.png")]) == 2
+    err = capsys.readouterr().err
+    assert "does not compile" in err and err.count("\n") == 1

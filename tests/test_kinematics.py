@@ -1,0 +1,66 @@
+"""Analytic forward kinematics against MuJoCo, and the configuration sampler."""
+
+import mujoco
+import numpy as np
+
+from mjhand.kinematics import expand_actuated, sample_configurations, site_positions
+
+N_CONFIGS = 200
+FK_TOL = 1e-6  # [m]
+
+
+def test_sampler_stays_inside_limits_and_couplings(hand):
+    geometry = hand.geometry
+    q = sample_configurations(geometry, 2000, np.random.default_rng(0))
+    lo = np.array([j.range[0] for j in geometry.joints])
+    hi = np.array([j.range[1] for j in geometry.joints])
+    assert np.all(q >= lo - 1e-12) and np.all(q <= hi + 1e-12)
+    index = {n: i for i, n in enumerate(geometry.joint_names)}
+    for c in geometry.couplings:
+        np.testing.assert_allclose(q[:, index[c.follower]], c.ratio * q[:, index[c.leader]])
+    for a in geometry.actuators:
+        column = q[:, index[a.joint]]
+        span = a.range[1] - a.range[0]
+        assert column.min() < a.range[0] + 0.02 * span and column.max() > a.range[1] - 0.02 * span
+
+
+def test_sampler_is_deterministic(hand):
+    a = sample_configurations(hand.geometry, 10, np.random.default_rng(7))
+    b = sample_configurations(hand.geometry, 10, np.random.default_rng(7))
+    np.testing.assert_array_equal(a, b)
+
+
+def test_fk_matches_mujoco(hand, scene_model):
+    geometry = hand.geometry
+    q = sample_configurations(geometry, N_CONFIGS, np.random.default_rng(1))
+    fk = site_positions(geometry, q, frame="world")
+    data = mujoco.MjData(scene_model)
+    worst = 0.0
+    for k in range(N_CONFIGS):
+        data.qpos[:] = q[k]
+        mujoco.mj_kinematics(scene_model, data)
+        for name, positions in fk.items():
+            worst = max(worst, float(np.abs(data.site(name).xpos - positions[k]).max()))
+    assert worst <= FK_TOL, f"worst FK error {worst:.2e} m"
+
+
+def test_fk_in_hand_frame_of_a_single_configuration(hand):
+    geometry = hand.geometry
+    q = np.zeros(len(geometry.joint_names))
+    tips = site_positions(geometry, q, sites=("middle_tip",))
+    finger = geometry.spec.finger("middle")
+    np.testing.assert_allclose(
+        tips["middle_tip"],
+        np.array([finger.base_mm[0] + sum(finger.length_mm), finger.base_mm[1], finger.base_mm[2]])
+        * 1e-3,
+    )
+
+
+def test_expand_actuated_applies_couplings(hand):
+    geometry = hand.geometry
+    u = np.radians([[10, 20, 30, 40, 50, 60, 70]])
+    q = expand_actuated(geometry, u)[0]
+    names = geometry.joint_names
+    assert np.isclose(q[names.index("ring_dip")], np.radians(30))
+    assert np.isclose(q[names.index("thumb_ip")], np.radians(70))
+    assert np.isclose(q[names.index("thumb_cmc_flex")], np.radians(60))

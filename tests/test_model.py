@@ -1,0 +1,229 @@
+"""The generated MJCF: structure, names, keyframe, dynamics, couplings, mass."""
+
+import mujoco
+import numpy as np
+import pytest
+from scipy.stats import qmc
+
+from mjhand.contacts import collision_pairs, pair_distances
+from mjhand.kinematics import sample_configurations, site_positions
+from mjhand.model import CAMERAS
+from mjhand.units import mm_from_m
+
+FINGERS = ("index", "middle", "ring", "little")
+JOINTS = [f"{f}_{j}" for f in FINGERS for j in ("mcp", "pip", "dip")] + [
+    "thumb_cmc_abd",
+    "thumb_cmc_flex",
+    "thumb_mcp",
+    "thumb_ip",
+]
+ACTUATORS = ["index", "middle", "ring", "little", "thumb_abd", "thumb_flex", "thumb_curl"]
+COUPLING_TOL = 0.02  # [rad]
+
+
+def _names(model, obj, count):
+    return [mujoco.mj_id2name(model, obj, i) for i in range(count)]
+
+
+def test_structure(scene_model):
+    m = scene_model
+    assert _names(m, mujoco.mjtObj.mjOBJ_JOINT, m.njnt) == JOINTS
+    assert all(m.jnt_type[i] == mujoco.mjtJoint.mjJNT_HINGE for i in range(m.njnt))
+    assert _names(m, mujoco.mjtObj.mjOBJ_ACTUATOR, m.nu) == ACTUATORS
+    assert m.nu == 7
+    eq_types = [m.eq_type[i] for i in range(m.neq)]
+    assert eq_types.count(mujoco.mjtEq.mjEQ_JOINT) == 8
+    assert eq_types.count(mujoco.mjtEq.mjEQ_TENDON) == 1
+    assert m.ntendon == 1
+    # Position actuators with ctrlrange equal to their joint's range.
+    for i in range(m.nu):
+        joint = m.actuator_trnid[i, 0]
+        np.testing.assert_allclose(m.actuator_ctrlrange[i], m.jnt_range[joint])
+        assert m.actuator_forcelimited[i] and m.actuator_forcerange[i, 1] > 0
+    assert all(m.dof_armature > 0) and all(m.dof_damping > 0)
+
+
+def test_everything_is_named(scene_model):
+    m = scene_model
+    for obj, count in (
+        (mujoco.mjtObj.mjOBJ_BODY, m.nbody),
+        (mujoco.mjtObj.mjOBJ_JOINT, m.njnt),
+        (mujoco.mjtObj.mjOBJ_GEOM, m.ngeom),
+        (mujoco.mjtObj.mjOBJ_SITE, m.nsite),
+        (mujoco.mjtObj.mjOBJ_ACTUATOR, m.nu),
+        (mujoco.mjtObj.mjOBJ_EQUALITY, m.neq),
+        (mujoco.mjtObj.mjOBJ_TENDON, m.ntendon),
+        (mujoco.mjtObj.mjOBJ_CAMERA, m.ncam),
+    ):
+        names = _names(m, obj, count)[1 if obj == mujoco.mjtObj.mjOBJ_BODY else 0 :]
+        assert all(names), f"unnamed {obj}: {names}"
+
+
+def test_sites_and_cameras(scene_model):
+    m = scene_model
+    sites = set(_names(m, mujoco.mjtObj.mjOBJ_SITE, m.nsite))
+    for finger in FINGERS:
+        for position in ("mcp", "pip", "dip", "tip"):
+            assert f"{finger}_{position}_target" in sites
+        assert f"{finger}_tip" in sites
+    assert {"thumb_pulp", "thumb_tip"} <= sites
+    assert all(m.site_group[i] >= 3 for i in range(m.nsite)), "sites must be hidden"
+    assert set(CAMERAS) >= {"front", "palm", "side"}
+    assert set(_names(m, mujoco.mjtObj.mjOBJ_CAMERA, m.ncam)) == set(CAMERAS)
+
+
+def test_geom_groups(scene_model):
+    m = scene_model
+    for i in range(m.ngeom):
+        name = m.geom(i).name
+        if name.endswith("_collision"):
+            assert m.geom_group[i] == 3 and m.geom_contype[i] == 1
+            assert m.geom_type[i] in (
+                int(mujoco.mjtGeom.mjGEOM_CAPSULE),
+                int(mujoco.mjtGeom.mjGEOM_BOX),
+            )
+        elif name.endswith("_visual"):
+            assert m.geom_group[i] == 2 and m.geom_contype[i] == 0 and m.geom_conaffinity[i] == 0
+
+
+def test_no_exclusion_between_thumb_and_fingers(scene_model):
+    m = scene_model
+    thumb = {m.body(n).id for n in ("thumb_metacarpal", "thumb_proximal", "thumb_distal")}
+    for signature in m.exclude_signature:
+        b1, b2 = signature >> 16, signature & 0xFFFF
+        assert m.body(b1).name == "palm" or m.body(b2).name == "palm"
+        assert not ({b1, b2} & thumb and {b1, b2} - thumb - {m.body("palm").id})
+
+
+def test_home_has_no_contacts(scene_model, home_data):
+    assert home_data.ncon == 0, [
+        (scene_model.geom(c.geom1).name, scene_model.geom(c.geom2).name) for c in home_data.contact
+    ]
+    m = scene_model
+    for i in range(m.njnt):
+        lo, hi = m.jnt_range[i]
+        assert lo - 1e-9 <= home_data.qpos[m.jnt_qposadr[i]] <= hi + 1e-9
+
+
+def _coupling_error(hand, data) -> float:
+    return max(
+        abs(data.joint(c.follower).qpos[0] - c.ratio * data.joint(c.leader).qpos[0])
+        for c in hand.geometry.couplings
+    )
+
+
+def test_menagerie_step_under_pseudo_random_controls(hand, scene_model, home_data):
+    """2 s of Halton-sequence controls: no MuJoCo warning, couplings held throughout."""
+    m, d = scene_model, home_data
+    lo, hi = m.actuator_ctrlrange.T
+    steps_per_target = round(0.05 / m.opt.timestep)
+    steps = round(2.0 / m.opt.timestep)
+    targets = qmc.Halton(d=m.nu, scramble=False).random(steps // steps_per_target + 1)
+    worst = 0.0
+    for step in range(steps):
+        d.ctrl[:] = lo + targets[step // steps_per_target] * (hi - lo)
+        mujoco.mj_step(m, d)
+        worst = max(worst, _coupling_error(hand, d))
+    assert sum(w.number for w in d.warning) == 0, [w.number for w in d.warning]
+    assert np.all(np.isfinite(d.qpos))
+    assert worst <= COUPLING_TOL, f"coupling error {worst:.4f} rad"
+
+
+def _settle(model, data, seconds=1.0):
+    for _ in range(round(seconds / model.opt.timestep)):
+        mujoco.mj_step(model, data)
+
+
+@pytest.mark.parametrize("actuator", ACTUATORS)
+def test_each_actuator_drives_its_joints(hand, scene_model, home_data, actuator):
+    """From home, drive one actuator to its upper limit; its joints, and only they, move.
+
+    ``thumb_abd`` already sits at its upper limit at home; it is driven to its lower limit
+    instead, where the thumb swings into the palm plane and stops on the palm.
+    """
+    m, d = scene_model, home_data
+    a = m.actuator(actuator).id
+    lo, hi = m.actuator_ctrlrange[a]
+    leader = m.actuator(actuator).trnid[0]
+    start = d.qpos.copy()
+    at_top = np.isclose(d.ctrl[a], hi)
+    target = lo if at_top else hi
+    d.ctrl[a] = target
+    _settle(m, d)
+    ratio = {
+        c.follower: c.ratio for c in hand.geometry.couplings if c.leader == m.joint(leader).name
+    }
+    moved = {m.joint(leader).name, *ratio}
+    travel = abs(d.qpos[m.jnt_qposadr[leader]] - start[m.jnt_qposadr[leader]])
+    if at_top:
+        assert travel > np.radians(10.0)
+        assert d.ncon > 0, "stopped short of its limit without touching anything"
+    else:
+        assert abs(d.qpos[m.jnt_qposadr[leader]] - target) < np.radians(3.0)
+    for j in range(m.njnt):
+        change = abs(d.qpos[m.jnt_qposadr[j]] - start[m.jnt_qposadr[j]])
+        if m.joint(j).name in moved:
+            assert change > 0.8 * travel * ratio.get(m.joint(j).name, 1.0)
+        else:
+            # A contact may nudge the others a little (thumb_abd pressing on the palm).
+            assert change < np.radians(2.0), m.joint(j).name
+    assert sum(w.number for w in d.warning) == 0
+
+
+def test_flexed_fingertips_land_on_one_plane(hand, scene_model, home_data):
+    """Fist from home: index, middle and ring tips within 1.5 mm of the palm's tip plane."""
+    m, d = scene_model, home_data
+    for finger in FINGERS:
+        d.ctrl[m.actuator(finger).id] = m.actuator_ctrlrange[m.actuator(finger).id, 1]
+    _settle(m, d)
+    rot, pos = d.body("palm").xmat.reshape(3, 3), d.body("palm").xpos
+    z = {f: float(mm_from_m(((d.site(f"{f}_tip").xpos - pos) @ rot)[2])) for f in FINGERS}
+    plane = float(mm_from_m(hand.geometry.fingertip_plane))
+    for finger in ("index", "middle", "ring"):
+        assert abs(z[finger] - plane) <= 1.5, (finger, z, plane)
+    # The paper's little-finger base height puts its tip 1 mm below the others
+    # (design-method.md section 4): reported, not hidden.
+    assert z["little"] < plane
+    assert abs(z["little"] - plane) < 1.5
+    assert d.ncon == 0 or all(c.dist > -5e-4 for c in d.contact[: d.ncon])
+
+
+def test_mass_is_plausible(scene_model):
+    mass = scene_model.body_mass.sum()
+    assert 0.1 < mass < 0.6, f"{mass:.3f} kg"
+
+
+def test_collision_pairs_match_mujoco(hand, scene_model):
+    """Our pair list agrees with MuJoCo's own collision detection at random poses.
+
+    With a 5 mm margin on every geom MuJoCo reports no pair outside the list; with no
+    margin it reports every listed pair that ``mj_geomDistance`` finds penetrating.
+    """
+    m = scene_model
+    pairs = collision_pairs(m)
+    listed = {tuple(p) for p in pairs}
+    penetrating_seen = 0
+    margins = m.geom_margin.copy()
+    try:
+        d = mujoco.MjData(m)
+        for q in sample_configurations(hand.geometry, 30, np.random.default_rng(3)):
+            d.qpos[:] = q
+            m.geom_margin[:] = 0.005
+            mujoco.mj_forward(m, d)
+            reported = {tuple(sorted(int(g) for g in c.geom)) for c in d.contact[: d.ncon]}
+            assert reported <= listed, reported - listed
+            m.geom_margin[:] = 0.0
+            mujoco.mj_forward(m, d)
+            reported = {tuple(sorted(int(g) for g in c.geom)) for c in d.contact[: d.ncon]}
+            distances = pair_distances(m, d, pairs, 0.01)
+            penetrating = {tuple(p) for p, x in zip(pairs, distances, strict=True) if x < -1e-5}
+            assert penetrating <= reported, penetrating - reported
+            penetrating_seen += len(penetrating)
+    finally:
+        m.geom_margin[:] = margins
+    assert penetrating_seen > 0, "the random poses never collided: the check checked nothing"
+
+
+def test_fk_fixture_sites_exist(hand):
+    q = np.zeros(len(hand.geometry.joint_names))
+    assert set(site_positions(hand.geometry, q)) == set(hand.geometry.site_names)
