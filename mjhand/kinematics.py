@@ -17,11 +17,26 @@ from mjhand.geometry import MOUNT_POS, MOUNT_ROT, HandGeometry
 
 def axis_angle(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
     """Rotation matrices (N, 3, 3) about the unit ``axis`` by ``angles`` (N,) [rad]."""
-    x, y, z = axis
-    k = np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+    k = _skew(axis)
     s = np.sin(angles)[:, None, None]
     c = np.cos(angles)[:, None, None]
     return np.eye(3) + s * k + (1.0 - c) * (k @ k)
+
+
+def _skew(axis: np.ndarray) -> np.ndarray:
+    x, y, z = axis
+    return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
+
+
+def _times(rot: np.ndarray, matrix: np.ndarray) -> np.ndarray:
+    """``rot @ matrix`` for a stack ``rot`` (N, 3, 3) and one ``matrix`` (3, 3) or (3,).
+
+    As one (3N x 3) matrix product, far faster than N small ones.
+    """
+    n = rot.shape[0]
+    if matrix.ndim == 1:
+        return (rot @ matrix) if n < 8 else np.einsum("nij,j->ni", rot, matrix, optimize=True)
+    return (rot.reshape(3 * n, 3) @ matrix).reshape(n, 3, 3)
 
 
 def site_positions(
@@ -51,17 +66,27 @@ def site_positions(
     out: dict[str, np.ndarray] = {}
     column = 0
     for chain in geometry.chains:
-        rot = np.broadcast_to(np.eye(3), (n, 3, 3))
+        if not wanted.intersection(site.name for link in chain.links for site in link.sites):
+            column += len(chain.joints)
+            continue
+        rot = np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
         pos = np.zeros((n, 3))
         for link in chain.links:
-            pos = pos + rot @ link.pos
-            rot = rot @ link.rot
+            pos = pos + _times(rot, link.pos)
+            rot = _times(rot, link.rot)
             for joint in link.joints:
-                rot = rot @ axis_angle(joint.axis, q[:, column])
+                # R @ Rodrigues(a, q) = R + sin q (R K) + (1 - cos q) (R K^2), K = [a]x
+                k = _skew(joint.axis)
+                angle = q[:, column]
+                rot = (
+                    rot
+                    + np.sin(angle)[:, None, None] * _times(rot, k)
+                    + (1.0 - np.cos(angle))[:, None, None] * _times(rot, k @ k)
+                )
                 column += 1
             for site in link.sites:
                 if site.name in wanted:
-                    out[site.name] = pos + rot @ site.pos
+                    out[site.name] = pos + _times(rot, site.pos)
     if frame == "world":
         out = {name: p @ MOUNT_ROT.T + MOUNT_POS for name, p in out.items()}
     if single:
