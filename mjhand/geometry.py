@@ -222,81 +222,90 @@ def hand_geometry(spec: HandSpec) -> HandGeometry:
 def _finger_chain(finger: FingerSpec) -> Chain:
     lengths = m_from_mm(np.array(finger.length_mm))
     radii = m_from_mm(np.array(finger.width_mm)) / 2.0
-    palmar = np.cross(FINGER_AXIS, [1.0, 0.0, 0.0])
+    palmar = _palmar(FINGER_AXIS)
     # A target at a joint lies on the surface of the thicker of the two links meeting there.
     joint_radius = (radii[0], max(radii[0], radii[1]), max(radii[1], radii[2]))
-    links = []
-    for k, (link, joint) in enumerate(zip(FINGER_LINKS, FINGER_JOINTS, strict=True)):
-        last = k == 2
-        sites = [Site(f"{finger.name}_{joint}_target", palmar * joint_radius[k])]
-        if last:
-            pad = np.array([lengths[k] - radii[k], 0.0, 0.0])
-            sites.append(Site(f"{finger.name}_tip_target", pad + palmar * radii[k]))
-            sites.append(Site(f"{finger.name}_tip", np.array([lengths[k], 0.0, 0.0])))
-        links.append(
-            Link(
-                body=f"{finger.name}_{link}",
-                pos=m_from_mm(np.array(finger.base_mm))
-                if k == 0
-                else np.array([lengths[k - 1], 0.0, 0.0]),
-                rot=rot_z(rad_from_deg(finger.orientation_deg)) if k == 0 else np.eye(3),
-                joints=(
-                    Joint(
-                        f"{finger.name}_{joint}",
-                        FINGER_AXIS.copy(),
-                        tuple(rad_from_deg(np.array(finger.range_deg[k]))),
-                    ),
-                ),
-                length=float(lengths[k]),
-                radius=float(radii[k]),
-                capsule_end=float(lengths[k] - radii[k] if last else lengths[k]),
-                palmar=palmar,
-                sites=tuple(sites),
-            )
-        )
-    return Chain(finger.name, tuple(links))
+    joints, sites = [], []
+    for k, joint in enumerate(FINGER_JOINTS):
+        ranges = tuple(rad_from_deg(np.array(finger.range_deg[k])))
+        joints.append((Joint(f"{finger.name}_{joint}", FINGER_AXIS.copy(), ranges),))
+        sites.append([Site(f"{finger.name}_{joint}_target", palmar * joint_radius[k])])
+    pad = np.array([lengths[2] - radii[2], 0.0, 0.0])
+    sites[2].append(Site(f"{finger.name}_tip_target", pad + palmar * radii[2]))
+    sites[2].append(Site(f"{finger.name}_tip", np.array([lengths[2], 0.0, 0.0])))
+    return _serial_chain(
+        finger.name,
+        finger.base_mm,
+        finger.orientation_deg,
+        FINGER_LINKS,
+        lengths,
+        radii,
+        joints,
+        sites,
+    )
 
 
 def _thumb_chain(spec: HandSpec) -> Chain:
     thumb = spec.thumb
     lengths = m_from_mm(np.array(thumb.length_mm))
     radii = m_from_mm(np.array(thumb.width_mm)) / 2.0
-    axes = {name: np.array(axis) for name, axis in zip(THUMB_JOINTS, thumb.axis, strict=True)}
-    ranges = {
-        name: tuple(rad_from_deg(np.array(r)))
-        for name, r in zip(THUMB_JOINTS, thumb.range_deg, strict=True)
+    joint = {
+        name: Joint(f"thumb_{name}", np.array(axis), tuple(rad_from_deg(np.array(limits))))
+        for name, axis, limits in zip(THUMB_JOINTS, thumb.axis, thumb.range_deg, strict=True)
     }
-    joints_of_link = (("cmc_abd", "cmc_flex"), ("mcp",), ("ip",))
-    x = np.array([1.0, 0.0, 0.0])
+    joints = [(joint["cmc_abd"], joint["cmc_flex"]), (joint["mcp"],), (joint["ip"],)]
+    palmar = _palmar(joint["ip"].axis)
+    pad = np.array([lengths[2] - radii[2], 0.0, 0.0])
+    sites = [
+        [],
+        [],
+        [Site("thumb_pulp", pad + palmar * radii[2]), Site("thumb_tip", lengths[2] * _X)],
+    ]
+    return _serial_chain(
+        "thumb", thumb.base_mm, thumb.theta_z_deg, THUMB_LINKS, lengths, radii, joints, sites
+    )
+
+
+_X = np.array([1.0, 0.0, 0.0])
+
+
+def _palmar(flexion_axis: np.ndarray) -> np.ndarray:
+    """The side a link flexes toward: perpendicular to the link (x) and its flexion axis."""
+    palmar = np.cross(flexion_axis, _X)
+    return palmar / np.linalg.norm(palmar)
+
+
+def _serial_chain(
+    name: str,
+    base_mm: tuple[float, float, float],
+    theta_z_deg: float,
+    link_names: tuple[str, ...],
+    lengths: np.ndarray,
+    radii: np.ndarray,
+    joints: list[tuple[Joint, ...]],
+    sites: list[list[Site]],
+) -> Chain:
+    """Links along x, each hinged at its origin; the base turned about the hand z axis.
+
+    The last link's capsule stops one radius short so its surface ends at the tip.
+    """
     links = []
-    for k, (link, joint_names) in enumerate(zip(THUMB_LINKS, joints_of_link, strict=True)):
-        last = k == 2
-        flexion = axes[joint_names[-1]]
-        palmar = np.cross(flexion, x)
-        palmar /= np.linalg.norm(palmar)
-        sites = []
-        if last:
-            pad = np.array([lengths[k] - radii[k], 0.0, 0.0])
-            sites.append(Site("thumb_pulp", pad + palmar * radii[k]))
-            sites.append(Site("thumb_tip", np.array([lengths[k], 0.0, 0.0])))
+    for k, link in enumerate(link_names):
+        last = k == len(link_names) - 1
         links.append(
             Link(
-                body=f"thumb_{link}",
-                pos=m_from_mm(np.array(thumb.base_mm))
-                if k == 0
-                else np.array([lengths[k - 1], 0.0, 0.0]),
-                rot=rot_z(rad_from_deg(thumb.theta_z_deg)) if k == 0 else np.eye(3),
-                joints=tuple(
-                    Joint(f"thumb_{name}", axes[name].copy(), ranges[name]) for name in joint_names
-                ),
+                body=f"{name}_{link}",
+                pos=m_from_mm(np.array(base_mm)) if k == 0 else lengths[k - 1] * _X,
+                rot=rot_z(rad_from_deg(theta_z_deg)) if k == 0 else np.eye(3),
+                joints=joints[k],
                 length=float(lengths[k]),
                 radius=float(radii[k]),
                 capsule_end=float(lengths[k] - radii[k] if last else lengths[k]),
-                palmar=palmar,
-                sites=tuple(sites),
+                palmar=_palmar(joints[k][-1].axis),
+                sites=tuple(sites[k]),
             )
         )
-    return Chain("thumb", tuple(links))
+    return Chain(name, tuple(links))
 
 
 def _flexed_top(finger: FingerSpec) -> float:
