@@ -194,7 +194,9 @@ def model_card(hand: HandModel, model: mujoco.MjModel, summary: ModelSummary) ->
         "## Sites and cameras",
         "",
         "Sites (group 4): "
-        + ", ".join(f"`{name}`" for name in (*geometry.site_names, "palm_center"))
+        + ", ".join(
+            f"`{name}`" for name in (*geometry.site_names, *(s.name for s in geometry.palm_sites))
+        )
         + ".",
         "",
         "Cameras: " + ", ".join(f"`{model.camera(i).name}`" for i in range(model.ncam)) + ".",

@@ -64,6 +64,37 @@ def _parser() -> argparse.ArgumentParser:
     render.add_argument("--height", type=int, default=480, help="image height [px]")
     render.add_argument("--out", type=Path, required=True, help="PNG file to write")
     render.set_defaults(run=_render)
+
+    kapandji = commands.add_parser(
+        "kapandji",
+        help="run the 16-target Kapandji test",
+        description="Can the thumb touch the MCP, PIP, DIP and tip of every finger? Exit "
+        "status 0 when all 16 targets are reached, 1 when not.",
+    )
+    source = kapandji.add_mutually_exclusive_group()
+    source.add_argument("--spec", type=Path, help="hand spec TOML (default: the child hand)")
+    source.add_argument("--model", type=Path, help="an MJCF file following mjhand's names")
+    kapandji.add_argument(
+        "--thumb-base",
+        type=float,
+        nargs=4,
+        metavar=("X", "Y", "Z", "THETA"),
+        help="thumb base position [mm] and orientation about z [deg], overriding the spec",
+    )
+    kapandji.add_argument(
+        "--target",
+        action="append",
+        metavar="FINGER_POSITION",
+        help="run only these targets, e.g. index_tip (repeatable)",
+    )
+    kapandji.add_argument("--tol", type=float, default=1.0, help="position tolerance [mm]")
+    kapandji.add_argument("--eps", type=float, default=0.5, help="accepted overlap [mm]")
+    kapandji.add_argument("--seed", type=int, default=0, help="seed of the random IK starts")
+    kapandji.add_argument("--json", action="store_true", help="print JSON")
+    kapandji.add_argument(
+        "--render", type=Path, metavar="DIR", help="write one PNG per target and a contact sheet"
+    )
+    kapandji.set_defaults(run=_kapandji)
     return parser
 
 
@@ -135,6 +166,48 @@ def _compile(args: argparse.Namespace):
     except ValueError as exc:
         message = " ".join(str(exc).split())
         raise ModelError(f"--model {args.model}: does not compile: {message}") from None
+
+
+def _kapandji(args: argparse.Namespace) -> int:
+    from mjhand.kapandji import render_kapandji, run_kapandji, thumb_base_of
+
+    if not args.tol > 0 or args.tol > 50:
+        raise MjhandError(f"--tol {args.tol}: accepted: > 0 and <= 50 mm")
+    if not 0 <= args.eps <= 10:
+        raise MjhandError(f"--eps {args.eps}: accepted: 0 .. 10 mm")
+    if args.model is not None and args.thumb_base is not None:
+        raise MjhandError("--thumb-base: accepted only with --spec (a model file fixes its base)")
+    if args.spec is not None or args.model is None:
+        spec = _load_spec(args.spec)
+        if args.thumb_base is not None:
+            spec = spec.with_thumb_base(*args.thumb_base)
+        args.spec_obj = spec
+    model = _compile_kapandji(args)
+    result = run_kapandji(
+        model,
+        tol_mm=args.tol,
+        eps_mm=args.eps,
+        seed=args.seed,
+        thumb_base=thumb_base_of(model),
+        targets=args.target,
+    )
+    if args.json:
+        print(json.dumps(result.as_dict(), indent=2))
+    else:
+        print(result.table())
+    if args.render is not None:
+        paths = render_kapandji(model, result, args.render)
+        if not args.json:
+            print(f"wrote {len(paths)} images to {args.render}")
+    return EXIT_OK if result.passed else EXIT_FAILED
+
+
+def _compile_kapandji(args: argparse.Namespace):
+    from mjhand.model import build_model
+
+    if args.model is not None:
+        return _compile(args)
+    return build_model(args.spec_obj).compile()
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -147,6 +147,10 @@ class HandGeometry:
     """z of the plane where the fully flexed fingertips land (highest of the four) [m]."""
     palm_face: float
     """z of the palm's palmar face: the fingertip plane plus the clearance [m]."""
+    palm_sites: tuple[Site, ...]
+    """``palm_center`` (middle of the palmar face) and ``palm_crease_target`` (the distal
+    palmar crease, Kapandji position 10: on the palmar face between the ring and little
+    columns, one little-finger width behind the little MCP)."""
 
     @cached_property
     def joints(self) -> tuple[Joint, ...]:
@@ -216,6 +220,7 @@ def hand_geometry(spec: HandSpec) -> HandGeometry:
         flexed_tops=tops,
         fingertip_plane=plane,
         palm_face=bottom,
+        palm_sites=_palm_sites(spec, boxes, bottom),
     )
 
 
@@ -233,6 +238,14 @@ def _finger_chain(finger: FingerSpec) -> Chain:
     pad = np.array([lengths[2] - radii[2], 0.0, 0.0])
     sites[2].append(Site(f"{finger.name}_tip_target", pad + palmar * radii[2]))
     sites[2].append(Site(f"{finger.name}_tip", np.array([lengths[2], 0.0, 0.0])))
+    if finger.name == "index":
+        # Kapandji positions 1 and 2: the radial (thumb) side, +y, of the middle and distal
+        # phalanges, halfway along each.
+        lateral = np.array([0.0, 1.0, 0.0])
+        sites[1].append(
+            Site("index_middle_lateral_target", lengths[1] / 2 * _X + lateral * radii[1])
+        )
+        sites[2].append(Site("index_distal_lateral_target", pad / 2 + lateral * radii[2]))
     return _serial_chain(
         finger.name,
         finger.base_mm,
@@ -324,6 +337,21 @@ def _flexed_top(finger: FingerSpec) -> float:
         ends.append(z)
     # ends: MCP, PIP, DIP, distal capsule end. Middle capsule PIP..DIP, distal DIP..end.
     return max(max(ends[1], ends[2]) + radii[1], max(ends[2], ends[3]) + radii[2])
+
+
+def _palm_sites(spec: HandSpec, boxes: tuple[Box, ...], face: float) -> tuple[Site, ...]:
+    lo = np.min([b.center - b.half for b in boxes], axis=0)
+    hi = np.max([b.center + b.half for b in boxes], axis=0)
+    center = np.array([(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0, face])
+    ring, little = spec.finger("ring"), spec.finger("little")
+    crease = np.array(
+        [
+            m_from_mm(little.base_mm[0] - little.width_mm.proximal),
+            m_from_mm((ring.base_mm[1] + little.base_mm[1]) / 2.0),
+            face,
+        ]
+    )
+    return (Site("palm_center", center), Site("palm_crease_target", crease))
 
 
 def _palm_boxes(spec: HandSpec, bottom: float, top: float) -> tuple[Box, ...]:

@@ -180,7 +180,8 @@ def _hand_root(geometry: HandGeometry) -> mjcf.RootElement:
             size=lumped_mass.half,
             mass=lumped_mass.mass,
         )
-    palm.add("site", name="palm_center", pos=_palm_center(geometry))
+    for site in geometry.palm_sites:
+        palm.add("site", name=site.name, pos=_clean(site.pos))
     for camera in _cameras(geometry):
         palm.add("camera", **camera)
 
@@ -282,14 +283,6 @@ def _add_chain(palm: mjcf.Element, chain: Chain, range_classes: dict) -> None:
         for site in link.sites:
             body.add("site", name=site.name, pos=site.pos)
         parent = body
-
-
-def _palm_center(geometry: HandGeometry) -> np.ndarray:
-    lo = np.min([b.center - b.half for b in geometry.palm_boxes], axis=0)
-    hi = np.max([b.center + b.half for b in geometry.palm_boxes], axis=0)
-    center = (lo + hi) / 2.0
-    center[2] = lo[2]
-    return center
 
 
 def _extent(geometry: HandGeometry) -> tuple[np.ndarray, np.ndarray]:

@@ -51,9 +51,13 @@ class Renderer:
             raise RenderError(f"camera {name!r} does not exist; available: {', '.join(names)}")
         return camera
 
-    def render(self, data: mujoco.MjData, camera: str) -> np.ndarray:
-        """An RGB image (height, width, 3) of ``data`` seen from ``camera``."""
-        self._renderer.update_scene(data, camera=self.camera_id(camera))
+    def render(self, data: mujoco.MjData, camera: str | mujoco.MjvCamera) -> np.ndarray:
+        """An RGB image (height, width, 3) of ``data`` seen from ``camera``.
+
+        ``camera`` is a named camera of the model or a free ``MjvCamera``.
+        """
+        chosen = self.camera_id(camera) if isinstance(camera, str) else camera
+        self._renderer.update_scene(data, camera=chosen)
         return self._renderer.render().copy()
 
     def close(self) -> None:
@@ -79,6 +83,36 @@ def render_configuration(
     mujoco.mj_forward(model, data)
     with Renderer(model, width, height) as renderer:
         return renderer.render(data, camera)
+
+
+def look_at(target: np.ndarray, direction: np.ndarray, distance: float) -> mujoco.MjvCamera:
+    """A free camera ``distance`` [m] from ``target`` (world), in the unit ``direction``."""
+    camera = mujoco.MjvCamera()
+    camera.type = mujoco.mjtCamera.mjCAMERA_FREE
+    camera.lookat[:] = target
+    camera.distance = distance
+    forward = -np.asarray(direction, dtype=float) / np.linalg.norm(direction)
+    camera.elevation = float(np.degrees(np.arcsin(np.clip(forward[2], -1.0, 1.0))))
+    camera.azimuth = float(np.degrees(np.arctan2(forward[1], forward[0])))
+    return camera
+
+
+def contact_sheet(
+    images: list[np.ndarray], labels: list[str], columns: int, background: int = 255
+) -> np.ndarray:
+    """Tile equally sized images in a grid, each with its label written above it."""
+    from PIL import Image, ImageDraw
+
+    height, width = images[0].shape[:2]
+    band = 22
+    rows = -(-len(images) // columns)
+    sheet = Image.new("RGB", (columns * width, rows * (height + band)), (background,) * 3)
+    draw = ImageDraw.Draw(sheet)
+    for k, (image, label) in enumerate(zip(images, labels, strict=True)):
+        x, y = (k % columns) * width, (k // columns) * (height + band)
+        sheet.paste(Image.fromarray(image), (x, y + band))
+        draw.text((x + 6, y + 5), label, fill=(0, 0, 0))
+    return np.asarray(sheet)
 
 
 def write_png(image: np.ndarray, path: str | Path) -> Path:

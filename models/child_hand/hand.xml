@@ -49,6 +49,7 @@
       <geom name="motors_thumb" class="lumped_mass" size="0.013 0.015 0.006" mass="0.0315" pos="0.013 -0.006 -0.0002"/>
       <geom name="electronics" class="lumped_mass" size="0.01584 0.02 0.001" mass="0.025" pos="0.0198 -0.006 0.008"/>
       <site name="palm_center" pos="0.0265 -0.006 -0.0104"/>
+      <site name="palm_crease_target" pos="0.0331 -0.02415 -0.0104"/>
       <camera name="front" fovy="45" pos="0.06375 0.008398306243 -0.2124935821" xyaxes="0 1 0 1 0 0"/>
       <camera name="palm" fovy="45" pos="-0.005729196895 0.03997975938 -0.1279758125" xyaxes="0 0.9701425001 0.242535625 0.8822631571 0.1141752321 -0.4567009284"/>
       <camera name="side" fovy="45" pos="0.06375 0.218978827 -0.01217902604" xyaxes="0 0.04993761694 0.9987523389 1 0 0"/>
@@ -66,6 +67,7 @@
           <geom name="index_middle_visual" class="visual" type="capsule" size="0.00686" material="shell" fromto="0 0 0 0.0171 0 0"/>
           <geom name="index_middle_axle_visual" class="visual" type="cylinder" size="0.00315" material="joint" fromto="0 -0.00714 0 0 0.00714 0"/>
           <site name="index_pip_target" pos="0 0 -0.0075"/>
+          <site name="index_middle_lateral_target" pos="0.00855 0.007 0"/>
           <body name="index_distal" pos="0.0171 0 0">
             <joint name="index_dip" class="range_0_90" axis="0 1 0"/>
             <geom name="index_distal_collision" class="collision" size="0.0065" fromto="0 0 0 0.0103 0 0"/>
@@ -75,6 +77,7 @@
             <site name="index_dip_target" pos="0 0 -0.007"/>
             <site name="index_tip_target" pos="0.0103 0 -0.0065"/>
             <site name="index_tip" pos="0.0168 0 0"/>
+            <site name="index_distal_lateral_target" pos="0.00515 0.0065 0"/>
           </body>
         </body>
       </body>

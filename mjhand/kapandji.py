@@ -1,0 +1,305 @@
+"""The Kapandji test (design-method.md section 5a): can the thumb touch all 16 targets?
+
+For each opposing finger (index, middle, ring, little) and each position on its palmar
+surface (MCP, PIP, DIP, fingertip pad) the contact IK (:mod:`mjhand.ik`) moves the thumb and
+that finger together until ``thumb_pulp`` is on ``<finger>_<position>_target``. A target
+counts as reached only when a fresh ``mj_forward`` measures the pulp within ``tol`` of it and
+no thumb-vs-finger or thumb-vs-palm geom pair penetrating deeper than ``eps``.
+
+Beside it, the clinical Kapandji score (Kapandji 1986), numbered as in design-method.md:
+1 radial side of the index middle phalanx, 2 radial side of the index distal phalanx,
+3 index tip, 4 middle tip, 5 ring tip, 6 little tip, 7 little DIP crease, 8 little PIP
+crease, 9 little MCP crease, 10 distal palmar crease. Positions 3-9 are the pad and joint
+targets of the 16-target test; 1 and 2 are the sites ``index_middle_lateral_target`` and
+``index_distal_lateral_target`` on the thumb side of those phalanges; 10 is the site
+``palm_crease_target`` on the palmar face (the thumb moves alone). The score is the highest
+position k such that positions 1..k are all reached.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import NamedTuple
+
+import mujoco
+import numpy as np
+
+from mjhand.errors import MjhandError
+from mjhand.ik import FINGERS, ContactIK, IKSettings
+from mjhand.units import deg_from_rad, mm_from_m
+
+POSITIONS = ("mcp", "pip", "dip", "tip")
+
+CLINICAL_POSITIONS = (
+    (1, "index_middle_lateral_target", "index"),
+    (2, "index_distal_lateral_target", "index"),
+    (3, "index_tip_target", "index"),
+    (4, "middle_tip_target", "middle"),
+    (5, "ring_tip_target", "ring"),
+    (6, "little_tip_target", "little"),
+    (7, "little_dip_target", "little"),
+    (8, "little_pip_target", "little"),
+    (9, "little_mcp_target", "little"),
+    (10, "palm_crease_target", None),
+)
+"""(Kapandji position, site, finger that moves with the thumb)."""
+
+START_FINGER_DEG = 45.0
+"""The given start: the hand at ``home`` with the opposed finger flexed this much [deg]."""
+
+
+class ThumbBase(NamedTuple):
+    x_mm: float
+    y_mm: float
+    z_mm: float
+    theta_deg: float
+
+
+@dataclass(frozen=True)
+class TargetResult:
+    finger: str
+    position: str
+    """``mcp``, ``pip``, ``dip``, ``tip``, or a clinical site name."""
+    reached: bool
+    error_mm: float
+    min_distance_mm: float
+    closest_pair: tuple[str, str]
+    q: np.ndarray
+    """The whole pose [rad], qpos order."""
+    q_thumb_deg: tuple[float, float, float]
+    """cmc_abd, cmc_flex, mcp (the IP follows the MCP)."""
+    q_finger_deg: float
+    """The opposed finger's MCP (PIP and DIP follow)."""
+    iterations: int
+    seconds: float
+
+    @property
+    def site(self) -> str:
+        return f"{self.finger}_{self.position}_target"
+
+    def as_dict(self) -> dict:
+        return {
+            "finger": self.finger,
+            "position": self.position,
+            "reached": self.reached,
+            "error_mm": round(self.error_mm, 4),
+            "min_distance_mm": round(self.min_distance_mm, 4),
+            "closest_pair": list(self.closest_pair),
+            "q_thumb_deg": [round(v, 4) for v in self.q_thumb_deg],
+            "q_finger_deg": round(self.q_finger_deg, 4),
+            "iterations": self.iterations,
+        }
+
+
+@dataclass(frozen=True)
+class KapandjiResult:
+    thumb_base: ThumbBase | None
+    targets: tuple[TargetResult, ...]
+    clinical: tuple[tuple[int, bool], ...]
+    """(Kapandji position, reached) for positions 1..10."""
+    tol_mm: float
+    eps_mm: float
+    seed: int
+
+    @property
+    def reached(self) -> int:
+        return sum(t.reached for t in self.targets)
+
+    @property
+    def passed(self) -> bool:
+        return self.reached == len(self.targets) > 0
+
+    @property
+    def kapandji_score(self) -> int:
+        score = 0
+        for position, reached in self.clinical:
+            if not reached:
+                break
+            score = position
+        return score
+
+    def as_dict(self) -> dict:
+        base = self.thumb_base
+        return {
+            "thumb_base": None
+            if base is None
+            else {
+                "x_mm": base.x_mm,
+                "y_mm": base.y_mm,
+                "z_mm": base.z_mm,
+                "theta_deg": base.theta_deg,
+            },
+            "tol_mm": self.tol_mm,
+            "eps_mm": self.eps_mm,
+            "seed": self.seed,
+            "targets": [t.as_dict() for t in self.targets],
+            "reached": self.reached,
+            "passed": self.passed,
+            "kapandji_score": self.kapandji_score,
+            "clinical_positions": [{"position": p, "reached": r} for p, r in self.clinical],
+        }
+
+    def table(self) -> str:
+        """The 16-row table a person reads."""
+        lines = [
+            f"{'finger':7s} {'target':6s} {'reached':7s} {'error mm':>9s} {'min dist mm':>11s} "
+            f"{'thumb abd/flex/mcp deg':>23s} {'finger deg':>10s} {'iters':>5s}"
+        ]
+        for t in self.targets:
+            thumb = "/".join(f"{v:.1f}" for v in t.q_thumb_deg)
+            lines.append(
+                f"{t.finger:7s} {t.position:6s} {'yes' if t.reached else 'NO':7s} "
+                f"{t.error_mm:9.2f} {t.min_distance_mm:11.2f} {thumb:>23s} "
+                f"{t.q_finger_deg:10.1f} {t.iterations:5d}"
+            )
+        lines.append(
+            f"reached {self.reached}/{len(self.targets)} (error <= {self.tol_mm:g} mm, min distance >= "
+            f"-{self.eps_mm:g} mm): {'PASSED' if self.passed else 'FAILED'}; clinical Kapandji "
+            f"score {self.kapandji_score}/10"
+        )
+        unreached = [f"{t.site} ({t.error_mm:.2f} mm)" for t in self.targets if not t.reached]
+        if unreached:
+            lines.append("not reached: " + ", ".join(unreached))
+        return "\n".join(lines)
+
+
+def run_kapandji(
+    model: mujoco.MjModel,
+    *,
+    tol_mm: float = 1.0,
+    eps_mm: float = 0.5,
+    seed: int = 0,
+    thumb_base: ThumbBase | None = None,
+    targets: list[str] | None = None,
+    clinical: bool = True,
+) -> KapandjiResult:
+    """Run the 16-target test (and the clinical score) on a compiled hand model.
+
+    Args:
+        model: a model following mjhand's naming scheme (a built hand or its scene).
+        tol_mm: largest accepted pulp-to-target distance [mm].
+        eps_mm: largest accepted penetration of a thumb geom into the hand [mm].
+        seed: seeds the random IK starts; the same seed gives the same result.
+        thumb_base: reported with the result.
+        targets: only these, as ``<finger>_<position>`` (default: all 16); a subset skips
+            the clinical score.
+        clinical: also run positions 1, 2 and 10 of the clinical score.
+    """
+    all_targets = [f"{f}_{p}" for f in FINGERS for p in POSITIONS]
+    for name in targets or []:
+        if name not in all_targets:
+            raise MjhandError(f"target {name!r} does not exist; accepted: {', '.join(all_targets)}")
+    wanted = set(targets or all_targets)
+    clinical = clinical and targets is None
+    settings = IKSettings(tol=tol_mm * 1e-3, eps=eps_mm * 1e-3)
+    ik = ContactIK(model, settings)
+    rng = np.random.default_rng(seed)
+    home = _home(model)
+    results = {}
+    for finger in FINGERS:
+        for position in POSITIONS:
+            if f"{finger}_{position}" in wanted:
+                results[f"{finger}_{position}_target"] = _solve(
+                    ik, model, home, finger, position, rng
+                )
+    clinical_results = []
+    if clinical:
+        for number, site, finger in CLINICAL_POSITIONS:
+            if site not in results:
+                results[site] = _solve(ik, model, home, finger, site, rng)
+            clinical_results.append((number, results[site].reached))
+    done = tuple(results[f"{name}_target"] for name in all_targets if name in wanted)
+    return KapandjiResult(thumb_base, done, tuple(clinical_results), tol_mm, eps_mm, seed)
+
+
+def thumb_base_of(model: mujoco.MjModel) -> ThumbBase:
+    """The thumb base as the model has it: the metacarpal body in the palm frame."""
+    body = model.body("thumb_metacarpal")
+    rot = np.zeros(9)
+    mujoco.mju_quat2Mat(rot, body.quat)
+    theta = float(np.degrees(np.arctan2(rot[3], rot[0])))
+    x, y, z = (round(float(v), 6) for v in mm_from_m(body.pos))
+    return ThumbBase(x, y, z, round(theta, 6))
+
+
+# Where a Kapandji render looks from, in the hand frame: the thumb side, below the palm.
+_VIEW_DIRECTION_HAND = np.array([-0.25, 0.8, -0.55])
+_VIEW_DISTANCE = 0.13  # [m]
+
+
+def render_kapandji(
+    model: mujoco.MjModel,
+    result: KapandjiResult,
+    out_dir: str | Path,
+    size: tuple[int, int] = (480, 360),
+) -> list[Path]:
+    """One PNG per target (``index_tip.png``, ...) looking at the contact, and a 4x4 sheet.
+
+    Files are written atomically; returns their paths, the sheet last.
+    """
+    from mjhand.render import Renderer, contact_sheet, look_at, write_png
+
+    out_dir = Path(out_dir)
+    data = mujoco.MjData(model)
+    images, labels, paths = [], [], []
+    with Renderer(model, *size) as renderer:
+        for target in result.targets:
+            data.qpos[:] = target.q
+            mujoco.mj_forward(model, data)
+            palm_rot = data.body("palm").xmat.reshape(3, 3)
+            camera = look_at(
+                data.site(target.site).xpos, palm_rot @ _VIEW_DIRECTION_HAND, _VIEW_DISTANCE
+            )
+            image = renderer.render(data, camera)
+            paths.append(write_png(image, out_dir / f"{target.finger}_{target.position}.png"))
+            images.append(image)
+            verdict = "reached" if target.reached else "NOT reached"
+            labels.append(
+                f"{target.finger} {target.position}: {verdict}, {target.error_mm:.2f} mm, "
+                f"min {target.min_distance_mm:.2f} mm"
+            )
+    sheet = contact_sheet(images, labels, columns=len(POSITIONS))
+    paths.append(write_png(sheet, out_dir / "contact_sheet.png"))
+    return paths
+
+
+def _home(model: mujoco.MjModel) -> np.ndarray:
+    key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, "home")
+    return model.key_qpos[key].copy() if key >= 0 else model.qpos0.copy()
+
+
+def _solve(
+    ik: ContactIK,
+    model: mujoco.MjModel,
+    home: np.ndarray,
+    finger: str | None,
+    position: str,
+    rng: np.random.Generator,
+) -> TargetResult:
+    site = position if position.endswith("_target") else f"{finger}_{position}_target"
+    start = home.copy()
+    if finger is not None:
+        start[model.jnt_qposadr[model.joint(f"{finger}_mcp").id]] = np.radians(START_FINGER_DEG)
+    began = time.perf_counter()
+    solution, check = ik.solve(site, finger, start, rng)
+    seconds = time.perf_counter() - began
+    q = solution.q
+
+    def angle(joint: str) -> float:
+        return round(float(deg_from_rad(q[model.jnt_qposadr[model.joint(joint).id]])), 6) + 0.0
+
+    return TargetResult(
+        finger=finger or "palm",
+        position=position,
+        reached=check.reached(ik.settings.tol, ik.settings.eps),
+        error_mm=float(mm_from_m(check.error)),
+        min_distance_mm=float(mm_from_m(check.min_distance)),
+        closest_pair=check.closest_pair,
+        q=q,
+        q_thumb_deg=(angle("thumb_cmc_abd"), angle("thumb_cmc_flex"), angle("thumb_mcp")),
+        q_finger_deg=angle(f"{finger}_mcp") if finger else 0.0,
+        iterations=solution.iterations,
+        seconds=seconds,
+    )

@@ -1,0 +1,77 @@
+"""The contact IK: tendon-aware mink configuration, couplings, verification."""
+
+import mink
+import mujoco
+import numpy as np
+import pytest
+
+from mjhand.errors import ModelError
+from mjhand.ik import ContactIK, TendonConfiguration, verify_contact
+from mjhand.kinematics import sample_configurations
+
+
+def _efc_equality(model, q):
+    data = mujoco.MjData(model)
+    data.qpos[:] = q
+    mujoco.mj_forward(model, data)
+    rows = data.efc_type == mujoco.mjtConstraint.mjCNSTR_EQUALITY
+    return data.efc_J.reshape(data.nefc, model.nv)[rows], data.efc_pos[rows]
+
+
+def test_tendon_configuration_fixes_the_coupling_jacobian(hand, scene_model):
+    """With mj_tendon in update, mink's coupling rows equal mj_forward's and finite differences."""
+    model = scene_model
+    task = mink.EqualityConstraintTask(model, cost=1.0)
+    rng = np.random.default_rng(0)
+    lo, hi = model.jnt_range.T
+    for q in rng.uniform(lo, hi, size=(10, model.nq)):
+        config = TendonConfiguration(model, q)
+        jacobian, error = task.compute_jacobian(config), task.compute_error(config)
+        expected_jacobian, expected_error = _efc_equality(model, q)
+        np.testing.assert_allclose(jacobian, expected_jacobian, atol=1e-12)
+        np.testing.assert_allclose(error, expected_error, atol=1e-12)
+        # The thumb tendon row is (+ratio, -1) on (thumb_mcp, thumb_ip).
+        row = jacobian[-1]
+        assert row[model.joint("thumb_mcp").dofadr[0]] == pytest.approx(1.0)
+        assert row[model.joint("thumb_ip").dofadr[0]] == pytest.approx(-1.0)
+        h = 1e-6
+        for k in range(model.nv):
+            dv = np.zeros(model.nv)
+            dv[k] = h
+            plus, minus = q.copy(), q.copy()
+            mujoco.mj_integratePos(model, plus, dv, 1.0)
+            mujoco.mj_integratePos(model, minus, -dv, 1.0)
+            fd = (
+                task.compute_error(TendonConfiguration(model, plus))
+                - task.compute_error(TendonConfiguration(model, minus))
+            ) / (2 * h)
+            np.testing.assert_allclose(jacobian[:, k], fd, atol=1e-7)
+
+
+def test_couple_and_verify(hand, scene_model):
+    ik = ContactIK(scene_model)
+    q = sample_configurations(hand.geometry, 5, np.random.default_rng(2))
+    for row in q:
+        np.testing.assert_allclose(ik.couple(row), row)
+        check = verify_contact(scene_model, row, "thumb_pulp", "index_tip_target", ik.thumb_pairs)
+        assert check.within_limits and check.coupling_error < 1e-9
+    broken = q[0].copy()
+    broken[scene_model.joint("index_pip").qposadr[0]] += 0.1
+    assert ik.check(broken, "thumb_pulp", "index_tip_target").coupling_error == pytest.approx(0.1)
+
+
+def test_thumb_pairs_cover_thumb_against_fingers_and_palm(scene_model):
+    ik = ContactIK(scene_model)
+    names = {
+        tuple(sorted((scene_model.geom(p.geom1).name, scene_model.geom(p.geom2).name)))
+        for p in ik.thumb_pairs
+    }
+    assert ("index_distal_collision", "thumb_distal_collision") in names
+    assert ("palm_little_collision", "thumb_distal_collision") in names
+    assert all(any(n.startswith("thumb_") for n in pair) for pair in names)
+
+
+def test_model_without_sites_is_refused():
+    model = mujoco.MjModel.from_xml_string("<mujoco><worldbody/></mujoco>")
+    with pytest.raises(ModelError, match="no site named 'thumb_pulp'"):
+        ContactIK(model)
