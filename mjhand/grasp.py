@@ -1,0 +1,957 @@
+"""Grasp checks with contact physics: will the hand hold a full soda can and a smartphone?
+
+The paper (design-method section 6) only inspected these grasps in CAD. Here each grasp is a
+scenario (``mjhand/grasps/<name>.toml``) with an object (``mjhand/objects/<object>.xml``),
+both data. :func:`build_scene` composes the hand and the object with ``dm_control.mjcf``:
+the hand is attached to a free body welded to a mocap body (the robot's wrist), the object
+gets a free joint, and a pedestal under the object (``support = "table"``) or a weld to the
+world that is released once the hand has closed (``support = "fixture"``) holds it at first.
+
+:func:`check_grasp` runs the protocol under gravity, in the world frame:
+
+1. approach: the mocap wrist moves from ``start_offset_mm`` onto the grasp pose, the hand
+   in its ``preshape``;
+2. close: the actuator targets ramp to the ``close`` command, then are held (``squeeze_s``);
+   a fixture is released here;
+3. lift 100 mm in 1 s (minimum-jerk), hold 2 s, then shake +-20 mm at 2 Hz for 2 s along
+   world x, y and z in turn.
+
+The object's pose in the palm frame is measured at every step from the moment the hand
+carries it (the start of the lift on a table, the release of a fixture). The check passes
+when that pose never moves by 5 mm or turns by 5 deg, the object never touches the table
+or the floor after lift-off, and MuJoCo raises no warning. It stops at the first failure.
+
+:func:`run_grasps` adds the torque margin: the smallest common scale on the actuators' force
+limits at which the check still passes, found by bisection, and the per-actuator torques it
+means in [N m] (the designer's motor requirement).
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from collections.abc import Callable
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import mujoco
+import numpy as np
+from dm_control import mjcf
+
+from mjhand.errors import MjhandError
+from mjhand.kinematics import expand_actuated
+from mjhand.model import HandModel, build_model
+from mjhand.spec import ACTUATOR_NAMES, HandSpec
+from mjhand.units import m_from_mm, rad_from_deg
+
+# --------------------------------------------------------------------------------------
+# The protocol. Lengths [m], times [s].
+
+LIFT_HEIGHT = 0.100
+LIFT_TIME = 1.0
+HOLD_TIME = 2.0
+SHAKE_AMPLITUDE = 0.020
+SHAKE_FREQUENCY = 2.0
+SHAKE_TIME = 2.0
+SHAKE_AXES = ("x", "y", "z")
+LIFT_OFF = 0.005
+"""The object has left its table once it has risen this much [m]; from then on it must not
+touch the table or the floor again."""
+SETTLE_TIME = 0.3
+"""After a fixture is released, before the lift."""
+
+MAX_SLIP = 0.005
+"""[m]"""
+MAX_SLIP_DEG = 5.0
+
+# --------------------------------------------------------------------------------------
+# Contact parameters of the hand in the grasp scenes.
+
+PAD_FRICTION = 1.0
+"""Sliding friction of the distal links (the fingertip and thumb pads): silicone rubber on
+aluminium or glass is about 1. MuJoCo uses the larger friction of two geoms in contact."""
+HAND_SOLREF = (0.005, 1.0)
+"""Every hand collision geom: a 5 ms, critically damped contact, as stiff as the objects'
+(MuJoCo averages the two), 2.5x the timestep; a few tenths of a mm of penetration under
+load, about what a rubber pad gives."""
+TABLE_FRICTION = 0.4
+"""The pedestal a table-supported object stands on (painted wood or laminate)."""
+MOCAP_WELD_SOLREF = (0.01, 1.0)
+"""The weld from the mocap wrist to the hand's free base: a stiff arm, 10 ms."""
+FIXTURE_SOLREF = (0.01, 1.0)
+
+IMPRATIO = 100
+"""Friction-to-normal impedance ratio of the grasp scenes. The hand's own 10 lets a held can
+creep out of the grasp at about 1.3 mm/s under a constant load (MuJoCo's soft friction, not
+physics); at 100 the creep is gone (below 0.1 mm/s) and the step costs little more."""
+
+SUPPORT_HEIGHT = 0.10
+"""Height of the object's lowest point at the start: the pedestal's top [m]."""
+FORCE_SCALE_TOLERANCE = 0.01
+"""Bisection stops when the bracket on the force scale is narrower than this."""
+
+CHAINS = ("index", "middle", "ring", "little", "thumb", "palm")
+"""Per-finger force report: the hand's bodies grouped by the chain they belong to."""
+
+VIDEO_SIZE = (480, 360)
+VIDEO_FPS = 30
+IMAGE_SIZE = (640, 480)
+_PREFIX = "hand/"
+_OBJECT_PREFIX = "object/"
+
+
+class GraspError(MjhandError):
+    """A grasp scenario or a grasp check was asked for with bad values."""
+
+
+# --------------------------------------------------------------------------------------
+# Scenarios
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One grasp, as read from ``mjhand/grasps/<name>.toml`` (SI units here).
+
+    Attributes:
+        name: scenario name (the file stem).
+        description: one line.
+        object: object file stem in ``mjhand/objects``.
+        support: ``table`` (a pedestal under the object) or ``fixture`` (a weld to the
+            world, released once the hand has closed).
+        R_world_hand: hand frame orientation at the grasp (3x3).
+        p_hand_object: object origin in the hand frame at the grasp [m].
+        R_hand_object: object orientation in the hand frame (3x3).
+        start_offset: hand start position relative to its grasp pose, hand frame [m].
+        approach_time: [s]
+        preshape: actuator targets during the approach, by actuator name [rad].
+        close: actuator targets of the grasp [rad].
+        close_time: duration of the ramp from preshape to close [s].
+        squeeze_time: time the close command is held before the lift [s].
+    """
+
+    name: str
+    description: str
+    object: str
+    support: str
+    R_world_hand: np.ndarray
+    p_hand_object: np.ndarray
+    R_hand_object: np.ndarray
+    start_offset: np.ndarray
+    approach_time: float
+    preshape: dict[str, float]
+    close: dict[str, float]
+    close_time: float
+    squeeze_time: float
+
+
+def scenario_names() -> list[str]:
+    """Names of the grasp scenarios shipped in ``mjhand/grasps``."""
+    files = resources.files("mjhand.grasps").iterdir()
+    return sorted(f.name[: -len(".toml")] for f in files if f.name.endswith(".toml"))
+
+
+def load_scenario(name: str) -> Scenario:
+    """Read and validate the built-in scenario ``name``."""
+    names = scenario_names()
+    if name not in names:
+        raise GraspError(f"grasp scenario {name!r} does not exist; available: {', '.join(names)}")
+    text = resources.files("mjhand.grasps").joinpath(f"{name}.toml").read_text("utf-8")
+    return parse_scenario(tomllib.loads(text), name)
+
+
+def parse_scenario(data: dict, name: str) -> Scenario:
+    """Validate the parsed TOML ``data`` of scenario ``name``."""
+    where = f"grasp {name}"
+
+    def table(value: Any, path: str, keys: tuple[str, ...]) -> dict:
+        if not isinstance(value, dict):
+            raise GraspError(f"{where}: {path} = {value!r}: expected a table")
+        for key in value:
+            if key not in keys:
+                raise GraspError(f"{where}: {path}.{key}: unknown key; accepted: {', '.join(keys)}")
+        for key in keys:
+            if key not in value:
+                raise GraspError(f"{where}: {path}.{key}: missing; required: {', '.join(keys)}")
+        return value
+
+    def number(value: Any, path: str, lo: float, hi: float) -> float:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise GraspError(f"{where}: {path} = {value!r}: expected a number")
+        if not (math.isfinite(value) and lo <= value <= hi):
+            raise GraspError(f"{where}: {path} = {value!r}: out of range; accepted: {lo:g}..{hi:g}")
+        return float(value)
+
+    def vector(value: Any, path: str, bound: float, unit: bool = False) -> np.ndarray:
+        if not isinstance(value, list) or len(value) != 3:
+            raise GraspError(f"{where}: {path} = {value!r}: expected a list of 3 numbers")
+        v = np.array([number(x, f"{path}[{i}]", -bound, bound) for i, x in enumerate(value)])
+        if unit:
+            norm = np.linalg.norm(v)
+            if norm < 1e-9:
+                raise GraspError(f"{where}: {path} = {value!r}: accepted: a non-zero direction")
+            v = v / norm
+        return v
+
+    def frame(x: np.ndarray, other: np.ndarray, path: str, other_is_y: bool) -> np.ndarray:
+        if abs(float(x @ other)) > 1e-6:
+            raise GraspError(f"{where}: {path}: axes not perpendicular; accepted: orthogonal axes")
+        if other_is_y:
+            return np.column_stack([x, other, np.cross(x, other)])
+        return np.column_stack([x, np.cross(other, x), other])
+
+    def targets(value: Any, path: str, extra: tuple[str, ...] = ()) -> dict[str, float]:
+        t = table(value, path, ACTUATOR_NAMES + extra)
+        return {a: rad_from_deg(number(t[a], f"{path}.{a}", -180.0, 180.0)) for a in ACTUATOR_NAMES}
+
+    keys = ("name", "description", "object", "support", "hand", "object_pose", "approach")
+    table(data, "scenario", (*keys, "preshape", "close"))
+    if data["name"] != name:
+        raise GraspError(f"{where}: name = {data['name']!r}: accepted: {name!r} (the file name)")
+    objects = object_names()
+    if data["object"] not in objects:
+        raise GraspError(f"{where}: object = {data['object']!r}: accepted: {', '.join(objects)}")
+    if data["support"] not in ("table", "fixture"):
+        raise GraspError(f"{where}: support = {data['support']!r}: accepted: table, fixture")
+    hand = table(data["hand"], "hand", ("xaxis", "yaxis"))
+    pose = table(data["object_pose"], "object_pose", ("pos_mm", "xaxis", "zaxis"))
+    approach = table(data["approach"], "approach", ("start_offset_mm", "duration_s"))
+    close = data["close"]
+    if not isinstance(close, dict):
+        raise GraspError(f"{where}: close = {close!r}: expected a table")
+    return Scenario(
+        name=name,
+        description=str(data["description"]),
+        object=data["object"],
+        support=data["support"],
+        R_world_hand=frame(
+            vector(hand["xaxis"], "hand.xaxis", 1e3, True),
+            vector(hand["yaxis"], "hand.yaxis", 1e3, True),
+            "hand",
+            other_is_y=True,
+        ),
+        p_hand_object=m_from_mm(vector(pose["pos_mm"], "object_pose.pos_mm", 500.0)),
+        R_hand_object=frame(
+            vector(pose["xaxis"], "object_pose.xaxis", 1e3, True),
+            vector(pose["zaxis"], "object_pose.zaxis", 1e3, True),
+            "object_pose",
+            other_is_y=False,
+        ),
+        start_offset=m_from_mm(
+            vector(approach["start_offset_mm"], "approach.start_offset_mm", 500.0)
+        ),
+        approach_time=number(approach["duration_s"], "approach.duration_s", 0.0, 10.0),
+        preshape=targets(data["preshape"], "preshape"),
+        close=targets(close, "close", ("duration_s", "squeeze_s")),
+        close_time=number(close["duration_s"], "close.duration_s", 0.01, 10.0),
+        squeeze_time=number(close["squeeze_s"], "close.squeeze_s", 0.0, 10.0),
+    )
+
+
+def object_names() -> list[str]:
+    """Object files shipped in ``mjhand/objects``."""
+    files = resources.files("mjhand.objects").iterdir()
+    return sorted(f.name[: -len(".xml")] for f in files if f.name.endswith(".xml"))
+
+
+def object_xml(name: str) -> str:
+    return resources.files("mjhand.objects").joinpath(f"{name}.xml").read_text("utf-8")
+
+
+# --------------------------------------------------------------------------------------
+# The scene
+
+
+@dataclass
+class Scene:
+    """A compiled grasp scene and the ids the check needs."""
+
+    model: mujoco.MjModel
+    scenario: Scenario
+    hand: HandModel
+    p_world_grasp: np.ndarray
+    """Wrist (hand frame origin) at the grasp [m]."""
+    object_body: int
+    palm_body: int
+    object_geoms: frozenset[int]
+    support_geoms: frozenset[int]
+    """The pedestal and the floor."""
+    chain_of_geom: dict[int, str]
+    """Hand collision geom id -> chain name (``index`` .. ``thumb``, ``palm``)."""
+    fixture: int | None
+    """Equality id of the fixture weld, if any."""
+    force_limits: np.ndarray
+    """The spec's force limits [N m], in actuator order."""
+    qpos_start: np.ndarray
+
+
+def build_scene(
+    hand: HandModel, scenario: Scenario, friction: float | None = None, with_object: bool = True
+) -> Scene:
+    """Compose hand, object, support, mocap wrist and cameras; compile.
+
+    Args:
+        hand: the generated hand.
+        scenario: the grasp.
+        friction: if given, the sliding friction of every hand and object geom (MuJoCo uses
+            the larger of two), overriding :data:`PAD_FRICTION` and the objects' values.
+        with_object: ``False`` leaves the object out (a negative control).
+    """
+    s = scenario
+    arena = mjcf.RootElement(model=f"grasp_{s.name}")
+    arena.compiler.angle = "radian"
+    arena.compiler.autolimits = True
+    arena.option.timestep = hand.compile(scene=False).opt.timestep
+    arena.option.integrator = "implicitfast"
+    arena.option.cone = "elliptic"
+    arena.option.impratio = IMPRATIO
+    arena.visual.headlight.ambient = [0.35, 0.35, 0.35]
+    arena.visual.headlight.diffuse = [0.6, 0.6, 0.6]
+    arena.visual.headlight.specular = [0.0, 0.0, 0.0]
+    arena.visual.map.znear = 0.01
+    arena.asset.add(
+        "texture",
+        name="sky",
+        type="skybox",
+        builtin="gradient",
+        rgb1=[0.3, 0.5, 0.7],
+        rgb2=[0.05, 0.1, 0.15],
+        width=512,
+        height=3072,
+    )
+    arena.asset.add(
+        "texture",
+        name="grid",
+        type="2d",
+        builtin="checker",
+        rgb1=[0.2, 0.3, 0.4],
+        rgb2=[0.1, 0.2, 0.3],
+        width=300,
+        height=300,
+        mark="edge",
+        markrgb=[0.8, 0.8, 0.8],
+    )
+    arena.asset.add("material", name="grid", texture="grid", texrepeat=[8, 8], reflectance=0.1)
+    arena.asset.add("material", name="table", rgba=[0.55, 0.42, 0.3, 1.0])
+    arena.worldbody.add(
+        "light", name="key", pos=[0.3, -0.6, 1.0], dir=[-0.3, 0.6, -1.0], directional=True
+    )
+    arena.worldbody.add("geom", name="floor", type="plane", size=[1.0, 1.0, 0.05], material="grid")
+
+    # The object's pose at the grasp decides the world placement: its lowest point sits at
+    # SUPPORT_HEIGHT, above the world origin.
+    obj = mjcf.from_xml_string(object_xml(s.object))
+    obj.model = "object"
+    R_world_object = s.R_world_hand @ s.R_hand_object
+    lo, hi = _object_extent(obj, R_world_object)
+    p_world_object = np.array([0.0, 0.0, SUPPORT_HEIGHT - lo[2]])
+    p_world_grasp = p_world_object - s.R_world_hand @ s.p_hand_object
+    p_world_start = p_world_grasp + s.R_world_hand @ s.start_offset
+
+    hand_root = mjcf.from_xml_string(hand.hand_xml, escape_separators=True)
+    hand_root.model = _PREFIX[:-1]
+    hand_root.option.impratio = IMPRATIO
+    palm = hand_root.find("body", "palm")
+    palm.pos = [0.0, 0.0, 0.0]
+    palm.xyaxes = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0]
+    for key in list(hand_root.keyframe.all_children()):
+        key.remove()
+    for geom in hand_root.find_all("geom"):
+        if geom.name and geom.name.endswith("_collision"):
+            geom.solref = list(HAND_SOLREF)
+            if geom.name.endswith("distal_collision"):
+                geom.friction = [PAD_FRICTION, 0.005, 0.0001]
+            if friction is not None:
+                geom.friction = [friction, 0.005, 0.0001]
+    xyaxes = np.concatenate([s.R_world_hand[:, 0], s.R_world_hand[:, 1]])
+    mocap = arena.worldbody.add(
+        "body", name="wrist_mocap", mocap=True, pos=p_world_start, xyaxes=xyaxes
+    )
+    wrist = arena.attach(hand_root)
+    wrist.pos = p_world_start
+    wrist.xyaxes = xyaxes
+    wrist.add("freejoint", name="wrist")
+    arena.equality.add(
+        "weld", name="wrist", body1=mocap, body2=wrist, solref=list(MOCAP_WELD_SOLREF)
+    )
+
+    if with_object:
+        if friction is not None:
+            for geom in obj.find_all("geom"):
+                geom.friction = [friction, 0.005, 0.0001]
+        frame = arena.attach(obj)
+        frame.pos = p_world_object
+        frame.xyaxes = np.concatenate([R_world_object[:, 0], R_world_object[:, 1]])
+        frame.add("freejoint", name="free")
+        if s.support == "fixture":
+            arena.equality.add(
+                "weld",
+                name="fixture",
+                body1=obj.find("body", "object"),
+                solref=list(FIXTURE_SOLREF),
+            )
+    if s.support == "table":
+        margin = 0.01
+        half = [(hi[0] - lo[0]) / 2 + margin, (hi[1] - lo[1]) / 2 + margin, SUPPORT_HEIGHT / 2]
+        arena.worldbody.add(
+            "geom",
+            name="table",
+            type="box",
+            size=half,
+            pos=[p_world_object[0] + (hi[0] + lo[0]) / 2, (hi[1] + lo[1]) / 2, SUPPORT_HEIGHT / 2],
+            material="table",
+            friction=[TABLE_FRICTION, 0.005, 0.0001],
+            solref=list(HAND_SOLREF),
+        )
+    _add_cameras(arena, mocap, s, p_world_object)
+
+    model = mujoco.MjModel.from_xml_string(arena.to_xml_string(), arena.get_assets())
+    return _scene(model, hand, s, p_world_grasp, with_object)
+
+
+def _object_extent(obj: mjcf.RootElement, R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """World-axis bounding box of the object's collision geoms, rotated by ``R`` [m]."""
+    model = mujoco.MjModel.from_xml_string(obj.to_xml_string(), obj.get_assets())
+    data = mujoco.MjData(model)
+    mujoco.mj_forward(model, data)
+    corners = []
+    for g in range(model.ngeom):
+        if not model.geom_contype[g]:
+            continue
+        center, half = model.geom_aabb[g, :3], model.geom_aabb[g, 3:]
+        R_geom = data.geom_xmat[g].reshape(3, 3)
+        for signs in np.ndindex(2, 2, 2):
+            local = center + (np.array(signs) * 2 - 1) * half
+            corners.append(R @ (data.geom_xpos[g] + R_geom @ local))
+    corners = np.array(corners)
+    return corners.min(axis=0), corners.max(axis=0)
+
+
+def _add_cameras(
+    arena: mjcf.RootElement, mocap: mjcf.Element, s: Scenario, p_world_object: np.ndarray
+) -> None:
+    """``closeup`` rides on the wrist (the held object stays framed); ``overview`` is fixed
+    in the world and frames the lift and the shake."""
+
+    def look(eye: np.ndarray, target: np.ndarray) -> np.ndarray:
+        z = eye - target
+        z = z / np.linalg.norm(z)
+        x = np.cross([0.0, 0.0, 1.0], z)
+        x = x / np.linalg.norm(x)
+        return np.concatenate([x, np.cross(z, x)])
+
+    # Seen from the side the palm faces, a little above and behind the fingertips.
+    palmar = -s.R_world_hand[:, 2]
+    side = np.cross(palmar, [0.0, 0.0, 1.0])
+    side = side / (np.linalg.norm(side) or 1.0)
+    direction = 0.55 * palmar + 0.7 * side + np.array([0.0, 0.0, 0.45])
+    direction = direction / np.linalg.norm(direction)
+    target = p_world_object
+    # The closeup camera in the mocap body's frame, placed as seen at the grasp pose.
+    R = s.R_world_hand
+    p_grasp = p_world_object - R @ s.p_hand_object
+    eye = target + 0.26 * direction
+    axes = look(eye, target)
+    mocap.add(
+        "camera",
+        name="closeup",
+        pos=R.T @ (eye - p_grasp),
+        xyaxes=np.concatenate([R.T @ axes[:3], R.T @ axes[3:]]),
+        fovy=45,
+    )
+    overview_target = target + np.array([0.0, 0.0, LIFT_HEIGHT / 2])
+    overview_eye = overview_target + 0.5 * direction
+    arena.worldbody.add(
+        "camera",
+        name="overview",
+        pos=overview_eye,
+        xyaxes=look(overview_eye, overview_target),
+        fovy=45,
+    )
+
+
+def _scene(
+    model: mujoco.MjModel, hand: HandModel, s: Scenario, p_world_grasp: np.ndarray, has_object
+) -> Scene:
+    geometry = hand.geometry
+    chain_of_body = {"palm": "palm"}
+    for chain in geometry.chains:
+        for link in chain.links:
+            chain_of_body[link.body] = chain.name
+    chain_of_geom = {}
+    for g in range(model.ngeom):
+        body = model.body(model.geom_bodyid[g]).name
+        if body.startswith(_PREFIX) and model.geom_contype[g]:
+            chain_of_geom[g] = chain_of_body[body[len(_PREFIX) :]]
+    object_body = model.body(f"{_OBJECT_PREFIX}object").id if has_object else -1
+    object_geoms = frozenset(
+        g for g in range(model.ngeom) if has_object and model.geom_bodyid[g] == object_body
+    )
+    support = {model.geom("floor").id}
+    if s.support == "table":
+        support.add(model.geom("table").id)
+    fixture = None
+    if has_object and s.support == "fixture":
+        fixture = model.equality("fixture").id
+    qpos = model.qpos0.copy()
+    q_hand = expand_actuated(geometry, [s.preshape[a] for a in ACTUATOR_NAMES])[0]
+    for name, q in zip(geometry.joint_names, q_hand, strict=True):
+        qpos[model.jnt_qposadr[model.joint(_PREFIX + name).id]] = q
+    limits = np.array([geometry.spec.actuators.force_limit_nm[a] for a in ACTUATOR_NAMES])
+    return Scene(
+        model=model,
+        scenario=s,
+        hand=hand,
+        p_world_grasp=p_world_grasp,
+        object_body=object_body,
+        palm_body=model.body(f"{_PREFIX}palm").id,
+        object_geoms=object_geoms,
+        support_geoms=frozenset(support),
+        chain_of_geom=chain_of_geom,
+        fixture=fixture,
+        force_limits=limits,
+        qpos_start=qpos,
+    )
+
+
+# --------------------------------------------------------------------------------------
+# The check
+
+
+@dataclass(frozen=True)
+class Phase:
+    name: str
+    start: float
+    end: float
+
+
+def phases(s: Scenario) -> list[Phase]:
+    """The protocol's phases and their times [s]."""
+    durations = [
+        ("approach", s.approach_time),
+        ("close", s.close_time + s.squeeze_time),
+    ]
+    if s.support == "fixture":
+        durations.append(("settle", SETTLE_TIME))
+    durations += [("lift", LIFT_TIME), ("hold", HOLD_TIME)]
+    durations += [(f"shake_{axis}", SHAKE_TIME) for axis in SHAKE_AXES]
+    out, t = [], 0.0
+    for name, duration in durations:
+        out.append(Phase(name, t, t + duration))
+        t += duration
+    return out
+
+
+def _min_jerk(x: float) -> float:
+    x = min(max(x, 0.0), 1.0)
+    return x**3 * (10.0 - 15.0 * x + 6.0 * x**2)
+
+
+def _wrist_target(s: Scenario, timeline: dict[str, Phase], t: float) -> np.ndarray:
+    """Mocap wrist position at time ``t``, relative to the grasp pose, world frame [m]."""
+    start = s.R_world_hand @ s.start_offset
+    approach = timeline["approach"]
+    if t < approach.end:
+        return start * (1.0 - _min_jerk((t - approach.start) / max(approach.end, 1e-9)))
+    lift = timeline["lift"]
+    offset = np.array([0.0, 0.0, LIFT_HEIGHT * _min_jerk((t - lift.start) / LIFT_TIME)])
+    for k, axis in enumerate(SHAKE_AXES):
+        shake = timeline[f"shake_{axis}"]
+        if shake.start <= t < shake.end:
+            offset[k] += SHAKE_AMPLITUDE * math.sin(
+                2 * math.pi * SHAKE_FREQUENCY * (t - shake.start)
+            )
+    return offset
+
+
+@dataclass
+class GraspResult:
+    """The outcome of one grasp check. Lengths in [mm], angles [deg], forces [N]."""
+
+    object: str
+    passed: bool
+    max_slip_mm: float
+    max_slip_deg: float
+    final_slip_mm: float
+    contacts: int
+    """Hand-object contacts at the end of the hold."""
+    normal_force_n: float
+    """Sum of the hand-object normal forces at the end of the hold."""
+    per_finger_force_n: dict[str, float]
+    warnings: dict[str, int]
+    failure: str | None
+    min_force_scale: float | None = None
+    min_torque_nm: dict[str, float] | None = None
+    force_scale: float = 1.0
+    duration_s: float = 0.0
+    """Simulated time until the end of the check or the failure."""
+
+    def as_dict(self) -> dict:
+        return {
+            "object": self.object,
+            "passed": self.passed,
+            "max_slip_mm": round(self.max_slip_mm, 3),
+            "max_slip_deg": round(self.max_slip_deg, 3),
+            "final_slip_mm": round(self.final_slip_mm, 3),
+            "contacts": self.contacts,
+            "normal_force_n": round(self.normal_force_n, 3),
+            "per_finger_force_n": {k: round(v, 3) for k, v in self.per_finger_force_n.items()},
+            "min_force_scale": self.min_force_scale,
+            "min_torque_nm": self.min_torque_nm,
+            "warnings": dict(self.warnings),
+            "failure": self.failure,
+        }
+
+
+def _pose_in_palm(data: mujoco.MjData, scene: Scene) -> tuple[np.ndarray, np.ndarray]:
+    R_world_palm = data.xmat[scene.palm_body].reshape(3, 3)
+    R_world_object = data.xmat[scene.object_body].reshape(3, 3)
+    p = R_world_palm.T @ (data.xpos[scene.object_body] - data.xpos[scene.palm_body])
+    return p, R_world_palm.T @ R_world_object
+
+
+def _angle_deg(R: np.ndarray) -> float:
+    return math.degrees(math.acos(min(1.0, max(-1.0, (np.trace(R) - 1.0) / 2.0))))
+
+
+def _hand_forces(data: mujoco.MjData, scene: Scene) -> tuple[int, dict[str, float]]:
+    """Hand-object contact count and normal force per chain [N]."""
+    force = np.zeros(6)
+    per_chain = dict.fromkeys(CHAINS, 0.0)
+    count = 0
+    for i in range(data.ncon):
+        contact = data.contact[i]
+        g1, g2 = int(contact.geom1), int(contact.geom2)
+        if g1 in scene.object_geoms:
+            g1, g2 = g2, g1
+        if g2 not in scene.object_geoms or g1 not in scene.chain_of_geom:
+            continue
+        mujoco.mj_contactForce(scene.model, data, i, force)
+        per_chain[scene.chain_of_geom[g1]] += float(force[0])
+        count += 1
+    return count, per_chain
+
+
+def _touches_support(data: mujoco.MjData, scene: Scene) -> bool:
+    for i in range(data.ncon):
+        g1, g2 = int(data.contact[i].geom1), int(data.contact[i].geom2)
+        if (g1 in scene.object_geoms and g2 in scene.support_geoms) or (
+            g2 in scene.object_geoms and g1 in scene.support_geoms
+        ):
+            return True
+    return False
+
+
+def _warnings(data: mujoco.MjData) -> dict[str, int]:
+    return {
+        mujoco.mjtWarning(i).name: int(w.number) for i, w in enumerate(data.warning) if w.number
+    }
+
+
+def simulate(
+    scene: Scene,
+    force_scale: float = 1.0,
+    on_frame: Callable[[mujoco.MjData, str], None] | None = None,
+    fps: float = VIDEO_FPS,
+) -> GraspResult:
+    """Run the protocol once on ``scene``; stop at the first failure.
+
+    Args:
+        scene: from :func:`build_scene`.
+        force_scale: multiplies every actuator's force limit.
+        on_frame: called with the data and the phase name ``fps`` times per simulated second.
+    """
+    s = scene.scenario
+    model = scene.model
+    model.actuator_forcerange[:] = np.outer(scene.force_limits * force_scale, [-1.0, 1.0])
+    data = mujoco.MjData(model)
+    data.qpos[:] = scene.qpos_start
+    preshape = np.array([s.preshape[a] for a in ACTUATOR_NAMES])
+    close = np.array([s.close[a] for a in ACTUATOR_NAMES])
+    data.ctrl[:] = preshape
+    mujoco.mj_forward(model, data)
+    timeline = {p.name: p for p in phases(s)}
+    end = max(p.end for p in timeline.values())
+    dt = model.opt.timestep
+    steps = round(end / dt)
+    carry_phase = "settle" if s.support == "fixture" else "lift"
+    carry_start = round(timeline[carry_phase].start / dt)
+    close_start = timeline["close"].start
+    has_object = scene.object_body >= 0
+
+    reference = None
+    z_reference = 0.0
+    max_slip = max_deg = slip = 0.0
+    lifted_off = False
+    failure = None
+    contacts, per_chain = 0, dict.fromkeys(CHAINS, 0.0)
+    hold_end = round(timeline["hold"].end / dt)
+    next_frame = 0.0
+    phase_names = list(timeline)
+    phase = phase_names[0]
+    for step in range(steps + 1):
+        t = step * dt
+        while t >= timeline[phase].end and phase != phase_names[-1]:
+            phase = phase_names[phase_names.index(phase) + 1]
+        data.mocap_pos[0] = scene.p_world_grasp + _wrist_target(s, timeline, t)
+        ramp = min(max((t - close_start) / s.close_time, 0.0), 1.0)
+        data.ctrl[:] = preshape + ramp * (close - preshape)
+        if step == carry_start:
+            if scene.fixture is not None:
+                data.eq_active[scene.fixture] = 0
+            if has_object:
+                reference = _pose_in_palm(data, scene)
+                z_reference = data.xpos[scene.object_body][2]
+        if reference is not None:
+            p, R = _pose_in_palm(data, scene)
+            slip = float(np.linalg.norm(p - reference[0]))
+            angle = _angle_deg(reference[1].T @ R)
+            max_slip, max_deg = max(max_slip, slip), max(max_deg, angle)
+            touching = _touches_support(data, scene)
+            rise = data.xpos[scene.object_body][2] - z_reference
+            if not lifted_off and (scene.fixture is not None or rise > LIFT_OFF):
+                lifted_off = True
+            if lifted_off and touching:
+                failure = f"the object touched the support or the floor at t = {t:.2f} s ({phase})"
+            elif slip >= MAX_SLIP:
+                mm, limit = slip * 1000, MAX_SLIP * 1000
+                failure = f"slip {mm:.1f} mm >= {limit:g} mm at t = {t:.2f} s ({phase})"
+            elif angle >= MAX_SLIP_DEG:
+                failure = f"slip {angle:.1f} deg >= {MAX_SLIP_DEG:g} deg at t = {t:.2f} s ({phase})"
+        warnings = _warnings(data)
+        if warnings and failure is None:
+            failure = f"MuJoCo warning {', '.join(warnings)} at t = {t:.2f} s ({phase})"
+        if step == hold_end and has_object:
+            contacts, per_chain = _hand_forces(data, scene)
+        if on_frame is not None and t >= next_frame - 1e-9:
+            on_frame(data, phase)
+            next_frame += 1.0 / fps
+        if failure is not None:
+            break
+        mujoco.mj_step(model, data)
+    if failure is None and not has_object:
+        # The whole protocol still runs (the benchmark's contact-free baseline).
+        failure = (
+            f"no object in the hand when the lift began (t = {timeline[carry_phase].start:.2f} s)"
+        )
+    return GraspResult(
+        object=s.name,
+        passed=failure is None,
+        max_slip_mm=max_slip * 1000.0,
+        max_slip_deg=max_deg,
+        final_slip_mm=slip * 1000.0,
+        contacts=contacts,
+        normal_force_n=sum(per_chain.values()),
+        per_finger_force_n=per_chain,
+        warnings=_warnings(data),
+        failure=failure,
+        force_scale=force_scale,
+        duration_s=data.time,
+    )
+
+
+# --------------------------------------------------------------------------------------
+# The library entry points
+
+
+def _check_inputs(names: list[str] | None, force_scale: float, friction: float | None) -> list:
+    available = scenario_names()
+    if names is None or len(names) == 0:
+        names = available
+    for name in names:
+        if name not in available:
+            raise GraspError(
+                f"grasp scenario {name!r} does not exist; available: {', '.join(available)}"
+            )
+    if isinstance(force_scale, bool) or not isinstance(force_scale, int | float):
+        raise GraspError(f"force scale {force_scale!r}: accepted: a finite number > 0")
+    if not (math.isfinite(force_scale) and force_scale > 0):
+        raise GraspError(f"force scale {force_scale!r}: accepted: a finite number > 0")
+    if friction is not None and (
+        isinstance(friction, bool)
+        or not isinstance(friction, int | float)
+        or not (math.isfinite(friction) and 0 < friction <= 10)
+    ):
+        raise GraspError(f"friction {friction!r}: accepted: a finite number > 0 and <= 10")
+    return list(names)
+
+
+def min_force_scale(scene: Scene, hi: float = 1.0) -> float | None:
+    """Smallest common scale on the force limits at which the check passes, by bisection.
+
+    ``None`` when the check fails at ``hi``. Assumes a grasp that holds at some scale holds at
+    every larger one; the bracket shrinks to :data:`FORCE_SCALE_TOLERANCE`.
+    """
+    if not simulate(scene, hi).passed:
+        return None
+    lo = 0.0
+    while hi - lo > FORCE_SCALE_TOLERANCE:
+        mid = (lo + hi) / 2.0
+        if simulate(scene, mid).passed:
+            hi = mid
+        else:
+            lo = mid
+    return round(hi, 4)
+
+
+def check_grasp(
+    spec: HandSpec | HandModel,
+    name: str,
+    force_scale: float = 1.0,
+    friction: float | None = None,
+    video: Path | None = None,
+    torque_margin: bool = True,
+    with_object: bool = True,
+) -> GraspResult:
+    """Run one scenario; see :func:`run_grasps`. ``with_object=False`` is a negative control."""
+    (name,) = _check_inputs([name], force_scale, friction)
+    hand = spec if isinstance(spec, HandModel) else build_model(spec)
+    scene = build_scene(hand, load_scenario(name), friction, with_object)
+    if video is not None:
+        result = _with_video(scene, force_scale, Path(video))
+    else:
+        result = simulate(scene, force_scale)
+    if torque_margin and with_object:
+        scale = min_force_scale(scene)
+        result.min_force_scale = scale
+        if scale is not None:
+            result.min_torque_nm = {
+                a: round(scale * limit, 4)
+                for a, limit in zip(ACTUATOR_NAMES, scene.force_limits, strict=True)
+            }
+    return result
+
+
+def run_grasps(
+    spec: HandSpec,
+    names: list[str] | None = None,
+    force_scale: float = 1.0,
+    friction: float | None = None,
+    video: Path | None = None,
+    torque_margin: bool = True,
+) -> list[GraspResult]:
+    """Check the grasp scenarios ``names`` (all by default) on the hand ``spec``.
+
+    Args:
+        spec: the hand.
+        names: scenario names (``can``, ``phone``); ``None`` or empty for all.
+        force_scale: multiplies every actuator's force limit (the spec's
+            ``actuators.force_limit_nm``).
+        friction: if given, the sliding friction of every hand and object geom.
+        video: an MP4 of the check; with several scenarios, ``<stem>_<name>.mp4`` beside it.
+        torque_margin: also find the smallest force scale that passes (a bisection, about
+            eight more checks per scenario) and the per-actuator torques it means [N m].
+
+    Raises:
+        GraspError: unknown scenario, force scale not finite and > 0, friction not > 0.
+    """
+    names = _check_inputs(names, force_scale, friction)
+    hand = build_model(spec)
+    results = []
+    for name in names:
+        path = None
+        if video is not None:
+            video = Path(video)
+            path = video if len(names) == 1 else video.with_name(f"{video.stem}_{name}.mp4")
+        results.append(check_grasp(hand, name, force_scale, friction, path, torque_margin))
+    return results
+
+
+# --------------------------------------------------------------------------------------
+# Renders
+
+
+def _with_video(scene: Scene, force_scale: float, path: Path) -> GraspResult:
+    import imageio.v2 as imageio
+
+    from mjhand.io import atomic_path
+    from mjhand.render import Renderer
+
+    if path.suffix.lower() != ".mp4":
+        raise GraspError(f"video {path}: accepted: a file name ending in .mp4")
+    width, height = VIDEO_SIZE
+    with Renderer(scene.model, width, height) as renderer, atomic_path(path) as tmp:
+        # ffmpeg picks the container from the suffix: write beside, then onto ``tmp``.
+        staged = tmp.with_name(tmp.name + ".mp4")
+        writer = imageio.get_writer(
+            staged,
+            format="FFMPEG",
+            fps=VIDEO_FPS,
+            codec="libx264",
+            quality=5,
+            macro_block_size=8,
+            pixelformat="yuv420p",
+            ffmpeg_log_level="error",
+        )
+        try:
+            result = simulate(
+                scene,
+                force_scale,
+                on_frame=lambda data, phase: writer.append_data(renderer.render(data, "overview")),
+            )
+            writer.close()
+            staged.replace(tmp)
+        finally:
+            writer.close()
+            staged.unlink(missing_ok=True)
+    return result
+
+
+def held_image(scene: Scene, camera: str = "closeup", size=IMAGE_SIZE) -> np.ndarray:
+    """The object held at the end of the hold phase, seen from ``camera``."""
+    from mjhand.render import Renderer
+
+    frames: list[np.ndarray] = []
+    hold_end = phases(scene.scenario)[[p.name for p in phases(scene.scenario)].index("hold")].end
+    with Renderer(scene.model, *size) as renderer:
+
+        def grab(data: mujoco.MjData, phase: str) -> None:
+            if not frames and data.time >= hold_end - 1e-9:
+                frames.append(renderer.render(data, camera))
+
+        simulate(scene, on_frame=grab, fps=50.0)
+    if not frames:
+        raise GraspError(f"grasp {scene.scenario.name}: the check failed before the hold ended")
+    return frames[0]
+
+
+def write_grasp_renders(spec: HandSpec, out_dir: Path) -> list[Path]:
+    """Write ``<name>.png`` (held, end of the hold) and ``<name>.mp4`` per scenario."""
+    from mjhand.render import write_png
+
+    out_dir = Path(out_dir)
+    hand = build_model(spec)
+    written = []
+    for name in scenario_names():
+        scene = build_scene(hand, load_scenario(name))
+        written.append(write_png(held_image(scene), out_dir / f"{name}.png"))
+        _with_video(scene, 1.0, out_dir / f"{name}.mp4")
+        written.append(out_dir / f"{name}.mp4")
+    return written
+
+
+def _main(argv: list[str] | None = None) -> int:
+    import argparse
+    import json
+
+    from mjhand.spec import default_spec, load_spec
+
+    parser = argparse.ArgumentParser(prog="python -m mjhand.grasp", description=__doc__)
+    parser.add_argument("names", nargs="*", help="scenarios (default: all)")
+    parser.add_argument("--spec", type=Path, help="hand spec TOML (default: the child hand)")
+    parser.add_argument("--renders", type=Path, help="write the PNG and MP4 renders here")
+    parser.add_argument("--no-margin", action="store_true", help="skip the torque bisection")
+    args = parser.parse_args(argv)
+    spec = default_spec() if args.spec is None else load_spec(args.spec)
+    if args.renders is not None:
+        for path in write_grasp_renders(spec, args.renders):
+            print(f"wrote {path}")
+        return 0
+    results = run_grasps(spec, args.names, torque_margin=not args.no_margin)
+    print(json.dumps([r.as_dict() for r in results], indent=2))
+    return 0 if all(r.passed for r in results) else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(_main())
