@@ -9,10 +9,10 @@ from __future__ import annotations
 import sys
 import time
 
-import mjhand  # noqa: F401  (GL back end before mujoco)
 import mujoco
 import numpy as np
 
+import mjhand  # noqa: F401  (GL back end before mujoco)
 from mjhand.kinematics import sample_configurations, site_positions
 from mjhand.model import build_model
 from mjhand.spec import default_spec

@@ -929,29 +929,3 @@ def write_grasp_renders(spec: HandSpec, out_dir: Path) -> list[Path]:
         _with_video(scene, 1.0, out_dir / f"{name}.mp4")
         written.append(out_dir / f"{name}.mp4")
     return written
-
-
-def _main(argv: list[str] | None = None) -> int:
-    import argparse
-    import json
-
-    from mjhand.spec import default_spec, load_spec
-
-    parser = argparse.ArgumentParser(prog="python -m mjhand.grasp", description=__doc__)
-    parser.add_argument("names", nargs="*", help="scenarios (default: all)")
-    parser.add_argument("--spec", type=Path, help="hand spec TOML (default: the child hand)")
-    parser.add_argument("--renders", type=Path, help="write the PNG and MP4 renders here")
-    parser.add_argument("--no-margin", action="store_true", help="skip the torque bisection")
-    args = parser.parse_args(argv)
-    spec = default_spec() if args.spec is None else load_spec(args.spec)
-    if args.renders is not None:
-        for path in write_grasp_renders(spec, args.renders):
-            print(f"wrote {path}")
-        return 0
-    results = run_grasps(spec, args.names, torque_margin=not args.no_margin)
-    print(json.dumps([r.as_dict() for r in results], indent=2))
-    return 0 if all(r.passed for r in results) else 1
-
-
-if __name__ == "__main__":
-    raise SystemExit(_main())

@@ -22,7 +22,7 @@ from dm_control import mjcf
 
 from mjhand.contacts import collision_pairs, pair_distances
 from mjhand.geometry import MOUNT_POS, MOUNT_ROT, Chain, HandGeometry, hand_geometry
-from mjhand.kinematics import expand_actuated, site_positions
+from mjhand.kinematics import expand_actuated, sample_configurations, site_positions
 from mjhand.spec import HandSpec
 from mjhand.units import m_from_mm, rad_from_deg
 
@@ -286,11 +286,20 @@ def _add_chain(palm: mjcf.Element, chain: Chain, range_classes: dict) -> None:
 
 
 def _extent(geometry: HandGeometry) -> tuple[np.ndarray, np.ndarray]:
-    """Bounding box of the hand at the zero pose, in the hand frame [m]."""
-    zero = np.zeros(len(geometry.joint_names))
-    tips = np.array(list(site_positions(geometry, zero).values()))
+    """Bounding box of everything the hand can reach, in the hand frame [m].
+
+    The sites at the zero pose and at 256 seeded random configurations, and the palm:
+    a camera framing it never clips a pose.
+    """
+    q = np.vstack(
+        [
+            np.zeros(len(geometry.joint_names)),
+            sample_configurations(geometry, 256, np.random.default_rng(0)),
+        ]
+    )
+    sites = np.concatenate(list(site_positions(geometry, q).values()))
     boxes = [b.center + s * b.half for b in geometry.palm_boxes for s in (-1, 1)]
-    points = np.vstack([tips, boxes])
+    points = np.vstack([sites, boxes])
     return points.min(axis=0), points.max(axis=0)
 
 
@@ -309,7 +318,7 @@ def _cameras(geometry: HandGeometry) -> list[dict]:
     center = (lo + hi) / 2.0
     size = float(np.max(hi - lo))
     fovy = 45.0
-    distance = 0.62 * size / np.tan(np.radians(fovy / 2.0)) + 0.02
+    distance = 0.55 * size / np.tan(np.radians(fovy / 2.0)) + 0.02
     up = np.array([1.0, 0.0, 0.0])
     views = {
         # A person facing the robot: the palm faces them.

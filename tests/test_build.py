@@ -5,10 +5,11 @@ import json
 import imageio.v3 as iio
 import numpy as np
 import pytest
-from conftest import REPO
 
 from mjhand.build import build_model_dir
 from mjhand.cli import main
+
+from conftest import REPO
 
 COMMITTED = REPO / "models" / "child_hand"
 TEXT_FILES = ("hand.xml", "scene.xml", "README.md", "spec.toml")

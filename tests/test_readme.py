@@ -2,10 +2,10 @@
 
 import re
 
-from conftest import REPO
-
 from mjhand.build import summarize
 from mjhand.units import mm_from_m
+
+from conftest import REPO
 
 README = (REPO / "README.md").read_text()
 
