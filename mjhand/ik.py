@@ -175,8 +175,9 @@ class ContactIK:
         finger: str | None,
         q_start: np.ndarray,
         rng: np.random.Generator,
+        thumb_site: str = PULP,
     ) -> tuple[IKSolution, ContactCheck]:
-        """Bring ``thumb_pulp`` onto the site ``target``.
+        """Bring ``thumb_site`` (the pulp by default) onto the site ``target``.
 
         Args:
             target: a site name (on ``finger``, or on the palm when ``finger`` is None).
@@ -187,14 +188,14 @@ class ContactIK:
         Returns:
             The best solution (reached first; else the smallest error) and its check.
         """
-        _require(self.model, mujoco.mjtObj.mjOBJ_SITE, [target])
+        _require(self.model, mujoco.mjtObj.mjOBJ_SITE, [target, thumb_site])
         moving = list(CHAIN_JOINTS["thumb"]) + (list(CHAIN_JOINTS[finger]) if finger else [])
         best: tuple[IKSolution, ContactCheck] | None = None
         total = 0
-        for name, q0 in self._starts(q_start, moving, target, rng):
-            q, iterations = self._solve_from(q0, target, moving)
+        for name, q0 in self._starts(q_start, moving, target, rng, thumb_site):
+            q, iterations = self._solve_from(q0, target, moving, thumb_site)
             total += iterations
-            check = self.check(q, PULP, target)
+            check = self.check(q, thumb_site, target)
             ok = check.reached(self.settings.tol, self.settings.eps)
             if best is None or (ok, -check.error) > (
                 best[1].reached(self.settings.tol, self.settings.eps),
@@ -206,11 +207,11 @@ class ContactIK:
         assert best is not None
         return best[0]._replace(iterations=total), best[1]
 
-    def _starts(self, q_start, moving, target, rng):
+    def _starts(self, q_start, moving, target, rng, thumb_site):
         """The given start, then seeded random ones (moving joints uniform in range)."""
         given = self.couple(q_start)
         starts = []
-        if self.check(given, PULP, target).min_distance >= -self.settings.eps:
+        if self.check(given, thumb_site, target).min_distance >= -self.settings.eps:
             # The collision limit only forbids going deeper: a penetrating start is stuck.
             starts.append(("given", given))
         leaders = [self.model.joint(j).id for j in moving]
@@ -223,17 +224,19 @@ class ContactIK:
                 for j in leaders:
                     q[self.model.jnt_qposadr[j]] = rng.uniform(*self.model.jnt_range[j])
                 q = self.couple(q)
-                if self.check(q, PULP, target).min_distance >= -self.settings.eps:
+                if self.check(q, thumb_site, target).min_distance >= -self.settings.eps:
                     break
             starts.append((f"random{k}", q))
         return starts
 
-    def _solve_from(self, q0: np.ndarray, target: str, moving: list[str]) -> tuple[np.ndarray, int]:
+    def _solve_from(
+        self, q0: np.ndarray, target: str, moving: list[str], thumb_site: str
+    ) -> tuple[np.ndarray, int]:
         s, model = self.settings, self.model
         configuration = TendonConfiguration(model, q0)
-        pulp, goal = model.site(PULP).id, model.site(target).id
+        pulp, goal = model.site(thumb_site).id, model.site(target).id
         task = mink.RelativeFrameTask(
-            PULP, "site", target, "site", position_cost=1.0, orientation_cost=0.0, gain=1.0
+            thumb_site, "site", target, "site", position_cost=1.0, orientation_cost=0.0, gain=1.0
         )
         frozen = [
             int(model.jnt_dofadr[model.joint(j).id])
@@ -279,7 +282,7 @@ class ContactIK:
                 break
             # Target: the current relative rotation with zero translation, so the task error
             # is exactly the pulp-to-target vector (its norm the Euclidean distance).
-            relative = configuration.get_transform(PULP, "site", target, "site")
+            relative = configuration.get_transform(thumb_site, "site", target, "site")
             task.set_target(mink.SE3.from_rotation(relative.rotation()))
             velocity = mink.solve_ik(
                 configuration,

@@ -155,9 +155,9 @@ class KapandjiResult:
                 f"{t.q_finger_deg:10.1f} {t.iterations:5d}"
             )
         lines.append(
-            f"reached {self.reached}/{len(self.targets)} (error <= {self.tol_mm:g} mm, min distance >= "
-            f"-{self.eps_mm:g} mm): {'PASSED' if self.passed else 'FAILED'}; clinical Kapandji "
-            f"score {self.kapandji_score}/10"
+            f"reached {self.reached}/{len(self.targets)} (error <= {self.tol_mm:g} mm, "
+            f"min distance >= -{self.eps_mm:g} mm): {'PASSED' if self.passed else 'FAILED'}; "
+            f"clinical Kapandji score {self.kapandji_score}/10"
         )
         unreached = [f"{t.site} ({t.error_mm:.2f} mm)" for t in self.targets if not t.reached]
         if unreached:
@@ -195,20 +195,30 @@ def run_kapandji(
     clinical = clinical and targets is None
     settings = IKSettings(tol=tol_mm * 1e-3, eps=eps_mm * 1e-3)
     ik = ContactIK(model, settings)
-    rng = np.random.default_rng(seed)
+
+    # Each target draws its random starts from its own stream (seed, target number), so a
+    # target's result does not depend on which other targets run.
+    def rng(number: int) -> np.random.Generator:
+        return np.random.default_rng([seed, number])
+
     home = _home(model)
     results = {}
     for finger in FINGERS:
         for position in POSITIONS:
             if f"{finger}_{position}" in wanted:
                 results[f"{finger}_{position}_target"] = _solve(
-                    ik, model, home, finger, position, rng
+                    ik,
+                    model,
+                    home,
+                    finger,
+                    position,
+                    rng(all_targets.index(f"{finger}_{position}")),
                 )
     clinical_results = []
     if clinical:
         for number, site, finger in CLINICAL_POSITIONS:
             if site not in results:
-                results[site] = _solve(ik, model, home, finger, site, rng)
+                results[site] = _solve(ik, model, home, finger, site, rng(100 + number))
             clinical_results.append((number, results[site].reached))
     done = tuple(results[f"{name}_target"] for name in all_targets if name in wanted)
     return KapandjiResult(thumb_base, done, tuple(clinical_results), tol_mm, eps_mm, seed)
