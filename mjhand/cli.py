@@ -95,6 +95,61 @@ def _parser() -> argparse.ArgumentParser:
         "--render", type=Path, metavar="DIR", help="write one PNG per target and a contact sheet"
     )
     kapandji.set_defaults(run=_kapandji)
+
+    grasp = commands.add_parser(
+        "grasp",
+        help="simulate grasps of a full can and a phone",
+        description="Close the hand on the object, lift 100 mm, hold 2 s, shake; exit status 1 "
+        "when a scenario fails. Reports slip, forces and the smallest torques that still hold.",
+    )
+    grasp.add_argument("names", nargs="*", metavar="SCENARIO", help="can, phone (default: all)")
+    grasp.add_argument("--all", action="store_true", help="every scenario")
+    grasp.add_argument("--spec", type=Path, help="hand spec TOML (default: the child hand)")
+    grasp.add_argument(
+        "--force-scale", type=float, default=1.0, help="multiply every actuator's force limit"
+    )
+    grasp.add_argument("--friction", type=float, help="sliding friction of hand and object")
+    grasp.add_argument("--no-margin", action="store_true", help="skip the torque bisection")
+    grasp.add_argument("--json", action="store_true", help="print JSON")
+    grasp.add_argument("--video", type=Path, help="MP4 of the check")
+    grasp.add_argument(
+        "--renders",
+        type=Path,
+        metavar="DIR",
+        help="write every scenario's PNG and MP4 renders into DIR",
+    )
+    grasp.set_defaults(run=_grasp)
+
+    gesture = commands.add_parser(
+        "gesture",
+        help="the scripted gesture library",
+        description="List, check, render and play the gestures in gestures/.",
+    )
+    gesture.add_argument("--spec", type=Path, help="hand spec TOML (default: the child hand)")
+    actions = gesture.add_subparsers(dest="action", required=True, parser_class=_Parser)
+    actions.add_parser("list", help="list gestures and sequences").set_defaults(run=_gesture_list)
+    check = actions.add_parser(
+        "check", help="check that gestures are reachable (exit 1 if any is not)"
+    )
+    check.add_argument("names", nargs="*", metavar="NAME")
+    check.add_argument("--all", action="store_true", help="every gesture")
+    check.add_argument("--json", action="store_true", help="print JSON")
+    check.set_defaults(run=_gesture_check)
+    render_one = actions.add_parser("render", help="render gestures to PNG")
+    render_one.add_argument("names", nargs="*", metavar="NAME")
+    render_one.add_argument(
+        "--all", action="store_true", help="every gesture, the gallery and every sequence's video"
+    )
+    render_one.add_argument(
+        "--out", type=Path, help="PNG file (one gesture) or folder (default: renders/gestures)"
+    )
+    render_one.set_defaults(run=_gesture_render)
+    play = actions.add_parser("play", help="play a sequence through the actuators to video")
+    play.add_argument("sequence")
+    play.add_argument(
+        "--out", type=Path, help="MP4 or GIF file (default: renders/gestures/<sequence>.mp4)"
+    )
+    play.set_defaults(run=_gesture_play)
     return parser
 
 
@@ -208,6 +263,126 @@ def _compile_kapandji(args: argparse.Namespace):
     if args.model is not None:
         return _compile(args)
     return build_model(args.spec_obj).compile()
+
+
+def _grasp(args: argparse.Namespace) -> int:
+    from mjhand.grasp import run_grasps, write_grasp_renders
+
+    spec = _load_spec(args.spec)
+    if args.renders is not None:
+        paths = write_grasp_renders(spec, args.renders)
+        print(f"wrote {len(paths)} files to {args.renders}")
+        return EXIT_OK
+    names = None if args.all else (args.names or None)
+    results = run_grasps(
+        spec, names, args.force_scale, args.friction, args.video, not args.no_margin
+    )
+    if args.json:
+        print(json.dumps([r.as_dict() for r in results], indent=2))
+    else:
+        for r in results:
+            d = r.as_dict()
+            verdict = "PASSED" if d["passed"] else f"FAILED: {d.get('failure')}"
+            torque = (
+                f", holds down to {d['min_force_scale']:.3f} x the force limits"
+                if d["min_force_scale"] is not None
+                else ""
+            )
+            print(
+                f"{d['object']}: slip {d['max_slip_mm']:.2f} mm / {d['max_slip_deg']:.2f} deg, "
+                f"{d['contacts']} contacts, {d['normal_force_n']:.1f} N{torque}: {verdict}"
+            )
+    return EXIT_OK if all(r.passed for r in results) else EXIT_FAILED
+
+
+def _gesture_library(args: argparse.Namespace):
+    from mjhand.gestures import GestureSolver, load_library
+    from mjhand.model import build_model
+
+    model = build_model(_load_spec(args.spec)).compile()
+    gestures, sequences = load_library(model)
+    return GestureSolver(model), gestures, sequences
+
+
+def _gesture_names(args, gestures) -> list[str]:
+    if args.all:
+        return list(gestures)
+    if not args.names:
+        raise MjhandError("gesture: name at least one gesture, or --all")
+    for name in args.names:
+        if name not in gestures:
+            raise MjhandError(f"gesture {name!r} does not exist; accepted: {', '.join(gestures)}")
+    return args.names
+
+
+def _gesture_list(args: argparse.Namespace) -> int:
+    _, gestures, sequences = _gesture_library(args)
+    for name, g in gestures.items():
+        print(f"{name:14s} {g.description}")
+    for name, s in sequences.items():
+        print(f"{name:14s} sequence, {s.duration_s:g} s: {s.description}")
+    return EXIT_OK
+
+
+def _gesture_check(args: argparse.Namespace) -> int:
+    solver, gestures, _ = _gesture_library(args)
+    results = [solver.check(gestures[name]) for name in _gesture_names(args, gestures)]
+    if args.json:
+        print(json.dumps([r.as_dict() for r in results], indent=2))
+    else:
+        for r in results:
+            verdict = "reachable" if r.reachable else "NOT reachable: " + "; ".join(r.failures)
+            print(
+                f"{r.name:14s} settles in {r.dynamic['settle_s']} s, min distance "
+                f"{r.kinematic['min_distance_mm']:.2f} mm: {verdict}"
+            )
+    return EXIT_OK if all(r.reachable for r in results) else EXIT_FAILED
+
+
+def _gesture_render(args: argparse.Namespace) -> int:
+    from mjhand.gestures import render_gesture, write_gesture_renders
+    from mjhand.render import write_png
+
+    solver, gestures, sequences = _gesture_library(args)
+    if args.all:
+        out = args.out or Path("renders") / "gestures"
+        paths = write_gesture_renders(solver, gestures, sequences, out)
+        print(f"wrote {len(paths)} files to {out}")
+        return EXIT_OK
+    names = _gesture_names(args, gestures)
+    if args.out is not None and args.out.suffix.lower() == ".png" and len(names) > 1:
+        raise MjhandError(f"--out {args.out}: one file for {len(names)} gestures; give a folder")
+    for name in names:
+        if args.out is not None and args.out.suffix.lower() == ".png":
+            path = args.out
+        else:
+            path = (args.out or Path("renders") / "gestures") / f"{name}.png"
+        gesture = gestures[name]
+        write_png(render_gesture(solver.model, solver.pose(gesture), gesture.camera), path)
+        print(f"wrote {path}")
+    return EXIT_OK
+
+
+def _gesture_play(args: argparse.Namespace) -> int:
+    from mjhand.gestures import play_sequence, write_video
+
+    solver, gestures, sequences = _gesture_library(args)
+    if args.sequence not in sequences:
+        raise MjhandError(
+            f"sequence {args.sequence!r} does not exist; accepted: {', '.join(sequences)}"
+        )
+    sequence = sequences[args.sequence]
+    out = args.out or Path("renders") / "gestures" / f"{sequence.name}.mp4"
+    if out.suffix.lower() not in (".mp4", ".gif"):
+        raise MjhandError(f"--out {out}: accepted: a file name ending in .mp4 or .gif")
+    poses = {name: solver.pose(gestures[name]) for name in {s.gesture for s in sequence.steps}}
+    frames, figures = play_sequence(solver, sequence, poses, render=True)
+    write_video(frames, out, sequence.fps)
+    print(
+        f"wrote {out}: {figures['frames']} frames at {sequence.fps} fps, "
+        f"{figures['duration_s']} s, {figures['warnings']} MuJoCo warnings"
+    )
+    return EXIT_OK if figures["warnings"] == 0 else EXIT_FAILED
 
 
 def main(argv: Sequence[str] | None = None) -> int:
