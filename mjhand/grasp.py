@@ -651,7 +651,7 @@ def _warnings(data: mujoco.MjData) -> dict[str, int]:
 
 def simulate(
     scene: Scene,
-    force_scale: float = 1.0,
+    force_scale: float | np.ndarray = 1.0,
     on_frame: Callable[[mujoco.MjData, str], None] | None = None,
     fps: float = VIDEO_FPS,
 ) -> GraspResult:
@@ -659,7 +659,7 @@ def simulate(
 
     Args:
         scene: from :func:`build_scene`.
-        force_scale: multiplies every actuator's force limit.
+        force_scale: multiplies every actuator's force limit (one scale, or one per actuator).
         on_frame: called with the data and the phase name ``fps`` times per simulated second.
     """
     s = scene.scenario
@@ -795,6 +795,28 @@ def min_force_scale(scene: Scene, hi: float = 1.0) -> float | None:
     return round(hi, 4)
 
 
+def min_torques(scene: Scene, common_scale: float) -> np.ndarray:
+    """Per-actuator force limits [N m] that still hold, starting from the common minimum.
+
+    Each actuator in turn is bisected down from ``common_scale`` times its limit, with the
+    ones already lowered kept at their new values and the rest at ``common_scale``: the
+    returned set passes the check all together (the last bisection step of each proves it).
+    """
+    scales = np.full(len(scene.force_limits), common_scale)
+    for k in range(len(scales)):
+        lo, hi = 0.0, scales[k]
+        while hi - lo > FORCE_SCALE_TOLERANCE:
+            mid = (lo + hi) / 2.0
+            trial = scales.copy()
+            trial[k] = mid
+            if simulate(scene, trial).passed:
+                hi = mid
+            else:
+                lo = mid
+        scales[k] = hi
+    return np.round(scales * scene.force_limits, 4)
+
+
 def check_grasp(
     spec: HandSpec | HandModel,
     name: str,
@@ -816,9 +838,9 @@ def check_grasp(
         scale = min_force_scale(scene)
         result.min_force_scale = scale
         if scale is not None:
+            torques = min_torques(scene, scale)
             result.min_torque_nm = {
-                a: round(scale * limit, 4)
-                for a, limit in zip(ACTUATOR_NAMES, scene.force_limits, strict=True)
+                a: float(t) for a, t in zip(ACTUATOR_NAMES, torques, strict=True)
             }
     return result
 

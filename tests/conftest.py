@@ -36,3 +36,14 @@ def home_data(scene_model: mujoco.MjModel) -> mujoco.MjData:
     mujoco.mj_resetDataKeyframe(scene_model, data, scene_model.key("home").id)
     mujoco.mj_forward(scene_model, data)
     return data
+
+
+def run_cli(argv: list[str], capsys) -> tuple[int, str]:
+    """Run the mjhand CLI in-process: (exit status, stderr), argparse exits included."""
+    from mjhand.cli import main
+
+    try:
+        status = main(argv)
+    except SystemExit as exit_:
+        status = exit_.code
+    return status, capsys.readouterr().err

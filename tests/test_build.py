@@ -9,7 +9,7 @@ import pytest
 from mjhand.build import build_model_dir
 from mjhand.cli import main
 
-from conftest import REPO
+from conftest import REPO, run_cli
 
 COMMITTED = REPO / "models" / "child_hand"
 TEXT_FILES = ("hand.xml", "scene.xml", "README.md", "spec.toml")
@@ -121,12 +121,8 @@ def test_render_cli(tmp_path, capsys):
 )
 def test_cli_bad_input(tmp_path, monkeypatch, capsys, argv, expected):
     monkeypatch.chdir(tmp_path)
-    try:
-        status = main(argv)
-    except SystemExit as exit_:
-        status = exit_.code
+    status, err = run_cli(argv, capsys)
     assert status == 2
-    err = capsys.readouterr().err
     assert expected in err and err.count("\n") == 1, err
     assert list(tmp_path.iterdir()) == []
 

@@ -19,6 +19,7 @@ from mjhand.grasp import (
     scenario_names,
     simulate,
 )
+from mjhand.spec import ACTUATOR_NAMES
 
 KEYS = {
     "object",
@@ -38,7 +39,7 @@ KEYS = {
 
 @pytest.fixture(scope="module")
 def results(spec):
-    """Both scenarios at the stated limits, with the torque-margin bisection (about 35 s)."""
+    """Both scenarios at the stated limits, with the torque-margin bisections (about 2.5 min)."""
     return {r.object: r for r in run_grasps(spec)}
 
 
@@ -72,6 +73,14 @@ def test_min_torque_is_below_the_stated_limits(results, spec, name):
     assert set(r.min_torque_nm) == set(spec.actuators.force_limit_nm)
     for actuator, torque in r.min_torque_nm.items():
         assert 0 < torque < spec.actuators.force_limit_nm[actuator]
+
+
+def test_the_per_actuator_torques_hold_together(results, can_scene):
+    """The reported per-actuator minima, applied all at once, still hold the can."""
+    torques = results["can"].min_torque_nm
+    scales = np.array([torques[a] for a in ACTUATOR_NAMES]) / can_scene.force_limits
+    assert simulate(can_scene, scales).passed
+    assert min(torques.values()) < max(torques.values()), "per actuator, not one common scale"
 
 
 def test_can_slips_with_five_percent_of_the_force(can_scene):

@@ -11,6 +11,8 @@ from mjhand.ik import ContactIK
 from mjhand.kapandji import POSITIONS, run_kapandji, thumb_base_of
 from mjhand.model import build_model
 
+from conftest import run_cli
+
 FINGERS = ("index", "middle", "ring", "little")
 
 
@@ -127,12 +129,8 @@ def test_a_bad_base_fails_and_names_the_unreached_targets(capsys, base):
     ],
 )
 def test_bad_input(capsys, argv, expected):
-    try:
-        status = main(argv)
-    except SystemExit as exit_:
-        status = exit_.code
+    status, err = run_cli(argv, capsys)
     assert status == 2
-    err = capsys.readouterr().err
     assert expected in err and err.count("\n") == 1, err
 
 
