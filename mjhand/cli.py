@@ -126,6 +126,12 @@ def _parser() -> argparse.ArgumentParser:
         description="List, check, render and play the gestures in gestures/.",
     )
     gesture.add_argument("--spec", type=Path, help="hand spec TOML (default: the child hand)")
+    gesture.add_argument(
+        "--library",
+        type=Path,
+        metavar="DIR",
+        help="a folder of gesture files (default: the built-in gestures/)",
+    )
     actions = gesture.add_subparsers(dest="action", required=True, parser_class=_Parser)
     actions.add_parser("list", help="list gestures and sequences").set_defaults(run=_gesture_list)
     check = actions.add_parser(
@@ -300,7 +306,9 @@ def _gesture_library(args: argparse.Namespace):
     from mjhand.model import build_model
 
     model = build_model(_load_spec(args.spec)).compile()
-    gestures, sequences = load_library(model)
+    if args.library is not None and not args.library.is_dir():
+        raise MjhandError(f"--library {args.library}: no such folder")
+    gestures, sequences = load_library(model, args.library)
     return GestureSolver(model), gestures, sequences
 
 

@@ -16,7 +16,7 @@ from mjhand.gestures import (
     write_video,
 )
 
-from conftest import REPO
+from conftest import REPO, run_cli
 
 GESTURE_FILES = sorted((REPO / "gestures").glob("*.toml"))
 REQUIRED = (
@@ -131,6 +131,14 @@ def test_bad_gesture_file(scene_model, tmp_path, case):
         load_gesture(path, scene_model)
     assert expected in str(info.value) and "\n" not in str(info.value)
     assert str(path) in str(info.value)
+
+
+def test_cli_bad_gesture_file_exits_2(tmp_path, capsys):
+    text = (REPO / "gestures" / "ok.toml").read_text().replace('ring = "extended"', "ring = 95.0")
+    (tmp_path / "bad.toml").write_text(text)
+    status, err = run_cli(["gesture", "--library", str(tmp_path), "check", "--all"], capsys)
+    assert status == 2 and err.count("\n") == 1
+    assert "bad.toml: fingers.ring = 95.0: outside the joint range; accepted: 0..90 deg" in err
 
 
 def test_duplicate_gesture_names(scene_model, tmp_path):
