@@ -96,6 +96,24 @@ def _parser() -> argparse.ArgumentParser:
     )
     kapandji.set_defaults(run=_kapandji)
 
+    toi = commands.add_parser(
+        "toi",
+        help="the Thumb Opposability Index of a thumb base",
+        description="Volumes the thumb tip shares with each finger's MCP, PIP, DIP and tip over "
+        "their joint spaces; TOI and the relative standard deviation across the fingers.",
+    )
+    toi.add_argument("--spec", type=Path, help="hand spec TOML (default: the child hand)")
+    toi.add_argument(
+        "--thumb-base",
+        type=float,
+        nargs=4,
+        metavar=("X", "Y", "Z", "THETA"),
+        help="thumb base position [mm] and orientation about z [deg]",
+    )
+    toi.add_argument("--cell", type=float, default=2.0, help="grid cell edge [mm]")
+    toi.add_argument("--json", action="store_true", help="print JSON")
+    toi.set_defaults(run=_toi)
+
     grasp = commands.add_parser(
         "grasp",
         help="simulate grasps of a full can and a phone",
@@ -269,6 +287,30 @@ def _compile_kapandji(args: argparse.Namespace):
     if args.model is not None:
         return _compile(args)
     return build_model(args.spec_obj).compile()
+
+
+def _toi(args: argparse.Namespace) -> int:
+    from mjhand.geometry import hand_geometry
+    from mjhand.opposability import thumb_opposability
+
+    if not 0.25 <= args.cell <= 10:
+        raise MjhandError(f"--cell {args.cell}: accepted: 0.25 .. 10 mm")
+    spec = _load_spec(args.spec)
+    if args.thumb_base is not None:
+        spec = spec.with_thumb_base(*args.thumb_base)
+    result = thumb_opposability(hand_geometry(spec), cell_mm=args.cell)
+    if args.json:
+        print(json.dumps(result.as_dict(), indent=2))
+        return EXIT_OK
+    print(
+        f"TOI {result.toi:.4f} (thumb length {result.thumb_length_mm:.1f} mm, "
+        f"{result.cell_mm:g} mm cells); relative standard deviation "
+        f"{result.rsd_percent:.1f} %"
+    )
+    for finger, volumes in result.volumes_mm3.items():
+        parts = ", ".join(f"{p} {v:.0f}" for p, v in volumes.items())
+        print(f"  {finger:7s} {result.per_finger_mm3[finger]:8.0f} mm^3  ({parts})")
+    return EXIT_OK
 
 
 def _grasp(args: argparse.Namespace) -> int:

@@ -12,7 +12,7 @@ from typing import Literal
 
 import numpy as np
 
-from mjhand.geometry import MOUNT_POS, MOUNT_ROT, HandGeometry
+from mjhand.geometry import MOUNT_POS, MOUNT_ROT, Chain, HandGeometry
 
 
 def axis_angle(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
@@ -62,28 +62,14 @@ def site_positions(
     if q.shape[1] != len(geometry.joint_names):
         raise ValueError(f"q has {q.shape[1]} columns; expected {len(geometry.joint_names)}")
     wanted = set(geometry.site_names if sites is None else sites)
-    n = q.shape[0]
     out: dict[str, np.ndarray] = {}
     column = 0
     for chain in geometry.chains:
+        columns = slice(column, column + len(chain.joints))
+        column += len(chain.joints)
         if not wanted.intersection(site.name for link in chain.links for site in link.sites):
-            column += len(chain.joints)
             continue
-        rot = np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
-        pos = np.zeros((n, 3))
-        for link in chain.links:
-            pos = pos + _times(rot, link.pos)
-            rot = _times(rot, link.rot)
-            for joint in link.joints:
-                # R @ Rodrigues(a, q) = R + sin q (R K) + (1 - cos q) (R K^2), K = [a]x
-                k = _skew(joint.axis)
-                angle = q[:, column]
-                rot = (
-                    rot
-                    + np.sin(angle)[:, None, None] * _times(rot, k)
-                    + (1.0 - np.cos(angle))[:, None, None] * _times(rot, k @ k)
-                )
-                column += 1
+        for link, (rot, pos) in zip(chain.links, link_frames(chain, q[:, columns]), strict=True):
             for site in link.sites:
                 if site.name in wanted:
                     out[site.name] = pos + _times(rot, site.pos)
@@ -92,6 +78,35 @@ def site_positions(
     if single:
         out = {name: p[0] for name, p in out.items()}
     return out
+
+
+def link_frames(chain: Chain, q: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Each link's frame in the hand frame: (rotations (N, 3, 3), origins (N, 3)) [m].
+
+    Args:
+        chain: one chain of the geometry.
+        q: that chain's joint angles, shape (N, joints of the chain) [rad].
+    """
+    n = q.shape[0]
+    rot = np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
+    pos = np.zeros((n, 3))
+    frames = []
+    column = 0
+    for link in chain.links:
+        pos = pos + _times(rot, link.pos)
+        rot = _times(rot, link.rot)
+        for joint in link.joints:
+            # R @ Rodrigues(a, q) = R + sin q (R K) + (1 - cos q) (R K^2), K = [a]x
+            k = _skew(joint.axis)
+            angle = q[:, column]
+            rot = (
+                rot
+                + np.sin(angle)[:, None, None] * _times(rot, k)
+                + (1.0 - np.cos(angle))[:, None, None] * _times(rot, k @ k)
+            )
+            column += 1
+        frames.append((rot, pos))
+    return frames
 
 
 def expand_actuated(geometry: HandGeometry, u: np.ndarray) -> np.ndarray:
