@@ -22,8 +22,9 @@ when that pose never moves by 5 mm or turns by 5 deg, the object never touches t
 or the floor after lift-off, and MuJoCo raises no warning. It stops at the first failure.
 
 :func:`run_grasps` adds the torque margin: the smallest common scale on the actuators' force
-limits at which the check still passes, found by bisection, and the per-actuator torques it
-means in [N m] (the designer's motor requirement).
+limits at which the check still passes, found by bisection, then each actuator's own limit
+bisected down from there in turn (:func:`min_torques`), in [N m]: the designer's motor
+requirement, a set that holds all together.
 """
 
 from __future__ import annotations
