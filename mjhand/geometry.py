@@ -238,6 +238,9 @@ def _finger_chain(finger: FingerSpec) -> Chain:
     pad = np.array([lengths[2] - radii[2], 0.0, 0.0])
     sites[2].append(Site(f"{finger.name}_tip_target", pad + palmar * radii[2]))
     sites[2].append(Site(f"{finger.name}_tip", np.array([lengths[2], 0.0, 0.0])))
+    # The nail: the dorsal side of the fingertip, opposite the pad (a place the thumb's pad
+    # cannot reach without passing through the finger).
+    sites[2].append(Site(f"{finger.name}_nail", pad - palmar * radii[2]))
     if finger.name == "index":
         # Kapandji positions 1 and 2: the radial (thumb) side, +y, of the middle and distal
         # phalanges, halfway along each.

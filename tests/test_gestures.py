@@ -75,8 +75,8 @@ def test_an_impossible_gesture_is_not_reachable_and_says_why(solver, library):
             "little": "extended",
         },
         thumb_deg=None,
-        thumb_contact="index_tip",
-        touch=(("thumb_pulp", "index_tip"),),
+        thumb_contact="index_nail",
+        touch=(("thumb_pulp", "index_nail"),),
     )
     result = solver.check(back)
     assert not result.reachable
@@ -111,7 +111,7 @@ BAD = {
         "middle = 120.0",
         "fingers.middle = 120.0: outside the joint range; accepted: 0..90",
     ),
-    "unknown site": ('"middle_tip"', '"middle_nail"', "= 'middle_nail': no such site"),
+    "unknown site": ('"middle_tip"', '"middle_knuckle"', "= 'middle_knuckle': no such site"),
     "contact that cannot touch": (
         'touch = [["thumb_tip", "index_tip_target"]]',
         'touch = [["index_tip", "index_mcp_target"]]',

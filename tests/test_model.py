@@ -65,7 +65,7 @@ def test_sites_and_cameras(scene_model):
     for finger in FINGERS:
         for position in ("mcp", "pip", "dip", "tip"):
             assert f"{finger}_{position}_target" in sites
-        assert f"{finger}_tip" in sites
+        assert f"{finger}_tip" in sites and f"{finger}_nail" in sites
     assert {"thumb_pulp", "thumb_tip"} <= sites
     assert all(m.site_group[i] >= 3 for i in range(m.nsite)), "sites must be hidden"
     assert set(CAMERAS) >= {"front", "palm", "side"}

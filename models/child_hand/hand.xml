@@ -77,6 +77,7 @@
             <site name="index_dip_target" pos="0 0 -0.007"/>
             <site name="index_tip_target" pos="0.0103 0 -0.0065"/>
             <site name="index_tip" pos="0.0168 0 0"/>
+            <site name="index_nail" pos="0.0103 0 0.0065"/>
             <site name="index_distal_lateral_target" pos="0.00515 0.0065 0"/>
           </body>
         </body>
@@ -102,6 +103,7 @@
             <site name="middle_dip_target" pos="0 0 -0.007"/>
             <site name="middle_tip_target" pos="0.0117 0 -0.0065"/>
             <site name="middle_tip" pos="0.0182 0 0"/>
+            <site name="middle_nail" pos="0.0117 0 0.0065"/>
           </body>
         </body>
       </body>
@@ -126,6 +128,7 @@
             <site name="ring_dip_target" pos="0 0 -0.007"/>
             <site name="ring_tip_target" pos="0.0116 0 -0.0065"/>
             <site name="ring_tip" pos="0.0181 0 0"/>
+            <site name="ring_nail" pos="0.0116 0 0.0065"/>
           </body>
         </body>
       </body>
@@ -150,6 +153,7 @@
             <site name="little_dip_target" pos="0 0 -0.006"/>
             <site name="little_tip_target" pos="0.0102 0 -0.0055"/>
             <site name="little_tip" pos="0.0157 0 0"/>
+            <site name="little_nail" pos="0.0102 0 0.0055"/>
           </body>
         </body>
       </body>
