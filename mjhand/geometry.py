@@ -38,9 +38,6 @@ MOUNT_ROT = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [1.0, 0.0, 0.0]])
 FINGER_AXIS = np.array([0.0, 1.0, 0.0])
 """Finger hinge axis in the finger frame: positive angles flex toward the palmar side -z."""
 
-TARGET_POSITIONS = ("mcp", "pip", "dip", "tip")
-"""The four Kapandji target positions on each finger."""
-
 
 @dataclass(frozen=True)
 class Joint:

@@ -39,7 +39,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from mjhand.contacts import collision_pairs, pair_distances
+from mjhand.contacts import pair_distances
 from mjhand.errors import MjhandError
 from mjhand.ik import ContactIK, IKSettings
 from mjhand.units import deg_from_rad, rad_from_deg
@@ -353,7 +353,7 @@ class GestureSolver:
         self.model = model
         self.tol, self.eps = tol_mm * 1e-3, eps_mm * 1e-3
         self.ik = ContactIK(model, IKSettings(tol=self.tol, eps=self.eps))
-        self.pairs = collision_pairs(model)
+        self.pairs = self.ik.pairs
         palm = model.body("palm").id
         self.palm_geoms = [
             g for g in range(model.ngeom) if model.geom_bodyid[g] == palm and model.geom_contype[g]

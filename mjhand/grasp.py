@@ -895,10 +895,8 @@ def _with_video(scene: Scene, force_scale: float, path: Path) -> GraspResult:
         raise GraspError(f"video {path}: accepted: a file name ending in .mp4")
     width, height = VIDEO_SIZE
     with Renderer(scene.model, width, height) as renderer, atomic_path(path) as tmp:
-        # ffmpeg picks the container from the suffix: write beside, then onto ``tmp``.
-        staged = tmp.with_name(tmp.name + ".mp4")
         writer = imageio.get_writer(
-            staged,
+            tmp,
             format="FFMPEG",
             fps=VIDEO_FPS,
             codec="libx264",
@@ -913,11 +911,8 @@ def _with_video(scene: Scene, force_scale: float, path: Path) -> GraspResult:
                 force_scale,
                 on_frame=lambda data, phase: writer.append_data(renderer.render(data, "overview")),
             )
-            writer.close()
-            staged.replace(tmp)
         finally:
             writer.close()
-            staged.unlink(missing_ok=True)
     return result
 
 

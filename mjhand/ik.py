@@ -146,9 +146,11 @@ class ContactIK:
         }
         thumb = set(self._geoms["thumb"])
         hand = {g for name, gs in self._geoms.items() if name != "thumb" for g in gs}
+        self.pairs: list[GeomPair] = collision_pairs(model)
+        """Every geom pair MuJoCo's collision detection considers."""
         self.thumb_pairs: list[GeomPair] = [
             p
-            for p in collision_pairs(model)
+            for p in self.pairs
             if (p.geom1 in thumb and p.geom2 in hand) or (p.geom2 in thumb and p.geom1 in hand)
         ]
         self._config_limit = mink.ConfigurationLimit(model, gain=0.95)

@@ -17,9 +17,6 @@ import numpy as np
 from mjhand.errors import RenderError
 from mjhand.io import atomic_path
 
-DEFAULT_SIZE = (640, 480)
-"""Default image (width, height) [px]."""
-
 
 class Renderer:
     """Renders named cameras of one model; reuse it for many frames (the GL context is kept).
