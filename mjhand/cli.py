@@ -114,6 +114,28 @@ def _parser() -> argparse.ArgumentParser:
     toi.add_argument("--json", action="store_true", help="print JSON")
     toi.set_defaults(run=_toi)
 
+    search = commands.add_parser(
+        "search",
+        help="search the thumb base: Kapandji test, TOI and balance over a space",
+        description="Every base of the space through the Kapandji test; the best is the "
+        "highest TOI among those that pass with sigma_r under the threshold. Writes "
+        "candidates.csv, best.json and PNG maps. Exit status 0 when a base is found, 1 "
+        "when none passes.",
+    )
+    search.add_argument("--spec", type=Path, help="hand spec TOML (default: the child hand)")
+    search.add_argument(
+        "--space", type=Path, help="search space TOML (default: mjhand's, scaled to the hand)"
+    )
+    search.add_argument("--out", type=Path, help="output folder (default: search/<spec name>)")
+    search.add_argument(
+        "--exact", action="store_true", help="no shortcut: the whole test on every base"
+    )
+    search.add_argument("--tol", type=float, default=1.0, help="pulp-to-target tolerance [mm]")
+    search.add_argument("--eps", type=float, default=0.5, help="accepted overlap [mm]")
+    search.add_argument("--seed", type=int, default=0, help="seed of the random IK starts")
+    search.add_argument("--json", action="store_true", help="print best.json")
+    search.set_defaults(run=_search)
+
     grasp = commands.add_parser(
         "grasp",
         help="simulate grasps of a full can and a phone",
@@ -247,13 +269,17 @@ def _compile(args: argparse.Namespace):
         raise ModelError(f"--model {args.model}: does not compile: {message}") from None
 
 
-def _kapandji(args: argparse.Namespace) -> int:
-    from mjhand.kapandji import render_kapandji, run_kapandji, thumb_base_of
-
+def _check_tolerances(args: argparse.Namespace) -> None:
     if not args.tol > 0 or args.tol > 50:
         raise MjhandError(f"--tol {args.tol}: accepted: > 0 and <= 50 mm")
     if not 0 <= args.eps <= 10:
         raise MjhandError(f"--eps {args.eps}: accepted: 0 .. 10 mm")
+
+
+def _kapandji(args: argparse.Namespace) -> int:
+    from mjhand.kapandji import render_kapandji, run_kapandji, thumb_base_of
+
+    _check_tolerances(args)
     if args.model is not None and args.thumb_base is not None:
         raise MjhandError("--thumb-base: accepted only with --spec (a model file fixes its base)")
     if args.spec is not None or args.model is None:
@@ -311,6 +337,32 @@ def _toi(args: argparse.Namespace) -> int:
         parts = ", ".join(f"{p} {v:.0f}" for p, v in volumes.items())
         print(f"  {finger:7s} {result.per_finger_mm3[finger]:8.0f} mm^3  ({parts})")
     return EXIT_OK
+
+
+def _search(args: argparse.Namespace) -> int:
+    from mjhand.progress import Progress
+    from mjhand.search import default_space, load_space, run_search, top_table, write_search
+
+    spec = _load_spec(args.spec)
+    _check_tolerances(args)
+    space = load_space(args.space) if args.space is not None else default_space(spec)
+    result = run_search(
+        spec,
+        space,
+        exact=args.exact,
+        tol_mm=args.tol,
+        eps_mm=args.eps,
+        seed=args.seed,
+        progress=Progress,
+    )
+    out = args.out or Path("search") / spec.name
+    write_search(result, out)
+    if args.json:
+        print(json.dumps(result.as_dict(), indent=2))
+    else:
+        print(top_table(result))
+        print(f"wrote {out}/candidates.csv, best.json and maps")
+    return EXIT_OK if result.best is not None else EXIT_FAILED
 
 
 def _grasp(args: argparse.Namespace) -> int:

@@ -174,6 +174,8 @@ def run_kapandji(
     thumb_base: ThumbBase | None = None,
     targets: list[str] | None = None,
     clinical: bool = True,
+    order: list[str] | None = None,
+    stop_on_failure: bool = False,
 ) -> KapandjiResult:
     """Run the 16-target test (and the clinical score) on a compiled hand model.
 
@@ -186,6 +188,10 @@ def run_kapandji(
         targets: only these, as ``<finger>_<position>`` (default: all 16); a subset skips
             the clinical score.
         clinical: also run positions 1, 2 and 10 of the clinical score.
+        order: try the targets in this order (each keeps its own random stream, so its
+            result does not depend on the order).
+        stop_on_failure: stop at the first target not reached; the result then holds only
+            the targets tried (the test is failed either way).
     """
     all_targets = [f"{f}_{p}" for f in FINGERS for p in POSITIONS]
     for name in targets or []:
@@ -203,24 +209,21 @@ def run_kapandji(
 
     home = _home(model)
     results = {}
-    for finger in FINGERS:
-        for position in POSITIONS:
-            if f"{finger}_{position}" in wanted:
-                results[f"{finger}_{position}_target"] = _solve(
-                    ik,
-                    model,
-                    home,
-                    finger,
-                    position,
-                    rng(all_targets.index(f"{finger}_{position}")),
-                )
+    first = [t for t in order or [] if t in wanted]
+    for name in first + [t for t in all_targets if t in wanted and t not in first]:
+        finger, position = name.split("_")
+        result = _solve(ik, model, home, finger, position, rng(all_targets.index(name)))
+        results[f"{name}_target"] = result
+        if stop_on_failure and not result.reached:
+            clinical = False
+            break
     clinical_results = []
     if clinical:
         for number, site, finger in CLINICAL_POSITIONS:
             if site not in results:
                 results[site] = _solve(ik, model, home, finger, site, rng(100 + number))
             clinical_results.append((number, results[site].reached))
-    done = tuple(results[f"{name}_target"] for name in all_targets if name in wanted)
+    done = tuple(results[f"{n}_target"] for n in all_targets if f"{n}_target" in results)
     return KapandjiResult(thumb_base, done, tuple(clinical_results), tol_mm, eps_mm, seed)
 
 

@@ -126,3 +126,35 @@ def sample_configurations(geometry: HandGeometry, n: int, rng: np.random.Generat
     lo = np.array([a.range[0] for a in geometry.actuators])
     hi = np.array([a.range[1] for a in geometry.actuators])
     return expand_actuated(geometry, rng.uniform(lo, hi, size=(n, len(lo))))
+
+
+def chain_grid(
+    geometry: HandGeometry, chain: Chain, step: float | None = None, samples: int | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """A regular grid over a chain's actuated DoFs, followers set through the couplings.
+
+    Give either the largest ``step`` [rad] or the number of ``samples`` per DoF; each DoF's
+    range is split evenly (both ends included).
+
+    Returns:
+        joint angles (N, joints of the chain) [rad], and per joint the samples of the DoF
+        that drives it.
+    """
+    names = [j.name for j in chain.joints]
+    leader_of = {c.follower: c for c in geometry.couplings if c.follower in names}
+    leaders = [j for j in chain.joints if j.name not in leader_of]
+    counts = [
+        samples if step is None else int(np.ceil((j.range[1] - j.range[0]) / step - 1e-9)) + 1
+        for j in leaders
+    ]
+    axes = [np.linspace(j.range[0], j.range[1], n) for j, n in zip(leaders, counts, strict=True)]
+    mesh = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(leaders))
+    q = np.zeros((mesh.shape[0], len(names)))
+    per_joint = {}
+    for k, joint in enumerate(leaders):
+        q[:, names.index(joint.name)] = mesh[:, k]
+        per_joint[joint.name] = counts[k]
+    for name, c in leader_of.items():
+        q[:, names.index(name)] = c.ratio * q[:, names.index(c.leader)]
+        per_joint[name] = per_joint[c.leader]
+    return q, np.array([per_joint[n] for n in names])

@@ -25,14 +25,14 @@ units; it is read as a typo for sigma / v_bar.)
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy import ndimage
 
-from mjhand.geometry import HandGeometry
-from mjhand.kinematics import link_frames
-from mjhand.units import m_from_mm, mm_from_m
+from mjhand.geometry import HandGeometry, rot_z
+from mjhand.kinematics import chain_grid, link_frames
+from mjhand.units import m_from_mm, mm_from_m, rad_from_deg
 
 FINGERS = ("index", "middle", "ring", "little")
 POSITIONS = ("mcp", "pip", "dip", "tip")
@@ -74,53 +74,29 @@ class OpposabilityResult:
         }
 
 
-def _grid(chain, samples: int) -> np.ndarray:
-    """Joint angles (N, joints of chain) on a regular grid of the actuated DoFs [rad]."""
-    leaders = [j for j in chain.joints if not j.name.endswith(("_pip", "_dip", "_ip"))]
-    axes = [np.linspace(j.range[0], j.range[1], samples) for j in leaders]
-    mesh = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(leaders))
-    q = np.zeros((mesh.shape[0], len(chain.joints)))
-    names = [j.name for j in chain.joints]
-    for k, joint in enumerate(leaders):
-        q[:, names.index(joint.name)] = mesh[:, k]
-    return q
-
-
-def _couple(geometry: HandGeometry, chain, q: np.ndarray) -> np.ndarray:
-    names = [j.name for j in chain.joints]
-    for c in geometry.couplings:
-        if c.follower in names:
-            q[:, names.index(c.follower)] = c.ratio * q[:, names.index(c.leader)]
-    return q
-
-
-def _ball(radius_cells: float) -> np.ndarray:
-    r = int(np.ceil(radius_cells))
-    x, y, z = np.mgrid[-r : r + 1, -r : r + 1, -r : r + 1]
-    return x * x + y * y + z * z <= radius_cells * radius_cells
-
-
 def swept_cells(centres: np.ndarray, radius: float, cell: float) -> np.ndarray:
     """Cells (integer coordinates, K x 3) within ``radius`` of any of ``centres`` [m].
 
-    The centres' cells are marked on a dense grid and dilated by a ball of ``radius``:
-    a cell counts when its centre lies within the radius of a visited cell's centre.
+    The centres' cells are marked on a dense grid; a cell counts when its centre lies within
+    the radius of a marked cell's centre (the grid dilation by a ball of ``radius``).
     """
     index = np.floor(centres / cell).astype(np.int64)
     pad = int(np.ceil(radius / cell)) + 1
     origin = index.min(axis=0) - pad
     shape = index.max(axis=0) - origin + pad + 1
-    grid = np.zeros(shape, dtype=bool)
-    local = index - origin
-    grid[local[:, 0], local[:, 1], local[:, 2]] = True
-    grid = ndimage.binary_dilation(grid, structure=_ball(radius / cell))
-    return np.argwhere(grid) + origin
+    return np.argwhere(_dilate(index - origin, shape, radius / cell)) + origin
 
 
-def _keys(cells: np.ndarray) -> np.ndarray:
-    """One int64 per cell, for set operations (coordinates within +-2^20 cells)."""
-    shifted = cells + (1 << 20)
-    return (shifted[:, 0] << 42) | (shifted[:, 1] << 21) | shifted[:, 2]
+def _dilate(marked: np.ndarray, shape, radius_cells: float) -> np.ndarray:
+    """Which cells of a grid of ``shape`` lie within ``radius_cells`` of a ``marked`` cell.
+
+    The exact Euclidean distance transform gives each cell's distance to the nearest marked
+    cell; its square is an integer, recovered exactly by rounding.
+    """
+    grid = np.ones(shape, dtype=bool)
+    grid[marked[:, 0], marked[:, 1], marked[:, 2]] = False
+    squared = np.rint(ndimage.distance_transform_edt(grid) ** 2)
+    return squared <= radius_cells * radius_cells
 
 
 def _centre_points(geometry: HandGeometry, chain_name: str):
@@ -138,18 +114,95 @@ def _centre_points(geometry: HandGeometry, chain_name: str):
     return points
 
 
-def _end_effector_cells(
-    geometry: HandGeometry, chain_name: str, samples: int, cell: float
-) -> dict[str, np.ndarray]:
-    chain = geometry.chain(chain_name)
-    q = _couple(geometry, chain, _grid(chain, samples))
+def _centres(geometry: HandGeometry, chain, samples: int) -> dict[str, tuple[np.ndarray, float]]:
+    """Each end-effector's ball centres over the chain's joint grid [m], and its radius."""
+    q, _ = chain_grid(geometry, chain, samples=samples)
     frames = link_frames(chain, q)
-    cells = {}
-    for name, (k, point, radius) in _centre_points(geometry, chain_name).items():
+    out = {}
+    for name, (k, point, radius) in _centre_points(geometry, chain.name).items():
         rot, pos = frames[k]
-        centres = pos + rot @ point
-        cells[name] = _keys(swept_cells(centres, radius, cell))
-    return cells
+        out[name] = (pos + rot @ point, radius)
+    return out
+
+
+class Opposability:
+    """The TOI of one hand for any thumb base.
+
+    What does not depend on the thumb base is computed once: the fingers' swept cells, and
+    the thumb tip's ball centres in the thumb base frame. A base then moves those centres
+    rigidly (a rotation theta about the hand z axis and a translation), which is exactly the
+    forward kinematics of the thumb on that base; only the cells the fingers occupy (and a
+    ball radius around them) are examined.
+    """
+
+    def __init__(
+        self,
+        geometry: HandGeometry,
+        *,
+        cell_mm: float = DEFAULT_CELL_MM,
+        thumb_samples: int = DEFAULT_THUMB_SAMPLES,
+        finger_samples: int = DEFAULT_FINGER_SAMPLES,
+        weights: dict[str, dict[str, float]] | None = None,
+    ):
+        self.cell_mm = cell_mm
+        self.thumb_samples = thumb_samples
+        self.finger_samples = finger_samples
+        self._cell = m_from_mm(cell_mm)
+        self._weights = {
+            f: {p: (weights or {}).get(f, {}).get(p, 1.0) for p in POSITIONS} for f in FINGERS
+        }
+        cells = {}
+        for finger in FINGERS:
+            centres = _centres(geometry, geometry.chain(finger), finger_samples)
+            cells[finger] = {
+                p: swept_cells(c, radius, self._cell) for p, (c, radius) in centres.items()
+            }
+        thumb = geometry.chain("thumb")
+        base = replace(thumb.links[0], pos=np.zeros(3), rot=np.eye(3))
+        in_base = replace(thumb, links=(base, *thumb.links[1:]))
+        self._thumb_centres, radius = _centres(geometry, in_base, thumb_samples)["tip"]
+        self._radius_cells = radius / self._cell
+        everything = np.concatenate([c for f in cells.values() for c in f.values()])
+        pad = int(np.ceil(self._radius_cells)) + 1
+        self._origin = everything.min(axis=0) - pad
+        self._shape = everything.max(axis=0) - self._origin + pad + 1
+        self._finger_cells = {
+            f: {p: c - self._origin for p, c in cs.items()} for f, cs in cells.items()
+        }
+        self.thumb_length_mm = float(mm_from_m(sum(link.length for link in thumb.links)))
+
+    def measure(self, x_mm: float, y_mm: float, z_mm: float, theta_deg: float):
+        """The TOI with the thumb base at (x, y, z) [mm], turned theta [deg] about hand z."""
+        rot = rot_z(rad_from_deg(theta_deg))
+        centres = self._thumb_centres @ rot.T + m_from_mm(np.array([x_mm, y_mm, z_mm]))
+        index = np.floor(centres / self._cell).astype(np.int64) - self._origin
+        # A marked cell outside the examined box is more than a radius from every finger cell.
+        inside = np.all((index >= 0) & (index < self._shape), axis=1)
+        if inside.any():
+            swept = _dilate(index[inside], self._shape, self._radius_cells)
+        else:
+            swept = np.zeros(self._shape, dtype=bool)
+        cell_volume = self.cell_mm**3
+        volumes = {
+            f: {
+                p: float(swept[c[:, 0], c[:, 1], c[:, 2]].sum()) * cell_volume
+                for p, c in cs.items()
+            }
+            for f, cs in self._finger_cells.items()
+        }
+        weighted = sum(self._weights[f][p] * v for f, vs in volumes.items() for p, v in vs.items())
+        per_finger = np.array([sum(v.values()) for v in volumes.values()])
+        mean = per_finger.mean()
+        rsd = float(per_finger.std() / mean * 100.0) if mean > 0 else float("inf")
+        return OpposabilityResult(
+            toi=weighted / self.thumb_length_mm**3,
+            rsd_percent=rsd,
+            thumb_length_mm=self.thumb_length_mm,
+            cell_mm=self.cell_mm,
+            volumes_mm3=volumes,
+            thumb_samples=self.thumb_samples,
+            finger_samples=self.finger_samples,
+        )
 
 
 def thumb_opposability(
@@ -169,29 +222,11 @@ def thumb_opposability(
         finger_samples: samples along each finger's DoF.
         weights: w_ij as finger -> position -> weight; 1 where not given.
     """
-    cell = m_from_mm(cell_mm)
-    thumb = _end_effector_cells(geometry, "thumb", thumb_samples, cell)["tip"]
-    cell_volume = cell_mm**3
-    volumes = {}
-    weighted = 0.0
-    for finger in FINGERS:
-        cells = _end_effector_cells(geometry, finger, finger_samples, cell)
-        volumes[finger] = {}
-        for position in POSITIONS:
-            shared = np.intersect1d(thumb, cells[position], assume_unique=True).size
-            volumes[finger][position] = shared * cell_volume
-            weight = (weights or {}).get(finger, {}).get(position, 1.0)
-            weighted += weight * volumes[finger][position]
-    thumb_length = float(mm_from_m(sum(link.length for link in geometry.chain("thumb").links)))
-    per_finger = np.array([sum(v.values()) for v in volumes.values()])
-    mean = per_finger.mean()
-    rsd = float(per_finger.std() / mean * 100.0) if mean > 0 else float("inf")
-    return OpposabilityResult(
-        toi=weighted / thumb_length**3,
-        rsd_percent=rsd,
-        thumb_length_mm=thumb_length,
+    thumb = geometry.spec.thumb
+    return Opposability(
+        geometry,
         cell_mm=cell_mm,
-        volumes_mm3=volumes,
         thumb_samples=thumb_samples,
         finger_samples=finger_samples,
-    )
+        weights=weights,
+    ).measure(*thumb.base_mm, thumb.theta_z_deg)

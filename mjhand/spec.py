@@ -19,7 +19,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, NamedTuple
 
-from mjhand.errors import SpecError
+from mjhand.errors import MjhandError, SpecError
 
 FINGER_NAMES = ("index", "middle", "ring", "little")
 FINGER_LINKS = ("proximal", "middle", "distal")
@@ -252,14 +252,18 @@ def spec_text(spec: HandSpec) -> str:
 
 def load_spec(path: str | Path) -> HandSpec:
     """Read and validate a spec file."""
+    return parse_spec(read_text(path, "spec", SpecError), source=str(path))
+
+
+def read_text(path: str | Path, what: str, error: type[MjhandError]) -> str:
+    """The UTF-8 text of a data file, or ``error`` with one line naming ``what`` it is."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        return path.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise SpecError(f"spec {path}: no such file") from None
+        raise error(f"{what} {path}: no such file") from None
     except (OSError, UnicodeDecodeError) as exc:
-        raise SpecError(f"spec {path}: cannot be read ({exc})") from None
-    return parse_spec(text, source=str(path))
+        raise error(f"{what} {path}: cannot be read ({exc})") from None
 
 
 def parse_spec(text: str, source: str = "<string>") -> HandSpec:

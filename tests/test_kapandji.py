@@ -38,33 +38,21 @@ def test_every_verdict_follows_the_verified_figures(default_result):
     assert default_result.passed == (default_result.reached == 16)
 
 
-def test_dip_targets_need_a_flexion_whose_crease_exceeds_eps(hand):
-    """Why the paper's child hand cannot pass the 16 targets under full-geometry checks.
+def test_the_paper_base_cannot_bring_the_pulp_to_the_index_mcp(spec, default_result):
+    """Why the paper's child hand fails the 16 targets with the paper's base: over every
+    joint value of the thumb and the index (collisions ignored), the pulp stays more than
+    the 1 mm tolerance from the index MCP target. The bound is the search screen's (see
+    mjhand/search.py); the IK's error there is at least that. This test fails, and the
+    design question reopens, when a spec makes that target reachable."""
+    from mjhand.geometry import hand_geometry
+    from mjhand.search import TARGETS, ReachScreen
 
-    The pulp reaches at most 66.6 mm from the CMC (thumb straight). The index, middle and
-    ring DIP targets come that close only with the finger flexed >= 47 deg, and an 8 mm
-    thumb tip touching a joint crease bent by q penetrates at least 8 (1 - cos(q/2)) mm,
-    more than eps = 0.5 mm there. This test fails, and the design question reopens, when a
-    spec makes those targets reachable.
-    """
-    from mjhand.kinematics import site_positions
-
-    geometry = hand.geometry
-    thumb = geometry.spec.thumb
-    radius = thumb.width_mm.distal / 2
-    reach = np.hypot(sum(thumb.length_mm) - radius, radius) + 1.0  # + tol [mm]
-    base = np.array(thumb.base_mm) * 1e-3
-    q = np.radians(np.arange(0.0, 90.5, 0.5))
-    names = geometry.joint_names
-    for finger in ("index", "middle", "ring"):
-        configs = np.zeros((len(q), len(names)))
-        for joint in ("mcp", "pip", "dip"):
-            configs[:, names.index(f"{finger}_{joint}")] = q
-        target = site_positions(geometry, configs, sites=(f"{finger}_dip_target",))
-        distance = np.linalg.norm(target[f"{finger}_dip_target"] - base, axis=1) * 1e3
-        q_min = q[np.argmax(distance <= reach)]
-        assert np.degrees(q_min) >= 45.0, finger
-        assert radius * (1 - np.cos(q_min / 2)) > 0.5, finger
+    bound = ReachScreen.of(hand_geometry(spec)).bounds(np.array([[12.0, 2.0, -5.0, 45.0]]))[0]
+    index_mcp = TARGETS.index("index_mcp")
+    assert bound[index_mcp] > 1.0
+    solved = {f"{t.finger}_{t.position}": t.error_mm for t in default_result.targets}
+    for name, lower in zip(TARGETS, bound, strict=True):
+        assert solved[name] >= lower - 1e-6, name
 
 
 def test_replaying_the_joint_values_reproduces_each_target(scene_model, default_result):

@@ -1,0 +1,127 @@
+"""The search's maps, as PNGs a person looks at (matplotlib, off-screen)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from mjhand.io import atomic_path
+
+_STATUS_COLOURS = {
+    "rejected": "#d9d9d9",
+    "fail": "#e41a1c",
+    "not_needed": "#9ecae1",
+    "pass": "#4daf4a",
+}
+
+
+def write_plots(result, out_dir: str | Path) -> list[Path]:
+    """``toi_xy.png``, ``status.png`` and ``rsd_vs_toi.png`` of a search result."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out_dir = Path(out_dir)
+    rows = result.rows
+    table = np.array([r.base for r in rows])
+    xs, ys, zs, ts = (np.unique(table[:, k]) for k in range(4))
+    best = result.best
+    # The slice shown: the best base's z and theta, else the spec-agnostic middle of the space.
+    z0 = best.z_mm if best else zs[len(zs) // 2]
+    t0 = best.theta_deg if best else ts[len(ts) // 2]
+    paths = []
+
+    def save(fig, name: str) -> None:
+        with atomic_path(out_dir / name) as tmp:
+            fig.savefig(tmp, dpi=110, bbox_inches="tight")
+        plt.close(fig)
+        paths.append(out_dir / name)
+
+    def index(values, v):
+        return int(np.argmin(np.abs(values - v)))
+
+    # 1. TOI over x-y at the best z and theta.
+    toi = np.full((len(ys), len(xs)), np.nan)
+    for r in rows:
+        if r.z_mm == z0 and r.theta_deg == t0 and r.toi is not None:
+            toi[index(ys, r.y_mm), index(xs, r.x_mm)] = r.toi
+    fig, ax = plt.subplots(figsize=(6, 4.8))
+    image = ax.imshow(toi, origin="lower", extent=_extent(xs, ys), aspect="auto", cmap="viridis")
+    fig.colorbar(image, ax=ax, label="TOI")
+    for r in rows:
+        if r.z_mm == z0 and r.theta_deg == t0 and r.status in ("fail", "rejected"):
+            ax.plot(r.x_mm, r.y_mm, "x", color="white" if r.status == "fail" else "#777777", ms=4)
+    if best:
+        ax.plot(best.x_mm, best.y_mm, "*", color="red", ms=14, label="best base")
+        ax.legend(loc="upper right")
+    ax.set(
+        xlabel="thumb base x [mm]",
+        ylabel="thumb base y [mm]",
+        title=f"TOI at z = {z0:g} mm, theta = {t0:g} deg (x: fails or rejected)",
+    )
+    save(fig, "toi_xy.png")
+
+    # 2. Status over the whole space: one x-y panel per theta, each cell the furthest any of
+    # its z values got (pass > fail > not needed > rejected).
+    rank = {"rejected": 0, "not_needed": 1, "fail": 2, "pass": 3}
+    names = sorted(rank, key=rank.get)
+    cols = min(len(ts), 4)
+    lines = int(np.ceil(len(ts) / cols))
+    fig, axes = plt.subplots(
+        lines, cols, figsize=(3.2 * cols, 3.0 * lines), squeeze=False, sharex=True, sharey=True
+    )
+    for k, theta in enumerate(ts):
+        grid = np.zeros((len(ys), len(xs)))
+        for r in rows:
+            if r.theta_deg == theta:
+                i, j = index(ys, r.y_mm), index(xs, r.x_mm)
+                grid[i, j] = max(grid[i, j], rank[r.status])
+        ax = axes[k // cols, k % cols]
+        cmap = matplotlib.colors.ListedColormap([_STATUS_COLOURS[n] for n in names])
+        ax.imshow(
+            grid,
+            origin="lower",
+            extent=_extent(xs, ys),
+            aspect="auto",
+            cmap=cmap,
+            vmin=-0.5,
+            vmax=3.5,
+        )
+        ax.set_title(f"theta = {theta:g} deg", fontsize=9)
+    for k in range(len(ts), lines * cols):
+        axes[k // cols, k % cols].axis("off")
+    for ax in axes[-1]:
+        ax.set_xlabel("x [mm]")
+    for ax in axes[:, 0]:
+        ax.set_ylabel("y [mm]")
+    handles = [
+        matplotlib.patches.Patch(color=_STATUS_COLOURS[n], label=n.replace("_", " ")) for n in names
+    ]
+    fig.suptitle("Kapandji status over the space (the furthest any z got)")
+    fig.tight_layout(rect=(0, 0.06, 1, 1))
+    fig.legend(handles=handles, loc="lower center", ncol=4, bbox_to_anchor=(0.5, 0.0))
+    save(fig, "status.png")
+
+    # 3. sigma_r against TOI, the threshold drawn.
+    fig, ax = plt.subplots(figsize=(6, 4.5))
+    for status in ("not_needed", "fail", "pass"):
+        pts = [(r.toi, r.rsd_percent) for r in rows if r.status == status and r.toi is not None]
+        if pts:
+            p = np.array(pts)
+            ax.plot(p[:, 0], p[:, 1], ".", color=_STATUS_COLOURS[status], ms=3, label=status)
+    threshold = result.space.rsd_threshold_percent
+    ax.axhline(threshold, color="black", ls="--", lw=1, label=f"threshold {threshold:g} %")
+    if best:
+        ax.plot(best.toi, best.rsd_percent, "*", color="red", ms=14, label="best base")
+    ax.set(xlabel="TOI", ylabel="sigma_r [%]", title="Balance against opposability")
+    ax.legend(loc="upper right", fontsize=8)
+    save(fig, "rsd_vs_toi.png")
+    return paths
+
+
+def _extent(xs: np.ndarray, ys: np.ndarray) -> tuple[float, float, float, float]:
+    dx = (xs[1] - xs[0]) / 2 if len(xs) > 1 else 0.5
+    dy = (ys[1] - ys[0]) / 2 if len(ys) > 1 else 0.5
+    return (xs[0] - dx, xs[-1] + dx, ys[0] - dy, ys[-1] + dy)
