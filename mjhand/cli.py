@@ -133,6 +133,31 @@ def _parser() -> argparse.ArgumentParser:
     search.add_argument("--tol", type=float, default=1.0, help="pulp-to-target tolerance [mm]")
     search.add_argument("--eps", type=float, default=0.5, help="accepted overlap [mm]")
     search.add_argument("--seed", type=int, default=0, help="seed of the random IK starts")
+    search.add_argument(
+        "--target",
+        action="append",
+        metavar="NAME",
+        help="only these Kapandji targets, e.g. index_tip (repeatable; default: all 16)",
+    )
+    search.add_argument(
+        "--method",
+        choices=("grid", "de"),
+        default="grid",
+        help="grid: every base of the space; de: differential evolution over its box",
+    )
+    search.add_argument("--generations", type=int, default=30, help="de: generations")
+    search.add_argument(
+        "--population", type=int, default=10, help="de: population per dimension (4)"
+    )
+    search.add_argument(
+        "--workers", type=int, help="local processes for the Kapandji tests (default: all cores)"
+    )
+    search.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="run on a dask.distributed cluster (tcp://host:8786), or 'local' for a "
+        "LocalCluster of --workers processes",
+    )
     search.add_argument("--json", action="store_true", help="print best.json")
     search.set_defaults(run=_search)
 
@@ -340,22 +365,48 @@ def _toi(args: argparse.Namespace) -> int:
 
 
 def _search(args: argparse.Namespace) -> int:
+    from mjhand.journal import FILE as JOURNAL
+    from mjhand.optimiser import run_optimiser
     from mjhand.progress import Progress
-    from mjhand.search import default_space, load_space, run_search, top_table, write_search
+    from mjhand.runner import Runner
+    from mjhand.search import (
+        TARGETS,
+        default_space,
+        load_space,
+        run_search,
+        top_table,
+        write_search,
+    )
 
     spec = _load_spec(args.spec)
     _check_tolerances(args)
+    targets = tuple(args.target or TARGETS)
+    if args.method == "de" and args.exact:
+        raise MjhandError("--exact: accepted only with --method grid")
     space = load_space(args.space) if args.space is not None else default_space(spec)
-    result = run_search(
-        spec,
-        space,
-        exact=args.exact,
-        tol_mm=args.tol,
-        eps_mm=args.eps,
-        seed=args.seed,
-        progress=Progress,
-    )
     out = args.out or Path("search") / spec.name
+    settings = {"tol_mm": args.tol, "eps_mm": args.eps, "seed": args.seed, "targets": targets}
+    with Runner(args.workers, args.scheduler) as runner:
+        if args.method == "de":
+            result = run_optimiser(
+                spec,
+                space,
+                generations=args.generations,
+                population=args.population,
+                runner=runner,
+                progress=Progress,
+                **settings,
+            )
+        else:
+            result = run_search(
+                spec,
+                space,
+                exact=args.exact,
+                runner=runner,
+                journal=out / JOURNAL,
+                progress=Progress,
+                **settings,
+            )
     write_search(result, out)
     if args.json:
         print(json.dumps(result.as_dict(), indent=2))

@@ -25,6 +25,7 @@ units; it is read as a typo for sigma / v_bar.)
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -160,34 +161,60 @@ class Opposability:
         thumb = geometry.chain("thumb")
         base = replace(thumb.links[0], pos=np.zeros(3), rot=np.eye(3))
         in_base = replace(thumb, links=(base, *thumb.links[1:]))
-        self._thumb_centres, radius = _centres(geometry, in_base, thumb_samples)["tip"]
+        centres, radius = _centres(geometry, in_base, thumb_samples)["tip"]
+        self._thumb_centres_mm = mm_from_m(centres)
         self._radius_cells = radius / self._cell
-        everything = np.concatenate([c for f in cells.values() for c in f.values()])
-        pad = int(np.ceil(self._radius_cells)) + 1
-        self._origin = everything.min(axis=0) - pad
-        self._shape = everything.max(axis=0) - self._origin + pad + 1
-        self._finger_cells = {
-            f: {p: c - self._origin for p, c in cs.items()} for f, cs in cells.items()
-        }
+        self._pad = int(np.ceil(self._radius_cells)) + 1
+        self._finger_cells = cells
+        self._swept_cache: OrderedDict = OrderedDict()
         self.thumb_length_mm = float(mm_from_m(sum(link.length for link in thumb.links)))
 
-    def measure(self, x_mm: float, y_mm: float, z_mm: float, theta_deg: float):
-        """The TOI with the thumb base at (x, y, z) [mm], turned theta [deg] about hand z."""
+    _CACHE = 64
+
+    def _swept(self, theta_deg: float, fraction: tuple[float, float, float]):
+        """The thumb tip's swept cells for a base turned ``theta_deg`` and shifted by
+        ``fraction`` of a cell: (origin, boolean grid) in cells.
+
+        A base's shift splits into whole cells, which move the grid exactly, and a fraction;
+        bases sharing theta and the fraction share this grid (a grid space has a handful).
+        """
+        key = (theta_deg, *fraction)
+        if key in self._swept_cache:
+            self._swept_cache.move_to_end(key)
+            return self._swept_cache[key]
         rot = rot_z(rad_from_deg(theta_deg))
-        centres = self._thumb_centres @ rot.T + m_from_mm(np.array([x_mm, y_mm, z_mm]))
-        index = np.floor(centres / self._cell).astype(np.int64) - self._origin
-        # A marked cell outside the examined box is more than a radius from every finger cell.
-        inside = np.all((index >= 0) & (index < self._shape), axis=1)
-        if inside.any():
-            swept = _dilate(index[inside], self._shape, self._radius_cells)
-        else:
-            swept = np.zeros(self._shape, dtype=bool)
+        scaled = self._thumb_centres_mm @ rot.T / self.cell_mm + np.array(fraction)
+        index = np.floor(scaled).astype(np.int64)
+        origin = index.min(axis=0) - self._pad
+        shape = index.max(axis=0) - origin + self._pad + 1
+        entry = (origin, _dilate(index - origin, shape, self._radius_cells))
+        self._swept_cache[key] = entry
+        if len(self._swept_cache) > self._CACHE:
+            self._swept_cache.popitem(last=False)
+        return entry
+
+    def measure(self, x_mm: float, y_mm: float, z_mm: float, theta_deg: float):
+        """The TOI with the thumb base at (x, y, z) [mm], turned theta [deg] about hand z.
+
+        A cell is the thumb tip's when its centre lies within the tip radius of the cell
+        of a sampled ball centre: cell index floor((R(theta) p + t) / cell), computed as
+        floor(R(theta) p / cell + frac(t / cell)) + whole(t / cell).
+        """
+        shift = np.array([x_mm, y_mm, z_mm], dtype=float) / self.cell_mm
+        whole = np.floor(shift)
+        origin, swept = self._swept(float(theta_deg), tuple(float(v) for v in shift - whole))
+        offset = whole.astype(np.int64) + origin
+        shape = np.array(swept.shape)
+
+        def shared(cells: np.ndarray) -> int:
+            local = cells - offset
+            inside = np.all((local >= 0) & (local < shape), axis=1)
+            local = local[inside]
+            return int(swept[local[:, 0], local[:, 1], local[:, 2]].sum())
+
         cell_volume = self.cell_mm**3
         volumes = {
-            f: {
-                p: float(swept[c[:, 0], c[:, 1], c[:, 2]].sum()) * cell_volume
-                for p, c in cs.items()
-            }
+            f: {p: shared(c) * cell_volume for p, c in cs.items()}
             for f, cs in self._finger_cells.items()
         }
         weighted = sum(self._weights[f][p] * v for f, vs in volumes.items() for p, v in vs.items())

@@ -24,17 +24,20 @@ The *fast* path gives the same answer with three shortcuts, none of which can ch
 
 Each candidate's status says how far it went: ``rejected`` (by the screen), ``pass`` and
 ``fail`` (verified), ``not_needed`` (screened in, but verifying it cannot change the best
-base or the top ranking). ``exact=True`` turns every shortcut off.
+base or the top ranking), and, when a budget of verifications was set and spent,
+``unverified`` (it could have changed the answer: the result says it is incomplete).
+``exact=True`` turns every shortcut off.
 """
 
 from __future__ import annotations
 
 import csv
+import hashlib
 import json
 import math
 import time
 import tomllib
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -45,10 +48,12 @@ from scipy import ndimage
 from mjhand.errors import MjhandError
 from mjhand.geometry import HandGeometry, hand_geometry
 from mjhand.io import atomic_path
+from mjhand.journal import Journal
 from mjhand.kapandji import POSITIONS, run_kapandji
 from mjhand.kinematics import chain_grid, link_frames
 from mjhand.model import build_model
 from mjhand.opposability import FINGERS, Opposability
+from mjhand.runner import Done, Runner
 from mjhand.spec import HandSpec, _Reader, read_text
 from mjhand.units import m_from_mm, mm_from_m, rad_from_deg
 
@@ -59,7 +64,7 @@ CHILD_LENGTH_MM = 127.5
 TARGETS = tuple(f"{f}_{p}" for f in FINGERS for p in POSITIONS)
 AXES = ("x_mm", "y_mm", "z_mm", "theta_deg")
 MAX_CANDIDATES = 2_000_000
-STATUSES = ("rejected", "fail", "pass", "not_needed")
+STATUSES = ("rejected", "fail", "pass", "not_needed", "unverified")
 CSV_COLUMNS = (
     "x_mm",
     "y_mm",
@@ -343,6 +348,13 @@ class Row:
     def base(self) -> tuple[float, float, float, float]:
         return (self.x_mm, self.y_mm, self.z_mm, self.theta_deg)
 
+    def record(self, verification: dict) -> None:
+        """Take a Kapandji verification's figures (see :func:`_verify`)."""
+        self.checked = verification["checked"]
+        self.reached = verification["reached"]
+        self.passed = verification["passed"]
+        self.status = "pass" if self.passed else "fail"
+
     def summary(self) -> dict:
         return {
             "x_mm": self.x_mm,
@@ -368,12 +380,18 @@ class SearchResult:
     top_count: int
     rows: list[Row]
     seconds: float
+    method: str = "grid"
 
     @property
     def ranking(self) -> list[Row]:
         """Kept candidates by descending TOI (ties: space order), as far as established."""
         kept = [r for r in self.rows if r.kept]
         return sorted(kept, key=lambda r: -r.toi)[: self.top_count]
+
+    @property
+    def complete(self) -> bool:
+        """Whether the best base and the ranking are established (no budget ran out)."""
+        return not any(r.status == "unverified" for r in self.rows)
 
     @property
     def best(self) -> Row | None:
@@ -387,6 +405,7 @@ class SearchResult:
         best = self.best
         return {
             "spec": self.spec_name,
+            "method": self.method,
             "space": self.space.as_dict(),
             "exact": self.exact,
             "tol_mm": self.tol_mm,
@@ -394,6 +413,7 @@ class SearchResult:
             "seed": self.seed,
             "rsd_threshold_percent": self.space.rsd_threshold_percent,
             "candidates": len(self.rows),
+            "complete": self.complete,
             "statuses": self.counts(),
             "best": None
             if best is None
@@ -420,6 +440,9 @@ def run_search(
     targets: tuple[str, ...] = TARGETS,
     opposability: Opposability | None = None,
     progress: Callable[[str, int], Any] | None = None,
+    budget: int | None = None,
+    runner: Runner | None = None,
+    journal: str | Path | None = None,
 ) -> SearchResult:
     """Search ``space`` for the best thumb base of ``spec``.
 
@@ -435,11 +458,28 @@ def run_search(
             :mod:`mjhand.opposability`).
         progress: ``progress(stage, total)`` returns a context manager with ``advance()``
             (e.g. :class:`mjhand.progress.Progress`).
+        budget: at most this many Kapandji verifications on the fast path; the bases left
+            that could change the answer are marked ``unverified``.
+        runner: where the verifications run (default: this process).
+        journal: an SQLite file that keeps each verification as it is known; a search run
+            again with the same journal reads them back (see :mod:`mjhand.journal`).
     """
     began = time.perf_counter()
     for name in targets:
         if name not in TARGETS:
             raise MjhandError(f"target {name!r} does not exist; accepted: {', '.join(TARGETS)}")
+    identity = {
+        "spec": hashlib.sha256(repr(spec).encode()).hexdigest(),
+        "space": space.as_dict(),
+        "exact": exact,
+        "tol_mm": tol_mm,
+        "eps_mm": eps_mm,
+        "seed": seed,
+        "top": top,
+        "targets": list(targets),
+        "budget": budget,
+    }
+    store = Journal(journal, identity) if journal is not None else None
     geometry = hand_geometry(spec)
     measure = opposability or Opposability(geometry)
     bases = space.candidates()
@@ -451,61 +491,76 @@ def run_search(
     ]
     threshold = space.rsd_threshold_percent
     progress = progress or _silent
+    runner = runner or Runner(1)
 
-    def verify(k: int, stop_on_failure: bool) -> None:
-        row = rows[k]
-        model = build_model(spec.with_thumb_base(*row.base)).compile(scene=True)
-        order = [targets[j] for j in np.argsort(-bounds[k], kind="stable")]
-        result = run_kapandji(
-            model,
-            tol_mm=tol_mm,
-            eps_mm=eps_mm,
-            seed=seed,
-            targets=list(targets),
-            clinical=False,
-            order=order if stop_on_failure else None,
-            stop_on_failure=stop_on_failure,
+    def verified(ks: list[int], stop: bool) -> Iterator[tuple[int, dict]]:
+        """Each candidate's verification, in order: from the journal, else computed."""
+        known = store.results if store is not None else {}
+        tasks = (
+            Done((k, known[k]))
+            if k in known
+            else _Check(
+                k,
+                spec,
+                rows[k].base,
+                tol_mm,
+                eps_mm,
+                seed,
+                tuple(targets),
+                tuple(targets[j] for j in np.argsort(-bounds[k], kind="stable")) if stop else None,
+            )
+            for k in ks
         )
-        row.checked = len(result.targets)
-        row.reached = result.reached
-        row.passed = result.reached == len(targets)
-        row.status = "pass" if row.passed else "fail"
+        for k, result in runner.imap(_verify, tasks):
+            if store is not None and k not in known:
+                store.put(k, result)
+            rows[k].record(result)
+            yield k, result
 
     def opposes(k: int) -> None:
         row = rows[k]
         o = measure.measure(*row.base)
         row.toi, row.rsd_percent, row.volumes_mm3 = o.toi, o.rsd_percent, o.volumes_mm3
 
-    if exact:
-        with progress("search (exact)", len(rows)) as bar:
-            for k, row in enumerate(rows):
-                verify(k, stop_on_failure=False)
-                if row.passed:
+    try:
+        if exact:
+            with progress("search (exact)", len(rows)) as bar:
+                for k, _ in verified(list(range(len(rows))), stop=False):
+                    if rows[k].passed:
+                        opposes(k)
+                        rows[k].kept = rows[k].rsd_percent < threshold
+                    bar.advance()
+        else:
+            screened = [k for k, row in enumerate(rows) if row.screen_mm <= tol_mm]
+            for row in rows:
+                if row.screen_mm > tol_mm:
+                    row.status, row.passed = "rejected", False
+            with progress("opposability", len(screened)) as bar:
+                for k in screened:
                     opposes(k)
-                    row.kept = row.rsd_percent < threshold
-                bar.advance()
-    else:
-        screened = [k for k, row in enumerate(rows) if row.screen_mm <= tol_mm]
-        for row in rows:
-            if row.screen_mm > tol_mm:
-                row.status, row.passed = "rejected", False
-        with progress("opposability", len(screened)) as bar:
-            for k in screened:
-                opposes(k)
-                bar.advance()
-        order = sorted(
-            (k for k in screened if rows[k].rsd_percent < threshold), key=lambda k: -rows[k].toi
-        )
-        found = 0
-        with progress("kapandji", len(order)) as bar:
-            for k in order:
-                if found >= top:
-                    break
-                verify(k, stop_on_failure=True)
-                if rows[k].passed:
-                    rows[k].kept = True
-                    found += 1
-                bar.advance()
+                    bar.advance()
+            order = sorted(
+                (k for k in screened if rows[k].rsd_percent < threshold),
+                key=lambda k: -rows[k].toi,
+            )
+            limit = len(order) if budget is None else min(budget, len(order))
+            found = 0
+            with progress("kapandji", limit) as bar:
+                stream = verified(order[:limit], stop=True)
+                for k, _ in stream:
+                    bar.advance()
+                    if rows[k].passed:
+                        rows[k].kept = True
+                        found += 1
+                        if found >= top:
+                            break
+                stream.close()
+            if found < top:
+                for k in order[limit:]:
+                    rows[k].status = "unverified"
+    finally:
+        if store is not None:
+            store.close()
     return SearchResult(
         spec_name=spec.name,
         space=space,
@@ -517,6 +572,41 @@ def run_search(
         rows=rows,
         seconds=time.perf_counter() - began,
     )
+
+
+@dataclass(frozen=True)
+class _Check:
+    """One candidate's Kapandji verification, as a task a worker process can run."""
+
+    k: int
+    spec: HandSpec
+    base: tuple[float, float, float, float]
+    tol_mm: float
+    eps_mm: float
+    seed: int
+    targets: tuple[str, ...]
+    order: tuple[str, ...] | None
+    """Hardest first, stopping at the first failure; None: all targets, in their order."""
+
+
+def _verify(check: _Check) -> tuple[int, dict]:
+    model = build_model(check.spec.with_thumb_base(*check.base)).compile(scene=True)
+    result = run_kapandji(
+        model,
+        tol_mm=check.tol_mm,
+        eps_mm=check.eps_mm,
+        seed=check.seed,
+        targets=list(check.targets),
+        clinical=False,
+        order=None if check.order is None else list(check.order),
+        stop_on_failure=check.order is not None,
+    )
+    reached = result.reached
+    return check.k, {
+        "checked": len(result.targets),
+        "reached": reached,
+        "passed": reached == len(check.targets),
+    }
 
 
 class _silent:
@@ -572,8 +662,14 @@ def top_table(result: SearchResult) -> str:
     ]
     best = result.best
     threshold = result.space.rsd_threshold_percent
+    if not result.complete:
+        lines.append(
+            f"incomplete: the budget of verifications ran out; {counts['unverified']} bases "
+            "that could change the answer were not verified"
+        )
     if best is None:
-        lines.append(f"no base passes the Kapandji test with sigma_r < {threshold:g} %")
+        verified = "verified " if not result.complete else ""
+        lines.append(f"no {verified}base passes the Kapandji test with sigma_r < {threshold:g} %")
         return "\n".join(lines)
     lines.append(
         f"best base: ({best.x_mm:g}, {best.y_mm:g}, {best.z_mm:g}) mm, {best.theta_deg:g} deg: "

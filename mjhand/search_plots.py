@@ -12,6 +12,7 @@ _STATUS_COLOURS = {
     "rejected": "#d9d9d9",
     "fail": "#e41a1c",
     "not_needed": "#9ecae1",
+    "unverified": "#fdae6b",
     "pass": "#4daf4a",
 }
 
@@ -65,7 +66,7 @@ def write_plots(result, out_dir: str | Path) -> list[Path]:
 
     # 2. Status over the whole space: one x-y panel per theta, each cell the furthest any of
     # its z values got (pass > fail > not needed > rejected).
-    rank = {"rejected": 0, "not_needed": 1, "fail": 2, "pass": 3}
+    rank = {"rejected": 0, "not_needed": 1, "unverified": 2, "fail": 3, "pass": 4}
     names = sorted(rank, key=rank.get)
     cols = min(len(ts), 4)
     lines = int(np.ceil(len(ts) / cols))
@@ -87,7 +88,7 @@ def write_plots(result, out_dir: str | Path) -> list[Path]:
             aspect="auto",
             cmap=cmap,
             vmin=-0.5,
-            vmax=3.5,
+            vmax=len(names) - 0.5,
         )
         ax.set_title(f"theta = {theta:g} deg", fontsize=9)
     for k in range(len(ts), lines * cols):
@@ -101,12 +102,12 @@ def write_plots(result, out_dir: str | Path) -> list[Path]:
     ]
     fig.suptitle("Kapandji status over the space (the furthest any z got)")
     fig.tight_layout(rect=(0, 0.06, 1, 1))
-    fig.legend(handles=handles, loc="lower center", ncol=4, bbox_to_anchor=(0.5, 0.0))
+    fig.legend(handles=handles, loc="lower center", ncol=len(names), bbox_to_anchor=(0.5, 0.0))
     save(fig, "status.png")
 
     # 3. sigma_r against TOI, the threshold drawn.
     fig, ax = plt.subplots(figsize=(6, 4.5))
-    for status in ("not_needed", "fail", "pass"):
+    for status in ("not_needed", "unverified", "fail", "pass"):
         pts = [(r.toi, r.rsd_percent) for r in rows if r.status == status and r.toi is not None]
         if pts:
             p = np.array(pts)

@@ -1,0 +1,161 @@
+"""The thumb-base search by an optimiser instead of the grid (the paper's "future work").
+
+Differential evolution (scipy's) over the continuous box of the search space: x, y, z and
+theta between each interval's min and max. Chosen over CMA-ES because the box is its native
+search domain (CMA-ES needs a boundary handler), it is population based and global on a
+landscape that is flat where bases fail and multimodal where they pass, it is exactly
+reproducible from a seed, and it is already a dependency.
+
+The Kapandji test and the balance are constraints, handled as ranked penalties so that the
+population is led from "cannot reach" to "reaches but unbalanced" to feasible:
+
+    rejected by the screen        3 + (largest error bound - tol) / 100 mm
+    sigma_r >= threshold          2 + (sigma_r - threshold) / 100 %
+    Kapandji test failed          1 + (targets not reached) / (targets checked + 1)
+    feasible                      -TOI
+
+Every base evaluated (each once: repeats are read back) becomes a row of the same
+``candidates.csv`` the grid writes, in evaluation order; the best is the feasible row with
+the highest TOI.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from scipy.optimize import differential_evolution
+
+from mjhand.errors import MjhandError
+from mjhand.geometry import hand_geometry
+from mjhand.opposability import Opposability
+from mjhand.runner import Runner
+from mjhand.search import (
+    AXES,
+    TARGETS,
+    ReachScreen,
+    Row,
+    SearchResult,
+    SearchSpace,
+    _Check,
+    _silent,
+    _verify,
+)
+from mjhand.spec import HandSpec
+
+METHODS = ("grid", "de")
+
+
+def run_optimiser(
+    spec: HandSpec,
+    space: SearchSpace,
+    *,
+    tol_mm: float = 1.0,
+    eps_mm: float = 0.5,
+    seed: int = 0,
+    top: int = 10,
+    targets: tuple[str, ...] = TARGETS,
+    generations: int = 30,
+    population: int = 10,
+    opposability: Opposability | None = None,
+    runner: Runner | None = None,
+    progress=None,
+) -> SearchResult:
+    """Differential evolution over ``space``'s box; ``population`` per dimension (4).
+
+    Deterministic for a seed: the population is evaluated one generation at a time, in
+    order, whatever runs the Kapandji tests.
+    """
+    began = time.perf_counter()
+    if generations < 1 or population < 2:
+        raise MjhandError(
+            f"generations {generations}, population {population}: accepted: >= 1 and >= 2"
+        )
+    geometry = hand_geometry(spec)
+    screen = ReachScreen.of(geometry)
+    measure = opposability or Opposability(geometry)
+    runner = runner or Runner(1)
+    threshold = space.rsd_threshold_percent
+    columns = [TARGETS.index(t) for t in targets]
+    bounds = [(getattr(space, a).min, getattr(space, a).max) for a in AXES]
+    rows: list[Row] = []
+    penalty: dict[tuple, float] = {}
+    total = generations * population * len(AXES) + population * len(AXES)
+
+    def evaluate(xs: np.ndarray, bar) -> np.ndarray:
+        bases = [tuple(round(float(v), 6) for v in x) for x in xs.T]
+        fresh = list(dict.fromkeys(b for b in bases if b not in penalty))
+        if fresh:
+            bound = screen.bounds(np.array(fresh))[:, columns]
+            new, hardest = [], {}
+            for b, lb in zip(fresh, bound, strict=True):
+                row = Row(*b, screen_mm=round(float(lb.max()), 4))
+                rows.append(row)
+                new.append(row)
+                hardest[b] = tuple(targets[j] for j in np.argsort(-lb, kind="stable"))
+                if row.screen_mm > tol_mm:
+                    row.status, row.passed = "rejected", False
+                    penalty[b] = 3.0 + (row.screen_mm - tol_mm) / 100.0
+                    continue
+                o = measure.measure(*b)
+                row.toi, row.rsd_percent, row.volumes_mm3 = o.toi, o.rsd_percent, o.volumes_mm3
+                if row.rsd_percent >= threshold:
+                    penalty[b] = 2.0 + min(row.rsd_percent - threshold, 1e3) / 100.0
+            checks = [
+                _Check(
+                    k,
+                    spec,
+                    row.base,
+                    tol_mm,
+                    eps_mm,
+                    seed,
+                    tuple(targets),
+                    hardest[row.base],
+                )
+                for k, row in enumerate(new)
+                if row.base not in penalty
+            ]
+            for k, result in runner.imap(_verify, checks):
+                row = new[k]
+                row.record(result)
+                row.kept = row.passed
+                missed = row.checked - row.reached
+                penalty[row.base] = -row.toi if row.passed else 1.0 + missed / (row.checked + 1)
+            bar.advance(len(fresh))
+        return np.array([penalty[b] for b in bases])
+
+    with (progress or _silent)("optimiser (DE)", total) as bar:
+        differential_evolution(
+            lambda xs: evaluate(xs, bar),
+            bounds,
+            seed=seed,
+            maxiter=generations,
+            popsize=population,
+            tol=0.0,
+            atol=0.0,
+            polish=False,
+            init="sobol",
+            updating="deferred",
+            vectorized=True,
+        )
+    return SearchResult(
+        spec_name=spec.name,
+        space=space,
+        exact=False,
+        tol_mm=tol_mm,
+        eps_mm=eps_mm,
+        seed=seed,
+        top_count=top,
+        rows=rows,
+        seconds=time.perf_counter() - began,
+        method="de",
+    )
+
+
+def evaluations_to_reach(result: SearchResult, toi: float, within: float = 0.01) -> int | None:
+    """How many evaluations the optimiser took to first hold a feasible base with a TOI
+    within ``within`` (relative) of ``toi``; None if it never did."""
+    for n, row in enumerate(result.rows, 1):
+        if row.kept and row.toi >= (1.0 - within) * toi:
+            return n
+    return None

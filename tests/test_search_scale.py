@@ -1,0 +1,117 @@
+"""The search at scale: local workers and Dask give the same outputs, a killed search
+resumes without losing or repeating work, the optimiser is deterministic."""
+
+import filecmp
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+
+import pytest
+from test_search import PADS, SMALL
+
+from mjhand.cli import main
+from mjhand.journal import FILE as JOURNAL
+from mjhand.runner import Runner
+from mjhand.search import parse_space, run_search, write_search
+
+from conftest import run_cli
+
+PADS_ARGS = ["--target", "index_tip", "--target", "middle_tip", "--tol", "2", "--eps", "2"]
+OUTPUTS = ("candidates.csv", "best.json")
+
+
+@pytest.fixture(scope="module")
+def space_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("space") / "small.toml"
+    path.write_text(SMALL)
+    return path
+
+
+@pytest.fixture(scope="module")
+def reference(spec, tmp_path_factory):
+    """One worker, in this process, no journal: the uninterrupted reference run."""
+    out = tmp_path_factory.mktemp("reference")
+    result = run_search(spec, parse_space(SMALL), **PADS)
+    write_search(result, out)
+    return out, result
+
+
+def _same(a, b) -> bool:
+    return all(filecmp.cmp(a / f, b / f, shallow=False) for f in OUTPUTS)
+
+
+@pytest.mark.parametrize(("workers", "scheduler"), [(2, None), (2, "local")])
+def test_workers_and_dask_give_the_same_outputs(spec, tmp_path, reference, workers, scheduler):
+    with Runner(workers, scheduler) as runner:
+        result = run_search(spec, parse_space(SMALL), runner=runner, **PADS)
+    write_search(result, tmp_path)
+    assert _same(reference[0], tmp_path)
+
+
+def test_a_killed_search_resumes_with_nothing_lost_or_repeated(tmp_path, space_file, reference):
+    out = tmp_path / "out"
+    argv = [sys.executable, "-m", "mjhand", "search", "--space", str(space_file)]
+    argv += ["--out", str(out), "--workers", "1", *PADS_ARGS]
+    env = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
+    process = subprocess.Popen(argv, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    journal = out / JOURNAL
+    deadline = time.monotonic() + 120
+    written = 0
+    while time.monotonic() < deadline and process.poll() is None:
+        if journal.exists():
+            try:
+                with sqlite3.connect(journal) as db:
+                    written = db.execute("SELECT COUNT(*) FROM results").fetchone()[0]
+            except sqlite3.OperationalError:
+                written = 0
+            if written >= 5:
+                break
+        time.sleep(0.05)
+    process.send_signal(signal.SIGKILL)
+    process.wait()
+    assert written >= 5, "the search ended before it could be killed"
+    assert not (out / "best.json").exists()
+    done = subprocess.run(argv, env=env, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert _same(reference[0], out)
+    with sqlite3.connect(journal) as db:
+        computed = db.execute("SELECT COUNT(*) FROM computed").fetchone()[0]
+        distinct = db.execute("SELECT COUNT(DISTINCT k) FROM computed").fetchone()[0]
+    needed = sum(r.status in ("pass", "fail") for r in reference[1].rows)
+    assert computed == distinct == needed
+
+
+def test_another_search_into_the_same_folder_is_refused(tmp_path, space_file, capsys):
+    out = tmp_path / "out"
+    base = ["search", "--space", str(space_file), "--out", str(out), "--workers", "1"]
+    far = tmp_path / "far.toml"
+    far.write_text(SMALL.replace("max = 16.0, step = 14.0", "max = -30.0, step = 10.0"))
+    assert main(["search", "--space", str(far), "--out", str(out), "--workers", "1"]) == 1
+    capsys.readouterr()
+    status, err = run_cli([*base, *PADS_ARGS], capsys)
+    assert status == 2
+    assert err.count("\n") == 1 and "holds a search with another" in err and "space" in err
+
+
+def test_the_optimiser_is_deterministic_and_writes_the_same_format(tmp_path, space_file, capsys):
+    outputs = []
+    for k in range(2):
+        out = tmp_path / f"de{k}"
+        argv = ["search", "--space", str(space_file), "--out", str(out), "--method", "de"]
+        argv += ["--generations", "2", "--population", "3", "--workers", "1", *PADS_ARGS]
+        assert main(argv) == 0
+        capsys.readouterr()
+        outputs.append(out)
+    assert _same(*outputs)
+    header = (outputs[0] / "candidates.csv").read_text().splitlines()[0]
+    assert header.startswith("x_mm,y_mm,z_mm,theta_deg,status,reached,passed,toi,rsd_percent,kept")
+
+
+def test_without_dask_the_scheduler_option_says_how_to_install_it(monkeypatch, capsys):
+    monkeypatch.setitem(sys.modules, "distributed", None)
+    status, err = run_cli(["search", "--scheduler", "local"], capsys)
+    assert status == 2
+    assert "pip install 'mjhand[distributed]'" in err and err.count("\n") == 1
