@@ -207,3 +207,57 @@ def model_card(hand: HandModel, model: mujoco.MjModel, summary: ModelSummary) ->
 
 def _tuple(values) -> str:
     return "(" + ", ".join(f"{v:g}" for v in values) + ")"
+
+
+COUPLING_TOL_RAD = 0.02
+"""Largest follower - ratio * leader error a coupling may show while driven [rad]."""
+
+
+@dataclass(frozen=True)
+class StepCheck:
+    """The Menagerie step test: seconds of pseudo-random controls from ``home``."""
+
+    seconds: float
+    warnings: int
+    finite: bool
+    coupling_error_rad: float
+
+    @property
+    def passed(self) -> bool:
+        return self.warnings == 0 and self.finite and self.coupling_error_rad <= COUPLING_TOL_RAD
+
+    def as_dict(self) -> dict:
+        return {
+            "passed": self.passed,
+            "seconds": self.seconds,
+            "warnings": self.warnings,
+            "finite": self.finite,
+            "coupling_error_rad": round(self.coupling_error_rad, 6),
+        }
+
+
+def step_check(hand: HandModel, model: mujoco.MjModel, seconds: float = 2.0) -> StepCheck:
+    """Drive every actuator with Halton-sequence targets (a new one each 50 ms) from
+    ``home``; count MuJoCo warnings, and the worst coupling error on the way."""
+    from scipy.stats import qmc
+
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    lo, hi = model.actuator_ctrlrange.T
+    per_target = round(0.05 / model.opt.timestep)
+    steps = round(seconds / model.opt.timestep)
+    targets = qmc.Halton(d=model.nu, scramble=False).random(steps // per_target + 1)
+    couplings = [
+        (data.joint(c.follower), data.joint(c.leader), c.ratio) for c in hand.geometry.couplings
+    ]
+    worst = 0.0
+    for step in range(steps):
+        data.ctrl[:] = lo + targets[step // per_target] * (hi - lo)
+        mujoco.mj_step(model, data)
+        worst = max(worst, *(abs(f.qpos[0] - r * lead.qpos[0]) for f, lead, r in couplings))
+    return StepCheck(
+        seconds=seconds,
+        warnings=int(sum(w.number for w in data.warning)),
+        finite=bool(np.all(np.isfinite(data.qpos))),
+        coupling_error_rad=float(worst),
+    )

@@ -114,6 +114,42 @@ def _parser() -> argparse.ArgumentParser:
     toi.add_argument("--json", action="store_true", help="print JSON")
     toi.set_defaults(run=_toi)
 
+    design = commands.add_parser(
+        "design",
+        help="the whole method on one hand: search, model, checks, renders and a report",
+        description="Place the fingers (with --length/--breadth), search the thumb base, "
+        "build the model, run the Kapandji test, TOI, the gestures and the grasps, and write "
+        "DIR/report/index.html and DIR/summary.json. With no arguments: the built-in child "
+        "hand. Exit status 0 when every check passes, 1 when one fails.",
+    )
+    design.add_argument("--spec", type=Path, help="hand spec TOML")
+    design.add_argument("--length", type=float, metavar="MM", help="hand length to place")
+    design.add_argument("--breadth", type=float, metavar="MM", help="hand breadth to place")
+    design.add_argument("--space", type=Path, help="search space TOML (default: scaled)")
+    design.add_argument("--out", type=Path, help="output folder (default: design/<spec name>)")
+    design.add_argument(
+        "--budget",
+        type=int,
+        default=100,
+        help="Kapandji verifications the search may spend, highest TOI first (default 100)",
+    )
+    design.add_argument("--workers", type=int, help="local processes (default: all cores)")
+    design.set_defaults(run=_design)
+
+    place = commands.add_parser(
+        "place",
+        help="place the four fingers of a hand of a given size",
+        description="Link lengths, finger bases and inclinations from a hand length and "
+        "breadth (design-method.md sections 3-4); prints them beside the paper's table and "
+        "writes a spec TOML the rest of mjhand reads.",
+    )
+    place.add_argument("--length", type=float, required=True, metavar="MM", help="wrist to tip")
+    place.add_argument("--breadth", type=float, required=True, metavar="MM", help="across MCPs")
+    place.add_argument("--links", type=Path, help="TOML table of link lengths and widths")
+    place.add_argument("--out", type=Path, help="spec TOML to write")
+    place.add_argument("--json", action="store_true", help="print the placement as JSON")
+    place.set_defaults(run=_place)
+
     search = commands.add_parser(
         "search",
         help="search the thumb base: Kapandji test, TOI and balance over a space",
@@ -361,6 +397,54 @@ def _toi(args: argparse.Namespace) -> int:
     for finger, volumes in result.volumes_mm3.items():
         parts = ", ".join(f"{p} {v:.0f}" for p, v in volumes.items())
         print(f"  {finger:7s} {result.per_finger_mm3[finger]:8.0f} mm^3  ({parts})")
+    return EXIT_OK
+
+
+def _design(args: argparse.Namespace) -> int:
+    from mjhand.design import DesignOptions, run_design, summary_lines
+    from mjhand.search import load_space
+
+    if args.spec is not None and (args.length is not None or args.breadth is not None):
+        raise MjhandError("--spec: accepted alone, or --length with --breadth; not both")
+    if args.budget < 0:
+        raise MjhandError(f"--budget {args.budget}: accepted: 0 or more verifications")
+    spec = _load_spec(args.spec) if args.spec is not None else None
+    if (args.length is None) != (args.breadth is None):
+        raise MjhandError("--length and --breadth: accepted together; give both")
+    if args.length is not None:
+        from mjhand.placement import check_sizes
+
+        check_sizes(args.length, args.breadth)
+    options = DesignOptions(
+        space=load_space(args.space) if args.space is not None else None,
+        budget=args.budget,
+        workers=args.workers,
+    )
+    name = spec.name if spec is not None else None
+    if name is None:
+        name = "child_hand" if args.length is None else f"hand_{args.length:g}x{args.breadth:g}"
+    summary = run_design(
+        args.out or Path("design") / name,
+        spec,
+        length_mm=args.length,
+        breadth_mm=args.breadth,
+        options=options,
+    )
+    print("\n".join(summary_lines(summary)))
+    return EXIT_OK if all(summary["checks"].values()) else EXIT_FAILED
+
+
+def _place(args: argparse.Namespace) -> int:
+    from mjhand.placement import place_fingers, placement_table, write_placement
+
+    placement = place_fingers(args.length, args.breadth, links=args.links)
+    if args.json:
+        print(json.dumps(placement.as_dict(), indent=2))
+    else:
+        print(placement_table(placement))
+    if args.out is not None:
+        write_placement(placement, args.out)
+        print(f"spec written to {args.out}", file=sys.stderr if args.json else sys.stdout)
     return EXIT_OK
 
 

@@ -917,21 +917,32 @@ def _with_video(scene: Scene, force_scale: float, path: Path) -> GraspResult:
 
 
 def held_image(scene: Scene, camera: str = "closeup", size=IMAGE_SIZE) -> np.ndarray:
-    """The object held at the end of the hold phase, seen from ``camera``."""
+    """The object held at the end of the hold phase, seen from ``camera``; when the check
+    fails before then (the object slipped), the last moment seen before it failed."""
     from mjhand.render import Renderer
 
-    frames: list[np.ndarray] = []
+    held: list[np.ndarray] = []
+    latest: list[np.ndarray] = []
+    seen = [0]
     hold_end = phases(scene.scenario)[[p.name for p in phases(scene.scenario)].index("hold")].end
     with Renderer(scene.model, *size) as renderer:
 
         def grab(data: mujoco.MjData, phase: str) -> None:
-            if not frames and data.time >= hold_end - 1e-9:
-                frames.append(renderer.render(data, camera))
+            if held:
+                return
+            if data.time >= hold_end - 1e-9:
+                held.append(renderer.render(data, camera))
+                return
+            seen[0] += 1
+            if seen[0] % 10 == 0:  # 5 a second: the moment of a failure, roughly
+                latest[:] = [renderer.render(data, camera)]
 
         simulate(scene, on_frame=grab, fps=50.0)
-    if not frames:
-        raise GraspError(f"grasp {scene.scenario.name}: the check failed before the hold ended")
-    return frames[0]
+    if held:
+        return held[0]
+    if not latest:
+        raise GraspError(f"grasp {scene.scenario.name}: the check failed at once")
+    return latest[0]
 
 
 def write_grasp_renders(spec: HandSpec, out_dir: Path) -> list[Path]:

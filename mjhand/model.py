@@ -21,6 +21,7 @@ import numpy as np
 from dm_control import mjcf
 
 from mjhand.contacts import collision_pairs, pair_distances
+from mjhand.errors import ModelError
 from mjhand.geometry import MOUNT_POS, MOUNT_ROT, Chain, HandGeometry, hand_geometry
 from mjhand.kinematics import expand_actuated, sample_configurations, site_positions
 from mjhand.spec import HandSpec
@@ -375,7 +376,13 @@ def _home_configuration(geometry: HandGeometry, hand_xml: str) -> np.ndarray:
             clear = clear and pair_distances(model, data, checked, margin).min() >= margin
         if clear:
             return home.copy()
-    raise RuntimeError(f"no contact-free home pose for hand {geometry.spec.name!r}")
+    thumb = geometry.spec.thumb
+    base = ", ".join(f"{v:g}" for v in thumb.base_mm)
+    raise ModelError(
+        f"hand {geometry.spec.name!r}: no home pose with the thumb base ({base}) mm, "
+        f"{thumb.theta_z_deg:g} deg: at every cmc_flex the thumb comes within 1 mm of the "
+        "palm or a finger, or the fingers of each other"
+    )
 
 
 def scene_xml(model_name: str, hand_file: str = HAND_FILE) -> str:

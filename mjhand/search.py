@@ -45,7 +45,7 @@ from typing import Any
 import numpy as np
 from scipy import ndimage
 
-from mjhand.errors import MjhandError
+from mjhand.errors import MjhandError, ModelError
 from mjhand.geometry import HandGeometry, hand_geometry
 from mjhand.io import atomic_path
 from mjhand.journal import Journal
@@ -53,6 +53,7 @@ from mjhand.kapandji import POSITIONS, run_kapandji
 from mjhand.kinematics import chain_grid, link_frames
 from mjhand.model import build_model
 from mjhand.opposability import FINGERS, Opposability
+from mjhand.placement import hand_length_mm
 from mjhand.runner import Done, Runner
 from mjhand.spec import HandSpec, _Reader, read_text
 from mjhand.units import m_from_mm, mm_from_m, rad_from_deg
@@ -78,6 +79,7 @@ CSV_COLUMNS = (
     "kept",
     "checked",
     "screen_mm",
+    "note",
 )
 
 
@@ -173,12 +175,6 @@ def parse_space(text: str, source: str = "<string>") -> SearchSpace:
 
 def load_space(path: str | Path) -> SearchSpace:
     return parse_space(read_text(path, "space", SpaceError), source=str(path))
-
-
-def hand_length_mm(spec: HandSpec) -> float:
-    """Wrist to the extended middle fingertip [mm]."""
-    middle = next(f for f in spec.fingers if f.name == "middle")
-    return middle.base_mm[0] + sum(middle.length_mm)
 
 
 def default_space(spec: HandSpec) -> SearchSpace:
@@ -342,6 +338,8 @@ class Row:
     """Kapandji targets run."""
     screen_mm: float = 0.0
     """The screen's largest lower bound on a target's error [mm]."""
+    note: str = ""
+    """Why a verified base failed before any target, e.g. ``no home pose``."""
     volumes_mm3: dict = field(default_factory=dict, repr=False)
 
     @property
@@ -353,6 +351,7 @@ class Row:
         self.checked = verification["checked"]
         self.reached = verification["reached"]
         self.passed = verification["passed"]
+        self.note = verification.get("note", "")
         self.status = "pass" if self.passed else "fail"
 
     def summary(self) -> dict:
@@ -590,7 +589,12 @@ class _Check:
 
 
 def _verify(check: _Check) -> tuple[int, dict]:
-    model = build_model(check.spec.with_thumb_base(*check.base)).compile(scene=True)
+    try:
+        model = build_model(check.spec.with_thumb_base(*check.base)).compile(scene=True)
+    except ModelError:
+        # No home pose: the thumb on this base collides with the hand at rest; the test
+        # cannot start, so the base fails it.
+        return check.k, {"checked": 0, "reached": 0, "passed": False, "note": "no home pose"}
     result = run_kapandji(
         model,
         tol_mm=check.tol_mm,

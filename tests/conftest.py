@@ -14,6 +14,18 @@ from mjhand.spec import HandSpec, default_spec
 
 REPO = Path(__file__).resolve().parents[1]
 
+# A small thumb-base search space: from far behind the palm (out of reach: the screen
+# rejects those bases) to the thumb side.
+SMALL_SPACE = """
+x_mm = { min = -40.0, max = 16.0, step = 14.0 }
+y_mm = { min = -2.0, max = 6.0, step = 4.0 }
+z_mm = { min = -8.0, max = -2.0, step = 3.0 }
+theta_deg = { min = 45.0, max = 60.0, step = 15.0 }
+"""
+# The fingertip pads at 2 mm: a test many of these bases pass, so that searches have a
+# ranking to compare (with all 16 targets no base of the child hand passes).
+PADS = {"targets": ("index_tip", "middle_tip"), "tol_mm": 2.0, "eps_mm": 2.0}
+
 
 @pytest.fixture(scope="session")
 def spec() -> HandSpec:
@@ -47,3 +59,11 @@ def run_cli(argv: list[str], capsys) -> tuple[int, str]:
     except SystemExit as exit_:
         status = exit_.code
     return status, capsys.readouterr().err
+
+
+@pytest.fixture(scope="session")
+def pads_search(spec: HandSpec):
+    """The fast search of the small space on the pads test, one worker, no journal."""
+    from mjhand.search import parse_space, run_search
+
+    return run_search(spec, parse_space(SMALL_SPACE), **PADS)

@@ -3,8 +3,8 @@
 import mujoco
 import numpy as np
 import pytest
-from scipy.stats import qmc
 
+from mjhand.build import step_check
 from mjhand.contacts import collision_pairs, pair_distances
 from mjhand.kinematics import sample_configurations, site_positions
 from mjhand.model import CAMERAS
@@ -105,28 +105,13 @@ def test_home_has_no_contacts(scene_model, home_data):
         assert lo - 1e-9 <= home_data.qpos[m.jnt_qposadr[i]] <= hi + 1e-9
 
 
-def _coupling_error(hand, data) -> float:
-    return max(
-        abs(data.joint(c.follower).qpos[0] - c.ratio * data.joint(c.leader).qpos[0])
-        for c in hand.geometry.couplings
-    )
-
-
-def test_menagerie_step_under_pseudo_random_controls(hand, scene_model, home_data):
+def test_menagerie_step_under_pseudo_random_controls(hand, scene_model):
     """2 s of Halton-sequence controls: no MuJoCo warning, couplings held throughout."""
-    m, d = scene_model, home_data
-    lo, hi = m.actuator_ctrlrange.T
-    steps_per_target = round(0.05 / m.opt.timestep)
-    steps = round(2.0 / m.opt.timestep)
-    targets = qmc.Halton(d=m.nu, scramble=False).random(steps // steps_per_target + 1)
-    worst = 0.0
-    for step in range(steps):
-        d.ctrl[:] = lo + targets[step // steps_per_target] * (hi - lo)
-        mujoco.mj_step(m, d)
-        worst = max(worst, _coupling_error(hand, d))
-    assert sum(w.number for w in d.warning) == 0, [w.number for w in d.warning]
-    assert np.all(np.isfinite(d.qpos))
-    assert worst <= COUPLING_TOL, f"coupling error {worst:.4f} rad"
+    check = step_check(hand, scene_model)
+    assert check.warnings == 0
+    assert check.finite
+    assert check.coupling_error_rad <= COUPLING_TOL, f"coupling error {check.coupling_error_rad}"
+    assert check.passed
 
 
 def _settle(model, data, seconds=1.0):

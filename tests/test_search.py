@@ -19,28 +19,17 @@ from mjhand.search import (
     write_search,
 )
 
-from conftest import run_cli
-
-# Bases from far behind the palm (out of reach: the screen rejects them) to the thumb side.
-SMALL = """
-x_mm = { min = -40.0, max = 16.0, step = 14.0 }
-y_mm = { min = -2.0, max = 6.0, step = 4.0 }
-z_mm = { min = -8.0, max = -2.0, step = 3.0 }
-theta_deg = { min = 30.0, max = 60.0, step = 15.0 }
-"""
-# The fingertip pads at 2 mm: a test many of these bases pass, so that the comparison of
-# the two paths has a ranking to compare (with all 16 targets no base of this hand passes).
-PADS = {"targets": ("index_tip", "middle_tip"), "tol_mm": 2.0, "eps_mm": 2.0}
+from conftest import PADS, SMALL_SPACE, run_cli
 
 
 @pytest.fixture(scope="module")
 def small():
-    return parse_space(SMALL)
+    return parse_space(SMALL_SPACE)
 
 
 @pytest.fixture(scope="module")
-def fast(spec, small):
-    return run_search(spec, small, **PADS)
+def fast(pads_search):
+    return pads_search
 
 
 @pytest.fixture(scope="module")
@@ -156,22 +145,22 @@ def test_outputs(tmp_path, fast):
 
 def test_cli_far_bases_are_rejected_and_none_found(tmp_path, capsys):
     space = tmp_path / "far.toml"
-    space.write_text(SMALL.replace("max = 16.0, step = 14.0", "max = -30.0, step = 10.0"))
+    space.write_text(SMALL_SPACE.replace("max = 16.0, step = 14.0", "max = -30.0, step = 10.0"))
     status = main(["search", "--space", str(space), "--out", str(tmp_path / "out")])
     assert status == 1
     assert "no base passes" in capsys.readouterr().out
     best = json.loads((tmp_path / "out" / "best.json").read_text())
-    assert best["best"] is None and best["statuses"]["rejected"] == best["candidates"] == 54
+    assert best["best"] is None and best["statuses"]["rejected"] == best["candidates"] == 36
 
 
 @pytest.mark.parametrize(
     ("text", "message"),
     [
-        (SMALL.replace("step = 14.0", "step = 0.0"), "x_mm.step = 0.0: out of range"),
-        (SMALL.replace("step = 14.0", "step = -1.0"), "x_mm.step = -1.0: out of range"),
-        (SMALL.replace("min = -40.0", "min = 40.0"), "x_mm = "),
-        (SMALL + "w_mm = 3\n", "w_mm: unknown key"),
-        (SMALL.replace("min = -2.0", "min = 'a'"), "y_mm.min = 'a': expected a number"),
+        (SMALL_SPACE.replace("step = 14.0", "step = 0.0"), "x_mm.step = 0.0: out of range"),
+        (SMALL_SPACE.replace("step = 14.0", "step = -1.0"), "x_mm.step = -1.0: out of range"),
+        (SMALL_SPACE.replace("min = -40.0", "min = 40.0"), "x_mm = "),
+        (SMALL_SPACE + "w_mm = 3\n", "w_mm: unknown key"),
+        (SMALL_SPACE.replace("min = -2.0", "min = 'a'"), "y_mm.min = 'a': expected a number"),
         ("x_mm = 1", "missing"),
     ],
 )

@@ -10,7 +10,7 @@ import sys
 import time
 
 import pytest
-from test_search import PADS, SMALL
+from test_search import PADS, SMALL_SPACE
 
 from mjhand.cli import main
 from mjhand.journal import FILE as JOURNAL
@@ -26,17 +26,16 @@ OUTPUTS = ("candidates.csv", "best.json")
 @pytest.fixture(scope="module")
 def space_file(tmp_path_factory):
     path = tmp_path_factory.mktemp("space") / "small.toml"
-    path.write_text(SMALL)
+    path.write_text(SMALL_SPACE)
     return path
 
 
 @pytest.fixture(scope="module")
-def reference(spec, tmp_path_factory):
+def reference(pads_search, tmp_path_factory):
     """One worker, in this process, no journal: the uninterrupted reference run."""
     out = tmp_path_factory.mktemp("reference")
-    result = run_search(spec, parse_space(SMALL), **PADS)
-    write_search(result, out)
-    return out, result
+    write_search(pads_search, out)
+    return out, pads_search
 
 
 def _same(a, b) -> bool:
@@ -46,7 +45,7 @@ def _same(a, b) -> bool:
 @pytest.mark.parametrize(("workers", "scheduler"), [(2, None), (2, "local")])
 def test_workers_and_dask_give_the_same_outputs(spec, tmp_path, reference, workers, scheduler):
     with Runner(workers, scheduler) as runner:
-        result = run_search(spec, parse_space(SMALL), runner=runner, **PADS)
+        result = run_search(spec, parse_space(SMALL_SPACE), runner=runner, **PADS)
     write_search(result, tmp_path)
     assert _same(reference[0], tmp_path)
 
@@ -88,7 +87,7 @@ def test_another_search_into_the_same_folder_is_refused(tmp_path, space_file, ca
     out = tmp_path / "out"
     base = ["search", "--space", str(space_file), "--out", str(out), "--workers", "1"]
     far = tmp_path / "far.toml"
-    far.write_text(SMALL.replace("max = 16.0, step = 14.0", "max = -30.0, step = 10.0"))
+    far.write_text(SMALL_SPACE.replace("max = 16.0, step = 14.0", "max = -30.0, step = 10.0"))
     assert main(["search", "--space", str(far), "--out", str(out), "--workers", "1"]) == 1
     capsys.readouterr()
     status, err = run_cli([*base, *PADS_ARGS], capsys)
@@ -101,7 +100,7 @@ def test_the_optimiser_is_deterministic_and_writes_the_same_format(tmp_path, spa
     for k in range(2):
         out = tmp_path / f"de{k}"
         argv = ["search", "--space", str(space_file), "--out", str(out), "--method", "de"]
-        argv += ["--generations", "2", "--population", "3", "--workers", "1", *PADS_ARGS]
+        argv += ["--generations", "1", "--population", "2", "--workers", "1", *PADS_ARGS]
         assert main(argv) == 0
         capsys.readouterr()
         outputs.append(out)

@@ -1,0 +1,131 @@
+"""Thumb-base search speed: fast against exact, workers, the full default space, the optimiser.
+
+Run: python benchmarks/search.py [exact|workers|full|optimiser ...] (default: all four).
+
+- exact: one small space through the exact path and the fast path in this process (the
+  exact path is the baseline): wall times, candidates per second, the ratio, and whether
+  the answers agree. Once with the 16-target test, once with the fingertip pads at 2 mm
+  (a test some bases pass, so that the fast path has a best to stop at).
+- workers: the fast path's verifications on 1 and on 2 local worker processes.
+- full: the default space (40,131 bases) on the fast path, 16 targets, with a budget of
+  verifications; prints the screen and TOI times and the verification rate, and how many
+  verifications a complete answer needs.
+- optimiser: the evaluations differential evolution needs to reach a TOI within 1 % of the
+  grid's best (median over 5 seeds), against the grid's candidate count, on the pads test.
+"""
+
+from __future__ import annotations
+
+import statistics
+import sys
+import time
+
+import mjhand  # noqa: F401  (GL back end before mujoco)
+from mjhand.optimiser import evaluations_to_reach, run_optimiser
+from mjhand.runner import Runner
+from mjhand.search import default_space, parse_space, run_search
+from mjhand.spec import default_spec
+
+SMALL_16 = """
+x_mm = { min = 4.0, max = 20.0, step = 8.0 }
+y_mm = { min = -6.0, max = 14.0, step = 10.0 }
+z_mm = { min = -12.0, max = 0.0, step = 6.0 }
+theta_deg = { min = 45.0, max = 45.0, step = 5.0 }
+"""
+SMALL_PADS = """
+x_mm = { min = -40.0, max = 16.0, step = 14.0 }
+y_mm = { min = -2.0, max = 6.0, step = 4.0 }
+z_mm = { min = -8.0, max = -2.0, step = 3.0 }
+theta_deg = { min = 30.0, max = 60.0, step = 15.0 }
+"""
+PADS = {"targets": ("index_tip", "middle_tip"), "tol_mm": 2.0, "eps_mm": 2.0}
+
+
+def _timed(fn):
+    began = time.perf_counter()
+    result = fn()
+    return result, time.perf_counter() - began
+
+
+def exact_against_fast(spec) -> None:
+    for label, text, settings in (("16 targets", SMALL_16, {}), ("pads", SMALL_PADS, PADS)):
+        space = parse_space(text)
+        exact, t_exact = _timed(lambda: run_search(spec, space, exact=True, **settings))  # noqa: B023
+        fast, t_fast = _timed(lambda: run_search(spec, space, **settings))  # noqa: B023
+        n = space.size
+        same = [r.base for r in exact.ranking] == [r.base for r in fast.ranking]
+        print(
+            f"[{label}] {n} candidates: exact {t_exact:.1f} s ({n / t_exact:.2f}/s), "
+            f"fast {t_fast:.1f} s ({n / t_fast:.2f}/s): fast is {t_exact / t_fast:.1f}x; "
+            f"same answer: {same}; fast statuses {fast.counts()}"
+        )
+
+
+def workers(spec) -> None:
+    space = parse_space(SMALL_16)
+    times = {}
+    for n in (1, 2):
+        with Runner(n) as runner:
+            result, times[n] = _timed(lambda: run_search(spec, space, runner=runner))
+    print(
+        f"[workers] {space.size} candidates, {result.counts()['fail']} verified: "
+        f"1 worker {times[1]:.1f} s, 2 workers {times[2]:.1f} s: "
+        f"speed-up {times[1] / times[2]:.2f}x"
+    )
+
+
+def full(spec, budget: int = 60) -> None:
+    space = default_space(spec)
+    result, seconds = _timed(lambda: run_search(spec, space, budget=budget))
+    counts = result.counts()
+    verified = counts["fail"] + counts["pass"]
+    # The verification stage's time: the whole minus a run that verifies nothing.
+    _, screen_and_toi = _timed(lambda: run_search(spec, space, budget=0))
+    rate = (seconds - screen_and_toi) / max(verified, 1)
+    needed = verified + counts["unverified"]
+    print(
+        f"[full] {space.size} candidates, 16 targets: screen and TOI {screen_and_toi:.1f} s; "
+        f"{verified} verifications in {seconds - screen_and_toi:.1f} s ({rate:.2f} s each); "
+        f"statuses {counts}"
+    )
+    print(
+        f"[full] a complete answer needs {needed} verifications (no base passed so far): "
+        f"about {needed * rate / 60:.0f} min on one core at that rate"
+    )
+
+
+def optimiser(spec, seeds: int = 5) -> None:
+    space = default_space(spec)
+    grid, t_grid = _timed(lambda: run_search(spec, space, **PADS))
+    target = grid.best.toi
+    needed, times = [], []
+    for seed in range(seeds):
+        result, seconds = _timed(
+            lambda: run_optimiser(spec, space, seed=seed, generations=40, **PADS)  # noqa: B023
+        )
+        needed.append(evaluations_to_reach(result, target))
+        times.append(seconds)
+    reached = [n for n in needed if n is not None]
+    median = statistics.median(reached) if len(reached) == len(needed) else None
+    print(
+        f"[optimiser] grid (pads test): best TOI {target:.4f} at {grid.best.base}, "
+        f"{space.size} candidates, fast path {t_grid:.1f} s"
+    )
+    print(
+        f"[optimiser] DE evaluations to reach within 1 %: {needed} (seeds 0-{seeds - 1}); "
+        f"median {median}; grid/DE = {space.size / median:.0f}x"
+        if median
+        else f"[optimiser] DE did not reach within 1 % for every seed: {needed}"
+    )
+    print(f"[optimiser] DE wall time per run: median {statistics.median(times):.1f} s")
+
+
+def main(parts: list[str]) -> None:
+    spec = default_spec()
+    table = {"exact": exact_against_fast, "workers": workers, "full": full, "optimiser": optimiser}
+    for part in parts or list(table):
+        table[part](spec)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])

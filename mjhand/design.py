@@ -1,0 +1,325 @@
+"""``mjhand design``: the whole design method on one hand, and a report to read.
+
+Stages, each timed and each printed as one line (a bar on the long ones):
+
+1. **placement** - the spec as given, or fingers placed from a hand length and breadth
+   (:mod:`mjhand.placement`);
+2. **search** - the thumb-base search (:mod:`mjhand.search`) over the default space scaled to
+   the hand, or the one given; its journal in ``DIR/search`` makes a second run reuse every
+   verification the first one finished. The chosen base is the search's best; when no base
+   is established (none passed, or the budget of verifications ran out) the spec's own base
+   is kept and the report says so;
+3. **model** - the model folder with the chosen base (``DIR/model``), a render per named
+   camera, and the Menagerie step test;
+4. **kapandji** - the 16-target test and its renders (``DIR/kapandji``);
+5. **opposability** - TOI and sigma_r;
+6. **gestures** - every gesture checked, rendered, and the sequences played
+   (``DIR/gestures``);
+7. **grasps** - the can and the phone, their smallest torques, images and videos
+   (``DIR/grasps``);
+8. **report** - ``DIR/summary.json`` and ``DIR/report/index.html`` (:mod:`mjhand.report`),
+   written atomically at the very end: an interrupted run leaves the previous report or
+   none, never half of one.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import mujoco
+
+import mjhand
+from mjhand.build import build_model_dir, step_check, summarize
+from mjhand.errors import MjhandError
+from mjhand.geometry import hand_geometry
+from mjhand.io import atomic_path
+from mjhand.model import CAMERAS, build_model
+from mjhand.placement import PAPER_BASES
+from mjhand.progress import Progress
+from mjhand.search import SearchSpace, default_space, run_search, write_search
+from mjhand.spec import HandSpec, default_spec, spec_text
+from mjhand.units import mm_from_m
+
+PAPER = {
+    "length_mm": 120.0,
+    "mass_g_max": 600.0,
+    "dofs": 7,
+    "toi": 0.196,
+    "finger_bases": {
+        name: {"base_mm": list(base), "orientation_deg": angle}
+        for name, (base, angle) in PAPER_BASES.items()
+    },
+    "thumb_base": {"x_mm": 12.0, "y_mm": 2.0, "z_mm": -5.0, "theta_deg": 45.0},
+}
+"""Cerruti et al. (ICRA 2015), as design-method.md restates them."""
+
+DEFAULT_BUDGET = 100
+"""Kapandji verifications the search may spend (the fast path, highest TOI first)."""
+
+STAGES = (
+    "placement",
+    "search",
+    "model",
+    "kapandji",
+    "opposability",
+    "gestures",
+    "grasps",
+    "report",
+)
+
+
+@dataclass
+class DesignOptions:
+    space: SearchSpace | None = None
+    """The thumb-base search space (default: mjhand's, scaled to the hand length)."""
+    budget: int | None = DEFAULT_BUDGET
+    workers: int | None = None
+    tol_mm: float = 1.0
+    eps_mm: float = 0.5
+    seed: int = 0
+    log: Callable[[str], Any] = print
+    progress: Callable = Progress
+    seconds: dict[str, float] = field(default_factory=dict)
+
+
+def run_design(
+    out_dir: str | Path,
+    spec: HandSpec | None = None,
+    *,
+    length_mm: float | None = None,
+    breadth_mm: float | None = None,
+    options: DesignOptions | None = None,
+) -> dict:
+    """Run every stage into ``out_dir``; return the summary (also ``summary.json``).
+
+    Give a ``spec``, or a hand ``length_mm`` and ``breadth_mm`` to place the fingers of, or
+    neither for the built-in child hand.
+    """
+    from mjhand.runner import Runner
+
+    options = options or DesignOptions()
+    out = Path(out_dir)
+    if spec is not None and (length_mm is not None or breadth_mm is not None):
+        raise MjhandError("design: give a spec or a length and breadth, not both")
+    if (length_mm is None) != (breadth_mm is None):
+        raise MjhandError("design: --length and --breadth go together; give both")
+    summary: dict[str, Any] = {"mjhand_version": mjhand.__version__, "paper": PAPER, "images": {}}
+    stage = _Stages(options)
+
+    with stage("placement"):
+        if length_mm is not None:
+            from mjhand.placement import place_fingers, placement_table
+
+            placement = place_fingers(length_mm, breadth_mm)
+            spec, source = placement.spec, "placed from length/breadth"
+            options.log(placement_table(placement))
+        else:
+            spec, source = spec or default_spec(), "spec"
+    summary["spec"] = spec.name
+
+    space = options.space or default_space(spec)
+    runner = Runner(options.workers)
+    try:
+        return _stages(out, spec, source, space, summary, stage, options, runner)
+    finally:
+        runner.close()
+
+
+def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
+    from mjhand.report import write_report
+
+    with stage("search", f"{space.size} bases"):
+        from mjhand.journal import FILE as JOURNAL
+
+        began = time.perf_counter()
+        found = run_search(
+            spec,
+            space,
+            tol_mm=options.tol_mm,
+            eps_mm=options.eps_mm,
+            seed=options.seed,
+            budget=options.budget,
+            runner=runner,
+            journal=out / "search" / JOURNAL,
+            progress=options.progress,
+        )
+        write_search(found, out / "search")
+        search = found.as_dict()
+        search["seconds"] = round(time.perf_counter() - began, 1)
+        summary["search"] = search
+        summary["images"]["search"] = {
+            name: f"search/{name}.png" for name in ("toi_xy", "status", "rsd_vs_toi")
+        }
+        if found.best is not None:
+            spec = spec.with_thumb_base(*found.best.base)
+            chosen = "the search's best base"
+        else:
+            chosen = "the spec's base (the search established none)"
+        options.log(
+            f"  {sum(found.counts()[s] for s in ('pass', 'fail'))} verified, "
+            f"best: {'none' if found.best is None else found.best.base}; using {chosen}"
+        )
+    thumb = spec.thumb
+    summary["placement"] = {
+        "fingers": {
+            f.name: {"base_mm": list(f.base_mm), "orientation_deg": f.orientation_deg}
+            for f in spec.fingers
+        },
+        "thumb_base": _base(thumb.base_mm, thumb.theta_z_deg),
+        "thumb_base_from": chosen,
+        "source": source,
+    }
+
+    with stage("model"):
+        build_model_dir(spec, out / "model")
+        hand = build_model(spec)
+        model = hand.compile(scene=True)
+        figures = summarize(hand)
+        geometry = hand_geometry(spec)
+        summary["hand"] = {
+            "name": figures.name,
+            "dofs": figures.dofs,
+            "joints": figures.joints,
+            "actuators": figures.actuators,
+            "mass_g": round(figures.mass_kg * 1e3, 1),
+            "length_mm": round(figures.length_mm, 1),
+            "breadth_mm": round(figures.breadth_mm, 1),
+            "flexed_tip_z_mm": {
+                name: round(float(mm_from_m(z)), 2) for name, z in geometry.flexed_tops.items()
+            },
+        }
+        steps = step_check(hand, model)
+        summary["model_check"] = steps.as_dict()
+        summary["images"]["cameras"] = _camera_renders(model, out / "model" / "cameras")
+
+    with stage("kapandji"):
+        from mjhand.kapandji import render_kapandji, run_kapandji, thumb_base_of
+
+        kapandji = run_kapandji(
+            model,
+            tol_mm=options.tol_mm,
+            eps_mm=options.eps_mm,
+            seed=options.seed,
+            thumb_base=thumb_base_of(model),
+        )
+        render_kapandji(model, kapandji, out / "kapandji")
+        summary["kapandji"] = kapandji.as_dict()
+        summary["images"]["kapandji_sheet"] = "kapandji/contact_sheet.png"
+        options.log(f"  reached {kapandji.reached}/16, clinical score {kapandji.kapandji_score}")
+
+    with stage("opposability"):
+        from mjhand.opposability import thumb_opposability
+
+        toi = thumb_opposability(geometry)
+        summary["toi"] = toi.as_dict()
+        options.log(f"  TOI {toi.toi:.4f}, sigma_r {toi.rsd_percent:.1f} %")
+
+    with stage("gestures"):
+        from mjhand.gestures import GestureSolver, load_library, write_gesture_renders
+
+        solver = GestureSolver(hand.compile(scene=False))
+        gestures, sequences = load_library(solver.model)
+        checks = [solver.check(g) for g in gestures.values()]
+        write_gesture_renders(solver, gestures, sequences, out / "gestures")
+        summary["gestures"] = [c.as_dict() for c in checks]
+        summary["images"]["gesture_gallery"] = "gestures/gallery.png"
+        options.log(f"  {sum(c.reachable for c in checks)}/{len(checks)} reachable")
+
+    with stage("grasps"):
+        from mjhand.grasp import scenario_names, write_grasp_renders
+
+        # One scenario per worker: each check bisects its torques (dozens of simulations).
+        grasps = list(runner.imap(_grasp, [(spec, name) for name in scenario_names()]))
+        write_grasp_renders(spec, out / "grasps")
+        summary["grasps"] = [g.as_dict() for g in grasps]
+        summary["images"]["grasps"] = {g.object: f"grasps/{g.object}.png" for g in grasps}
+        options.log(
+            "  " + ", ".join(f"{g.object} {'held' if g.passed else 'NOT held'}" for g in grasps)
+        )
+
+    threshold = space.rsd_threshold_percent
+    summary["checks"] = {
+        "model": steps.passed,
+        "kapandji": kapandji.passed,
+        "balance": toi.rsd_percent < threshold,
+        "gestures": all(c.reachable for c in checks),
+        "grasps": all(g.passed for g in grasps),
+    }
+    with stage("report"):
+        with atomic_path(out / "spec.toml") as tmp:
+            tmp.write_text(spec_text(spec), encoding="utf-8")
+        summary["seconds"] = dict(options.seconds)
+        index = write_report(json.loads(json.dumps(summary)), out)
+    summary["seconds"] = dict(options.seconds)
+    summary["report"] = str(index)
+    return summary
+
+
+def _grasp(task: tuple[HandSpec, str]):
+    from mjhand.grasp import check_grasp
+
+    spec, name = task
+    return check_grasp(spec, name)
+
+
+def summary_lines(summary: dict) -> list[str]:
+    """The closing summary a person reads on the terminal."""
+    base = summary["placement"]["thumb_base"]
+    lines = [
+        f"thumb base ({base['x_mm']:g}, {base['y_mm']:g}, {base['z_mm']:g}) mm, "
+        f"{base['theta_deg']:g} deg: {summary['placement']['thumb_base_from']}"
+    ]
+    for name, ok in summary["checks"].items():
+        lines.append(f"  {name:12s} {'pass' if ok else 'FAIL'}")
+    total = sum(summary["seconds"].values())
+    lines.append(f"report: {summary['report']} ({total:.0f} s in all)")
+    return lines
+
+
+def _base(base_mm, theta_deg) -> dict:
+    x, y, z = (float(v) for v in base_mm)
+    return {"x_mm": x, "y_mm": y, "z_mm": z, "theta_deg": float(theta_deg)}
+
+
+def _camera_renders(model: mujoco.MjModel, out_dir: Path) -> dict[str, str]:
+    from mjhand.render import Renderer, write_png
+
+    data = mujoco.MjData(model)
+    mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+    mujoco.mj_forward(model, data)
+    paths = {}
+    with Renderer(model, 480, 360) as renderer:
+        for camera in CAMERAS:
+            write_png(renderer.render(data, camera), out_dir / f"{camera}.png")
+            paths[camera] = f"model/cameras/{camera}.png"
+    return paths
+
+
+class _Stages:
+    """``with stages("name", "detail"):`` prints ``[k/8] name ...`` and times the stage."""
+
+    def __init__(self, options: DesignOptions):
+        self.options = options
+
+    def __call__(self, name: str, detail: str = ""):
+        return _Stage(self.options, name, detail)
+
+
+class _Stage:
+    def __init__(self, options: DesignOptions, name: str, detail: str):
+        self.options, self.name, self.detail = options, name, detail
+
+    def __enter__(self):
+        number = STAGES.index(self.name) + 1
+        extra = f" ({self.detail})" if self.detail else ""
+        self.options.log(f"[{number}/{len(STAGES)}] {self.name}{extra}")
+        self.began = time.perf_counter()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.options.seconds[self.name] = round(time.perf_counter() - self.began, 1)

@@ -1,0 +1,94 @@
+"""mjhand design end to end: another hand size on a reduced space, interruption, bad sizes."""
+
+import sqlite3
+
+import mujoco
+import pytest
+from test_report import check_page
+
+import mjhand.gestures
+from mjhand.design import STAGES, DesignOptions, run_design
+from mjhand.search import parse_space
+
+from conftest import run_cli
+
+# A handful of bases around the scaled default's centre, for a 180 x 80 mm hand.
+TINY = """
+x_mm = { min = 12.0, max = 20.0, step = 8.0 }
+y_mm = { min = 0.0, max = 6.0, step = 6.0 }
+z_mm = { min = -8.0, max = -8.0, step = 1.0 }
+theta_deg = { min = 45.0, max = 45.0, step = 5.0 }
+"""
+
+
+def _options(lines):
+    return DesignOptions(space=parse_space(TINY), budget=2, workers=1, log=lines.append)
+
+
+@pytest.fixture(scope="module")
+def other(tmp_path_factory):
+    out = tmp_path_factory.mktemp("design") / "hand_180x80"
+    lines: list[str] = []
+    summary = run_design(out, length_mm=180.0, breadth_mm=80.0, options=_options(lines))
+    return out, summary, lines
+
+
+def test_another_hand_size_gives_a_model_that_steps_and_a_report(other):
+    out, summary, lines = other
+    assert summary["placement"]["source"] == "placed from length/breadth"
+    assert summary["hand"]["length_mm"] == pytest.approx(180.0, abs=0.5)
+    assert summary["hand"]["dofs"] == 7
+    model = mujoco.MjModel.from_xml_path(str(out / "model" / "scene.xml"))
+    assert model.nu == 7
+    assert summary["checks"]["model"] and summary["model_check"]["warnings"] == 0
+    # One line per stage, in order.
+    stage_lines = [line for line in lines if line.startswith("[")]
+    assert [line.split("]")[0] + "]" for line in stage_lines] == [
+        f"[{k}/{len(STAGES)}]" for k in range(1, len(STAGES) + 1)
+    ]
+    assert set(summary["seconds"]) == set(STAGES)
+    check_page(out / "report" / "index.html")
+    assert summary["search"]["candidates"] == 4
+
+
+def test_an_interrupted_run_keeps_the_old_report_and_reuses_the_search(other, monkeypatch):
+    out, _, _ = other
+    before = (out / "report" / "index.html").read_bytes()
+    summary_before = (out / "summary.json").read_bytes()
+    journal = out / "search" / "journal.sqlite"
+    with sqlite3.connect(journal) as db:
+        computed = db.execute("SELECT COUNT(*) FROM computed").fetchone()[0]
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(mjhand.gestures, "write_gesture_renders", interrupted)
+    lines: list[str] = []
+    with pytest.raises(KeyboardInterrupt):
+        run_design(out, length_mm=180.0, breadth_mm=80.0, options=_options(lines))
+    assert (out / "report" / "index.html").read_bytes() == before
+    assert (out / "summary.json").read_bytes() == summary_before
+    assert not [p.name for p in out.iterdir() if p.name.startswith(".")]
+    with sqlite3.connect(journal) as db:
+        assert db.execute("SELECT COUNT(*) FROM computed").fetchone()[0] == computed
+    assert any("search" in line for line in lines)
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--length", "-120", "--breadth", "60"], "length_mm = -120"),
+        (["--length", "0", "--breadth", "60"], "length_mm = 0"),
+        (["--length", "5", "--breadth", "2"], "length_mm = 5"),
+        (["--length", "5000", "--breadth", "2500"], "length_mm = 5000"),
+        (["--length", "nan", "--breadth", "60"], "length_mm = nan"),
+        (["--length", "120"], "--length and --breadth"),
+        (["--length", "120", "--breadth", "60", "--spec", "x.toml"], "--spec"),
+    ],
+)
+def test_bad_sizes_exit_2_with_one_line_and_write_nothing(tmp_path, capsys, argv, message):
+    out = tmp_path / "out"
+    status, err = run_cli(["design", "--out", str(out), *argv], capsys)
+    assert status == 2
+    assert err.count("\n") == 1 and message in err, err
+    assert not out.exists()
