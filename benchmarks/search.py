@@ -1,12 +1,13 @@
 """Thumb-base search speed: fast against exact, workers, the full default space, the optimiser.
 
-Run: python benchmarks/search.py [exact|workers|full|optimiser ...] (default: all four).
+Run: python benchmarks/search.py [exact|medium|workers|full|optimiser ...] (default: all).
 
 - exact: one small space through the exact path and the fast path in this process (the
   exact path is the baseline): wall times, candidates per second, the ratio, and whether
   the answers agree. Once with the 16-target test, once with the fingertip pads at 2 mm
   (a test some bases pass, so that the fast path has a best to stop at).
-- workers: the fast path's verifications on 1 and on 2 local worker processes.
+- medium: the same on 576 bases of the default space, on the pads test.
+- workers: the exact path's verifications on 1 and on 2 local worker processes.
 - full: the default space (40,131 bases) on the fast path, 16 targets, with a budget of
   verifications; prints the screen and TOI times and the verification rate, and how many
   verifications a complete answer needs.
@@ -38,6 +39,12 @@ y_mm = { min = -2.0, max = 6.0, step = 4.0 }
 z_mm = { min = -8.0, max = -2.0, step = 3.0 }
 theta_deg = { min = 30.0, max = 60.0, step = 15.0 }
 """
+MEDIUM = """
+x_mm = { min = 0.0, max = 20.0, step = 4.0 }
+y_mm = { min = -6.0, max = 14.0, step = 4.0 }
+z_mm = { min = -12.0, max = 0.0, step = 4.0 }
+theta_deg = { min = 30.0, max = 60.0, step = 10.0 }
+"""
 PADS = {"targets": ("index_tip", "middle_tip"), "tol_mm": 2.0, "eps_mm": 2.0}
 
 
@@ -61,14 +68,30 @@ def exact_against_fast(spec) -> None:
         )
 
 
+def medium(spec) -> None:
+    """The pads test on a 576-base slice of the default space, exact against fast."""
+    space = parse_space(MEDIUM)
+    exact, t_exact = _timed(lambda: run_search(spec, space, exact=True, **PADS))
+    fast, t_fast = _timed(lambda: run_search(spec, space, **PADS))
+    same = [r.base for r in exact.ranking] == [r.base for r in fast.ranking]
+    n = space.size
+    print(
+        f"[pads, medium] {n} candidates: exact {t_exact:.1f} s ({n / t_exact:.2f}/s), "
+        f"fast {t_fast:.1f} s ({n / t_fast:.2f}/s): fast is {t_exact / t_fast:.1f}x; "
+        f"same answer: {same}; fast statuses {fast.counts()}"
+    )
+
+
 def workers(spec) -> None:
+    """The exact path (every base verified: enough work to see the cores, not only the
+    start-up of the worker processes, which is included)."""
     space = parse_space(SMALL_16)
     times = {}
     for n in (1, 2):
         with Runner(n) as runner:
-            result, times[n] = _timed(lambda: run_search(spec, space, runner=runner))
+            result, times[n] = _timed(lambda: run_search(spec, space, exact=True, runner=runner))
     print(
-        f"[workers] {space.size} candidates, {result.counts()['fail']} verified: "
+        f"[workers] exact path, {space.size} candidates, {result.counts()['fail']} verified: "
         f"1 worker {times[1]:.1f} s, 2 workers {times[2]:.1f} s: "
         f"speed-up {times[1] / times[2]:.2f}x"
     )
@@ -98,13 +121,21 @@ def optimiser(spec, seeds: int = 5) -> None:
     space = default_space(spec)
     grid, t_grid = _timed(lambda: run_search(spec, space, **PADS))
     target = grid.best.toi
+    print(f"[optimiser] grid: best TOI {target:.4f} in {t_grid:.0f} s", flush=True)
     needed, times = [], []
     for seed in range(seeds):
-        result, seconds = _timed(
-            lambda: run_optimiser(spec, space, seed=seed, generations=40, **PADS)  # noqa: B023
+        began = time.perf_counter()
+        result = run_optimiser(
+            spec, space, seed=seed, generations=40, stop_at_toi=0.99 * target, **PADS
         )
+        seconds = time.perf_counter() - began
         needed.append(evaluations_to_reach(result, target))
         times.append(seconds)
+        print(
+            f"[optimiser] seed {seed}: {len(result.rows)} evaluations, {seconds:.0f} s, "
+            f"within 1 % after {needed[-1]}",
+            flush=True,
+        )
     reached = [n for n in needed if n is not None]
     median = statistics.median(reached) if len(reached) == len(needed) else None
     print(
@@ -122,7 +153,13 @@ def optimiser(spec, seeds: int = 5) -> None:
 
 def main(parts: list[str]) -> None:
     spec = default_spec()
-    table = {"exact": exact_against_fast, "workers": workers, "full": full, "optimiser": optimiser}
+    table = {
+        "exact": exact_against_fast,
+        "medium": medium,
+        "workers": workers,
+        "full": full,
+        "optimiser": optimiser,
+    }
     for part in parts or list(table):
         table[part](spec)
 

@@ -60,11 +60,13 @@ def run_optimiser(
     opposability: Opposability | None = None,
     runner: Runner | None = None,
     progress=None,
+    stop_at_toi: float | None = None,
 ) -> SearchResult:
     """Differential evolution over ``space``'s box; ``population`` per dimension (4).
 
     Deterministic for a seed: the population is evaluated one generation at a time, in
-    order, whatever runs the Kapandji tests.
+    order, whatever runs the Kapandji tests. ``stop_at_toi`` ends the search after the
+    generation in which a feasible base reaches that TOI.
     """
     began = time.perf_counter()
     if generations < 1 or population < 2:
@@ -137,6 +139,9 @@ def run_optimiser(
             init="sobol",
             updating="deferred",
             vectorized=True,
+            callback=lambda *_: (
+                stop_at_toi is not None and any(r.kept and r.toi >= stop_at_toi for r in rows)
+            ),
         )
     return SearchResult(
         spec_name=spec.name,

@@ -26,8 +26,10 @@ from mjhand.placement import (
     scan_inclinations,
     write_placement,
 )
-from mjhand.spec import FINGER_NAMES, default_spec, parse_spec, spec_text
+from mjhand.spec import FINGER_NAMES, default_spec, load_spec, parse_spec, spec_text
 from mjhand.units import mm_from_m, rad_from_deg
+
+from conftest import run_cli
 
 CHILD_LENGTH = 127.5
 CHILD_BREADTH = 63.2
@@ -341,3 +343,17 @@ def test_table_and_figures(child, adult):
     figures = json.loads(json.dumps(child.as_dict()))
     assert figures["fingers"][0]["paper"]["inclination_deg"] == 7.03
     assert figures["fingers"][3]["scan"]["neighbour"] == "ring"
+
+
+def test_cli_places_and_writes_a_spec_or_refuses_with_one_line(tmp_path, capsys):
+    out = tmp_path / "placed.toml"
+    status, err = run_cli(
+        ["place", "--length", "150", "--breadth", "70", "--out", str(out)], capsys
+    )
+    assert status == 0, err
+    placed = load_spec(out)
+    assert placed.finger("middle").base_mm[0] + sum(placed.finger("middle").length_mm) == (
+        pytest.approx(150.0, abs=0.01)
+    )
+    status, err = run_cli(["place", "--length", "5000", "--breadth", "2000"], capsys)
+    assert status == 2 and err.count("\n") == 1 and "length_mm = 5000" in err

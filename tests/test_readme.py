@@ -18,7 +18,7 @@ def _quickstart_commands() -> list[str]:
 def test_quickstart_has_two_commands_and_ci_runs_the_second_verbatim():
     commands = _quickstart_commands()
     assert len(commands) == 2 and all("\n" not in c for c in commands)
-    assert "mjhand build" in commands[0] and "pytest" in commands[1]
+    assert "mjhand design" in commands[0] and "pytest" in commands[1]
     ci_lines = (REPO / ".ci" / "run").read_text().splitlines()
     assert commands[1] in ci_lines
 
