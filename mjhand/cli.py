@@ -130,8 +130,8 @@ def _parser() -> argparse.ArgumentParser:
     design.add_argument(
         "--budget",
         type=int,
-        default=100,
-        help="Kapandji verifications the search may spend, highest TOI first (default 100)",
+        help="Kapandji verifications the search may spend, highest TOI first "
+        "(default 60: mjhand.design.DEFAULT_BUDGET)",
     )
     design.add_argument("--workers", type=int, help="local processes (default: all cores)")
     design.set_defaults(run=_design)
@@ -406,7 +406,7 @@ def _design(args: argparse.Namespace) -> int:
 
     if args.spec is not None and (args.length is not None or args.breadth is not None):
         raise MjhandError("--spec: accepted alone, or --length with --breadth; not both")
-    if args.budget < 0:
+    if args.budget is not None and args.budget < 0:
         raise MjhandError(f"--budget {args.budget}: accepted: 0 or more verifications")
     spec = _load_spec(args.spec) if args.spec is not None else None
     if (args.length is None) != (args.breadth is None):
@@ -417,9 +417,10 @@ def _design(args: argparse.Namespace) -> int:
         check_sizes(args.length, args.breadth)
     options = DesignOptions(
         space=load_space(args.space) if args.space is not None else None,
-        budget=args.budget,
         workers=args.workers,
     )
+    if args.budget is not None:
+        options.budget = args.budget
     name = spec.name if spec is not None else None
     if name is None:
         name = "child_hand" if args.length is None else f"hand_{args.length:g}x{args.breadth:g}"

@@ -58,7 +58,7 @@ PAPER = {
 }
 """Cerruti et al. (ICRA 2015), as design-method.md restates them."""
 
-DEFAULT_BUDGET = 100
+DEFAULT_BUDGET = 60
 """Kapandji verifications the search may spend (the fast path, highest TOI first)."""
 
 STAGES = (
@@ -231,11 +231,12 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
         options.log(f"  {sum(c.reachable for c in checks)}/{len(checks)} reachable")
 
     with stage("grasps"):
-        from mjhand.grasp import scenario_names, write_grasp_renders
+        from mjhand.grasp import scenario_names
 
-        # One scenario per worker: each check bisects its torques (dozens of simulations).
-        grasps = list(runner.imap(_grasp, [(spec, name) for name in scenario_names()]))
-        write_grasp_renders(spec, out / "grasps")
+        # One scenario per worker: each check bisects its torques (dozens of simulations),
+        # then renders its image and video.
+        tasks = [(spec, name, out / "grasps") for name in scenario_names()]
+        grasps = list(runner.imap(_grasp, tasks))
         summary["grasps"] = [g.as_dict() for g in grasps]
         summary["images"]["grasps"] = {g.object: f"grasps/{g.object}.png" for g in grasps}
         options.log(
@@ -260,11 +261,13 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
     return summary
 
 
-def _grasp(task: tuple[HandSpec, str]):
-    from mjhand.grasp import check_grasp
+def _grasp(task: tuple[HandSpec, str, Path]):
+    from mjhand.grasp import check_grasp, write_grasp_renders
 
-    spec, name = task
-    return check_grasp(spec, name)
+    spec, name, out_dir = task
+    result = check_grasp(spec, name)
+    write_grasp_renders(spec, out_dir, [name])
+    return result
 
 
 def summary_lines(summary: dict) -> list[str]:

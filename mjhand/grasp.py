@@ -945,14 +945,17 @@ def held_image(scene: Scene, camera: str = "closeup", size=IMAGE_SIZE) -> np.nda
     return latest[0]
 
 
-def write_grasp_renders(spec: HandSpec, out_dir: Path) -> list[Path]:
-    """Write ``<name>.png`` (held, end of the hold) and ``<name>.mp4`` per scenario."""
+def write_grasp_renders(
+    spec: HandSpec, out_dir: Path, names: list[str] | None = None
+) -> list[Path]:
+    """Write ``<name>.png`` (held, end of the hold) and ``<name>.mp4`` per scenario (all, or
+    ``names``)."""
     from mjhand.render import write_png
 
     out_dir = Path(out_dir)
     hand = build_model(spec)
     written = []
-    for name in scenario_names():
+    for name in names or scenario_names():
         scene = build_scene(hand, load_scenario(name))
         written.append(write_png(held_image(scene), out_dir / f"{name}.png"))
         _with_video(scene, 1.0, out_dir / f"{name}.mp4")
