@@ -114,3 +114,27 @@ def test_without_dask_the_scheduler_option_says_how_to_install_it(monkeypatch, c
     status, err = run_cli(["search", "--scheduler", "local"], capsys)
     assert status == 2
     assert "pip install 'mjhand[distributed]'" in err and err.count("\n") == 1
+
+
+def test_a_dask_worker_killed_mid_search_loses_and_repeats_nothing(spec, tmp_path, reference):
+    """SIGKILL one worker of a LocalCluster while verifications are in flight: Dask runs its
+    tasks again elsewhere, and the outputs are those of the uninterrupted run."""
+    import threading
+
+    with Runner(2, scheduler="local") as runner:
+        pids = sorted(runner._client.run(os.getpid).values())
+        killed = []
+
+        def kill_one():
+            os.kill(pids[0], signal.SIGKILL)
+            killed.append(pids[0])
+
+        timer = threading.Timer(3.0, kill_one)
+        timer.start()
+        try:
+            result = run_search(spec, parse_space(SMALL_SPACE), runner=runner, **PADS)
+        finally:
+            timer.cancel()
+    assert killed, "the search ended before a worker could be killed"
+    write_search(result, tmp_path)
+    assert _same(reference[0], tmp_path)
