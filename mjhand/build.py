@@ -70,12 +70,17 @@ def summarize(hand: HandModel, model: mujoco.MjModel | None = None) -> ModelSumm
     )
 
 
-def build_model_dir(spec: HandSpec, out: str | Path) -> tuple[Path, ModelSummary]:
-    """Write the model folder of ``spec`` into ``out``; return the folder and its summary."""
+def build_model_dir(
+    spec: HandSpec, out: str | Path, hand: HandModel | None = None
+) -> tuple[Path, ModelSummary]:
+    """Write the model folder of ``spec`` into ``out``; return the folder and its summary.
+
+    ``hand``: ``build_model(spec)`` if the caller already has it.
+    """
     from mjhand.render import Renderer, write_png
 
     out = Path(out)
-    hand = build_model(spec)
+    hand = build_model(spec) if hand is None else hand
     model = hand.compile(scene=True)
     summary = summarize(hand)
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -34,7 +34,7 @@ from typing import Any
 import mujoco
 
 import mjhand
-from mjhand.build import build_model_dir, step_check, summarize
+from mjhand.build import build_model_dir, step_check
 from mjhand.errors import MjhandError
 from mjhand.geometry import hand_geometry
 from mjhand.io import atomic_path
@@ -176,10 +176,9 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
     }
 
     with stage("model"):
-        build_model_dir(spec, out / "model")
         hand = build_model(spec)
+        _, figures = build_model_dir(spec, out / "model", hand)
         model = hand.compile(scene=True)
-        figures = summarize(hand)
         geometry = hand_geometry(spec)
         summary["hand"] = {
             "name": figures.name,

@@ -12,7 +12,7 @@ two hinges (CMC abduction, then CMC flexion), its proximal and distal one each.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import Literal
 
@@ -86,6 +86,19 @@ class Chain:
     @property
     def joints(self) -> tuple[Joint, ...]:
         return tuple(joint for link in self.links for joint in link.joints)
+
+    def in_base_frame(self) -> Chain:
+        """The same chain with its base at the origin, unturned: positions in its base frame."""
+        base = replace(self.links[0], pos=np.zeros(3), rot=np.eye(3))
+        return replace(self, links=(base, *self.links[1:]))
+
+    def site(self, name: str) -> tuple[int, np.ndarray]:
+        """(index of the link that carries site ``name``, its position in that link [m])."""
+        for k, link in enumerate(self.links):
+            for s in link.sites:
+                if s.name == name:
+                    return k, s.pos
+        raise KeyError(name)
 
 
 @dataclass(frozen=True)

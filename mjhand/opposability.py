@@ -26,7 +26,7 @@ units; it is read as a typo for sigma / v_bar.)
 from __future__ import annotations
 
 from collections import OrderedDict
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 from scipy import ndimage
@@ -159,9 +159,7 @@ class Opposability:
                 p: swept_cells(c, radius, self._cell) for p, (c, radius) in centres.items()
             }
         thumb = geometry.chain("thumb")
-        base = replace(thumb.links[0], pos=np.zeros(3), rot=np.eye(3))
-        in_base = replace(thumb, links=(base, *thumb.links[1:]))
-        centres, radius = _centres(geometry, in_base, thumb_samples)["tip"]
+        centres, radius = _centres(geometry, thumb.in_base_frame(), thumb_samples)["tip"]
         self._thumb_centres_mm = mm_from_m(centres)
         self._radius_cells = radius / self._cell
         self._pad = int(np.ceil(self._radius_cells)) + 1

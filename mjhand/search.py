@@ -248,14 +248,8 @@ class ReachScreen:
         voxel_mm: float = 0.5,
     ) -> ReachScreen:
         thumb = geometry.chain("thumb")
-        base = replace(thumb.links[0], pos=np.zeros(3), rot=np.eye(3))
-        in_base = replace(thumb, links=(base, *thumb.links[1:]))
-        pulp_link, pulp = next(
-            (k, s.pos)
-            for k, link in enumerate(thumb.links)
-            for s in link.sites
-            if s.name == "thumb_pulp"
-        )
+        in_base = thumb.in_base_frame()
+        pulp_link, pulp = thumb.site("thumb_pulp")
         q, samples = chain_grid(geometry, in_base, rad_from_deg(thumb_step_deg))
         rot, pos = link_frames(in_base, q)[pulp_link]
         cloud = pos + rot @ pulp
@@ -275,13 +269,7 @@ class ReachScreen:
             qf, fsamples = chain_grid(geometry, chain, rad_from_deg(finger_step_deg))
             frames = link_frames(chain, qf)
             for position in POSITIONS:
-                name = f"{finger}_{position}_target"
-                k, site = next(
-                    (k, s.pos)
-                    for k, link in enumerate(chain.links)
-                    for s in link.sites
-                    if s.name == name
-                )
+                k, site = chain.site(f"{finger}_{position}_target")
                 rot, pos = frames[k]
                 targets.append(pos + rot @ site)
                 finger_slack = _step_bound(
