@@ -238,13 +238,13 @@ def _finger_chain(finger: FingerSpec) -> Chain:
     lengths = m_from_mm(np.array(finger.length_mm))
     radii = m_from_mm(np.array(finger.width_mm)) / 2.0
     palmar = _palmar(FINGER_AXIS)
-    # A target at a joint lies on the surface of the thicker of the two links meeting there.
-    joint_radius = (radii[0], max(radii[0], radii[1]), max(radii[1], radii[2]))
-    joints, sites = [], []
+    joints = []
     for k, joint in enumerate(FINGER_JOINTS):
         ranges = tuple(rad_from_deg(np.array(finger.range_deg[k])))
         joints.append((Joint(f"{finger.name}_{joint}", FINGER_AXIS.copy(), ranges),))
-        sites.append([Site(f"{finger.name}_{joint}_target", palmar * joint_radius[k])])
+    # The MCP target: the palmar surface over the MCP axis. The PIP and DIP targets are the
+    # joints' creases, which move with the flexion: mjhand.targets computes them.
+    sites: list[list[Site]] = [[Site(f"{finger.name}_mcp_target", palmar * radii[0])], [], []]
     pad = np.array([lengths[2] - radii[2], 0.0, 0.0])
     sites[2].append(Site(f"{finger.name}_tip_target", pad + palmar * radii[2]))
     sites[2].append(Site(f"{finger.name}_tip", np.array([lengths[2], 0.0, 0.0])))
@@ -281,11 +281,14 @@ def _thumb_chain(spec: HandSpec) -> Chain:
     }
     joints = [(joint["cmc_abd"], joint["cmc_flex"]), (joint["mcp"],), (joint["ip"],)]
     palmar = _palmar(joint["ip"].axis)
-    pad = np.array([lengths[2] - radii[2], 0.0, 0.0])
+    cap = np.array([lengths[2] - radii[2], 0.0, 0.0])
     sites = [
         [],
         [],
-        [Site("thumb_pulp", pad + palmar * radii[2]), Site("thumb_tip", lengths[2] * _X)],
+        [
+            Site("thumb_pulp", cap + radii[2] * pulp_direction(palmar, thumb.pulp_deg)),
+            Site("thumb_tip", lengths[2] * _X),
+        ],
     ]
     return _serial_chain(
         "thumb", thumb.base_mm, thumb.theta_z_deg, THUMB_LINKS, lengths, radii, joints, sites
@@ -293,6 +296,12 @@ def _thumb_chain(spec: HandSpec) -> Chain:
 
 
 _X = np.array([1.0, 0.0, 0.0])
+
+
+def pulp_direction(palmar: np.ndarray, pulp_deg: float) -> np.ndarray:
+    """From the distal end cap's centre toward the pulp: ``pulp_deg`` from ``palmar`` to x."""
+    angle = rad_from_deg(pulp_deg)
+    return math.cos(angle) * palmar + math.sin(angle) * _X
 
 
 def _palmar(flexion_axis: np.ndarray) -> np.ndarray:

@@ -25,6 +25,7 @@ import numpy as np
 
 from mjhand.contacts import GeomPair, collision_pairs, pair_distances
 from mjhand.errors import ModelError
+from mjhand.targets import TargetPoint, target_point
 
 FINGERS = ("index", "middle", "ring", "little")
 CHAIN_JOINTS = {
@@ -43,7 +44,10 @@ class IKSettings:
     """Solver settings. Lengths in [m], angles in [rad]."""
 
     tol: float = 1e-3
-    """Pulp-to-target distance at which a start stops [m]."""
+    """Largest pulp-to-target distance that counts as reached [m]."""
+    converge: float = 0.25e-3
+    """A start iterates until the pulp is this close [m], well inside ``tol``, so that a
+    verdict does not sit on the tolerance."""
     eps: float = 0.5e-3
     """Accepted overlap between thumb and hand geoms (soft finger surfaces) [m]."""
     max_step: float = np.radians(1.5)
@@ -86,6 +90,28 @@ class ContactCheck(NamedTuple):
             and self.within_limits
             and self.coupling_error < 1e-6
         )
+
+
+class ContactTask(mink.Task):
+    """The thumb site onto a target point: error p_site - p_target, Jacobian J_site - J_target.
+
+    The target may move on its link with the configuration (a crease): its Jacobian
+    includes that motion (:meth:`TargetPoint.jacobian`). Its norm is the Euclidean distance.
+    """
+
+    def __init__(self, model: mujoco.MjModel, site: str, target: TargetPoint):
+        super().__init__(cost=np.ones(3), gain=1.0)
+        self.model, self.site, self.target = model, model.site(site).id, target
+
+    def compute_error(self, configuration: mink.Configuration) -> np.ndarray:
+        data = configuration.data
+        return data.site_xpos[self.site] - self.target.position(self.model, data)
+
+    def compute_jacobian(self, configuration: mink.Configuration) -> np.ndarray:
+        data = configuration.data
+        jac = np.zeros((3, self.model.nv))
+        mujoco.mj_jacSite(self.model, data, jac, None, self.site)
+        return jac - self.target.jacobian(self.model, data)
 
 
 class TendonConfiguration(mink.Configuration):
@@ -141,20 +167,19 @@ class ContactIK:
         bodies = {name: {model.body(b).id for b in bs} for name, bs in CHAIN_BODIES.items()}
         bodies["palm"] = {model.body("palm").id}
         self._geoms = {
-            name: [g for g in range(model.ngeom) if model.geom_bodyid[g] in ids]
+            name: [
+                g
+                for g in range(model.ngeom)
+                if model.geom_bodyid[g] in ids
+                and (model.geom_contype[g] or model.geom_conaffinity[g])
+            ]
             for name, ids in bodies.items()
         }
-        thumb = set(self._geoms["thumb"])
-        hand = {g for name, gs in self._geoms.items() if name != "thumb" for g in gs}
         self.pairs: list[GeomPair] = collision_pairs(model)
-        """Every geom pair MuJoCo's collision detection considers."""
-        self.thumb_pairs: list[GeomPair] = [
-            p
-            for p in self.pairs
-            if (p.geom1 in thumb and p.geom2 in hand) or (p.geom2 in thumb and p.geom1 in hand)
-        ]
+        """Every geom pair MuJoCo's collision detection considers: the verdict checks all."""
         self._config_limit = mink.ConfigurationLimit(model, gain=0.95)
         self._equality = mink.EqualityConstraintTask(model, cost=1.0)
+        self._targets: dict[str, TargetPoint] = {}
 
     # -- checks --------------------------------------------------------------------------
 
@@ -165,9 +190,17 @@ class ContactIK:
             q[follower] = ratio * q[leader]
         return q
 
-    def check(self, q: np.ndarray, site_a: str, site_b: str) -> ContactCheck:
+    def target(self, name: str) -> TargetPoint:
+        """The target point called ``name`` (a site, or a crease; see :mod:`mjhand.targets`)."""
+        if name not in self._targets:
+            self._targets[name] = target_point(self.model, name)
+        return self._targets[name]
+
+    def check(self, q: np.ndarray, site: str, target: str) -> ContactCheck:
         """Re-check a pose in a fresh ``MjData`` with ``mj_forward``."""
-        return verify_contact(self.model, q, site_a, site_b, self.thumb_pairs, self.couplings)
+        return verify_contact(
+            self.model, q, site, self.target(target), self.pairs, self.couplings
+        )
 
     # -- solving -------------------------------------------------------------------------
 
@@ -179,32 +212,36 @@ class ContactIK:
         rng: np.random.Generator,
         thumb_site: str = PULP,
     ) -> tuple[IKSolution, ContactCheck]:
-        """Bring ``thumb_site`` (the pulp by default) onto the site ``target``.
+        """Bring ``thumb_site`` (the pulp by default) onto the target ``target``.
 
         Args:
-            target: a site name (on ``finger``, or on the palm when ``finger`` is None).
+            target: a target name: a site (on ``finger``, or on the palm when ``finger`` is
+                None) or a crease ``<finger>_<pip|dip>_target``.
             finger: the opposed finger that moves with the thumb, or None (thumb alone).
             q_start: the given start [rad]; non-moving fingers stay where it puts them.
             rng: source of the random starts tried after the given one.
 
         Returns:
-            The best solution (reached first; else the smallest error) and its check.
+            The best solution (reached first, then the smallest error) and its check. Starts
+            are tried until one reaches the target within ``settings.converge``.
         """
-        _require(self.model, mujoco.mjtObj.mjOBJ_SITE, [target, thumb_site])
+        _require(self.model, mujoco.mjtObj.mjOBJ_SITE, [thumb_site])
+        point = self.target(target)
         moving = list(CHAIN_JOINTS["thumb"]) + (list(CHAIN_JOINTS[finger]) if finger else [])
+        s = self.settings
         best: tuple[IKSolution, ContactCheck] | None = None
         total = 0
         for name, q0 in self._starts(q_start, moving, target, rng, thumb_site):
-            q, iterations = self._solve_from(q0, target, moving, thumb_site)
+            q, iterations = self._solve_from(q0, point, moving, finger, thumb_site)
             total += iterations
             check = self.check(q, thumb_site, target)
-            ok = check.reached(self.settings.tol, self.settings.eps)
+            ok = check.reached(s.tol, s.eps)
             if best is None or (ok, -check.error) > (
-                best[1].reached(self.settings.tol, self.settings.eps),
+                best[1].reached(s.tol, s.eps),
                 -best[1].error,
             ):
                 best = (IKSolution(q, total, name), check)
-            if ok:
+            if ok and check.error <= s.converge:
                 break
         assert best is not None
         return best[0]._replace(iterations=total), best[1]
@@ -231,15 +268,33 @@ class ContactIK:
             starts.append((f"random{k}", q))
         return starts
 
+    def _collision_limit(self, finger: str | None) -> mink.CollisionAvoidanceLimit:
+        """Thumb against the rest of the hand, and the moving finger against the others."""
+        s, model = self.settings, self.model
+        names = {k: [model.geom(g).name for g in gs] for k, gs in self._geoms.items()}
+        pairs = [(names["thumb"], [g for k, gs in names.items() if k != "thumb" for g in gs])]
+        if finger:
+            others = [g for k, gs in names.items() if k not in ("thumb", finger) for g in gs]
+            pairs.append((names[finger], others))
+        return mink.CollisionAvoidanceLimit(
+            model,
+            geom_pairs=pairs,
+            gain=0.85,
+            minimum_distance_from_collisions=-(s.eps - 0.1e-3),
+            collision_detection_distance=s.detection_distance,
+        )
+
     def _solve_from(
-        self, q0: np.ndarray, target: str, moving: list[str], thumb_site: str
+        self,
+        q0: np.ndarray,
+        target: TargetPoint,
+        moving: list[str],
+        finger: str | None,
+        thumb_site: str,
     ) -> tuple[np.ndarray, int]:
         s, model = self.settings, self.model
         configuration = TendonConfiguration(model, q0)
-        pulp, goal = model.site(thumb_site).id, model.site(target).id
-        task = mink.RelativeFrameTask(
-            thumb_site, "site", target, "site", position_cost=1.0, orientation_cost=0.0, gain=1.0
-        )
+        task = ContactTask(model, thumb_site, target)
         frozen = [
             int(model.jnt_dofadr[model.joint(j).id])
             for chain in CHAIN_JOINTS.values()
@@ -249,43 +304,21 @@ class ContactIK:
         constraints = [self._equality]
         if frozen:
             constraints.append(mink.DofFreezingTask(model, dof_indices=frozen))
-        moving_geoms = [model.geom(g).name for g in self._geoms["thumb"]]
-        other_geoms = [
-            model.geom(g).name
-            for name, gs in self._geoms.items()
-            if name != "thumb"
-            for g in gs
-            if model.geom_contype[g] or model.geom_conaffinity[g]
-        ]
         limits = [
             self._config_limit,
             mink.VelocityLimit(model, {j: s.max_step for j in moving}),
-            mink.CollisionAvoidanceLimit(
-                model,
-                geom_pairs=[(moving_geoms, other_geoms)],
-                gain=0.85,
-                minimum_distance_from_collisions=-(s.eps - 0.1e-3),
-                collision_detection_distance=s.detection_distance,
-            ),
+            self._collision_limit(finger),
         ]
         best, best_iteration = np.inf, 0
         iteration = 0
         for iteration in range(s.max_iterations):
-            error = float(
-                np.linalg.norm(
-                    configuration.data.site_xpos[pulp] - configuration.data.site_xpos[goal]
-                )
-            )
-            if error <= s.tol:
+            error = float(np.linalg.norm(task.compute_error(configuration)))
+            if error <= s.converge:
                 break
             if error < best - s.stall_progress:
                 best, best_iteration = error, iteration
             elif iteration - best_iteration > s.stall_iterations:
                 break
-            # Target: the current relative rotation with zero translation, so the task error
-            # is exactly the pulp-to-target vector (its norm the Euclidean distance).
-            relative = configuration.get_transform(thumb_site, "site", target, "site")
-            task.set_target(mink.SE3.from_rotation(relative.rotation()))
             velocity = mink.solve_ik(
                 configuration,
                 [task],
@@ -310,29 +343,31 @@ class ContactIK:
 
     def _min_distance(self, data: mujoco.MjData) -> float:
         return float(
-            pair_distances(
-                self.model, data, self.thumb_pairs, self.settings.detection_distance
-            ).min()
+            pair_distances(self.model, data, self.pairs, self.settings.detection_distance).min()
         )
 
 
 def verify_contact(
     model: mujoco.MjModel,
     q: np.ndarray,
-    site_a: str,
-    site_b: str,
-    pairs: list[GeomPair],
+    site: str,
+    target: TargetPoint | str,
+    pairs: list[GeomPair] | None = None,
     couplings: list[tuple[int, int, float]] | None = None,
 ) -> ContactCheck:
     """Measure a pose in a fresh ``MjData`` after ``mj_forward``.
 
-    Distance between the two sites from ``site_xpos``, the smallest signed distance of
-    ``pairs`` from MuJoCo's collision detection, joint limits and couplings.
+    Distance between the site and the target point (a site, or a crease computed at this
+    pose), the smallest signed distance of ``pairs`` (default: every pair MuJoCo's collision
+    detection considers) from ``mj_geomDistance``, joint limits and couplings.
     """
+    if isinstance(target, str):
+        target = target_point(model, target)
+    pairs = collision_pairs(model) if pairs is None else pairs
     data = mujoco.MjData(model)
     data.qpos[:] = q
     mujoco.mj_forward(model, data)
-    error = float(np.linalg.norm(data.site(site_a).xpos - data.site(site_b).xpos))
+    error = float(np.linalg.norm(data.site(site).xpos - target.position(model, data)))
     distances = pair_distances(model, data, pairs, 0.05)
     k = int(np.argmin(distances))
     closest = (model.geom(pairs[k].geom1).name, model.geom(pairs[k].geom2).name)

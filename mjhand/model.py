@@ -23,7 +23,13 @@ from dm_control import mjcf
 from mjhand.contacts import collision_pairs, pair_distances
 from mjhand.errors import ModelError
 from mjhand.geometry import MOUNT_POS, MOUNT_ROT, Chain, HandGeometry, hand_geometry
-from mjhand.kinematics import expand_actuated, sample_configurations, site_positions
+from mjhand.kinematics import (
+    chain_grid,
+    expand_actuated,
+    link_frames,
+    sample_configurations,
+    site_positions,
+)
 from mjhand.spec import HandSpec
 from mjhand.units import m_from_mm, rad_from_deg
 
@@ -35,6 +41,12 @@ SCENE_FILE = "scene.xml"
 
 CAMERAS = ("front", "palm", "side", "back", "perspective")
 """Named cameras, fixed to the palm so that they follow the hand."""
+
+CONTACT_SITES = {
+    "thumb": ("thumb_pulp",),
+    **{f: (f"{f}_tip_target",) for f in ("index", "middle", "ring", "little")},
+}
+"""Per chain, the site its pad visual is centred on."""
 
 _PRECISION = 10
 _SITE_SIZE = 0.0015
@@ -270,7 +282,14 @@ def _add_chain(palm: mjcf.Element, chain: Chain, range_classes: dict) -> None:
             material="joint",
         )
         if last:
-            pad_center = np.array([link.capsule_end, 0.0, 0.0]) + link.palmar * link.radius * 0.35
+            # The pad is centred on the chain's contact point: the pulp on the thumb, the
+            # middle of the fingertip pad on a finger.
+            contact = next(
+                site.pos for site in link.sites if site.name in CONTACT_SITES[chain.name]
+            )
+            pad_dir = contact - np.array([link.capsule_end, 0.0, 0.0])
+            pad_dir /= np.linalg.norm(pad_dir)
+            pad_center = np.array([link.capsule_end, 0.0, 0.0]) + pad_dir * link.radius * 0.35
             body.add(
                 "geom",
                 name=f"{link.body}_pad_visual",
@@ -278,7 +297,7 @@ def _add_chain(palm: mjcf.Element, chain: Chain, range_classes: dict) -> None:
                 type="ellipsoid",
                 pos=pad_center,
                 size=[link.radius * 0.75, link.radius * 0.75, link.radius * 0.72],
-                zaxis=link.palmar,
+                zaxis=pad_dir,
                 material="pad",
             )
         for site in link.sites:
@@ -340,18 +359,29 @@ def _cameras(geometry: HandGeometry) -> list[dict]:
     return cameras
 
 
+HOME_STEP_DEG = 5.0
+"""Grid step of the home pose search over the thumb's three DoFs [deg]."""
+HOME_CLEARANCE_MM = 1.0
+_HOME_OFFSET_MM = 5.0
+"""How far beside the index's radial surface the home pose aims the pulp [mm]."""
+
+
 def _home_configuration(geometry: HandGeometry, hand_xml: str) -> np.ndarray:
     """Actuated joint angles of the ``home`` pose [rad].
 
-    Fingers extended (0 deg). The thumb swings toward the palmar side (cmc_abd at the top of
-    its range) and opens out of the palm (cmc_flex) by the smallest angle, in 1 deg steps,
-    that keeps it at least 1 mm from every other geom both at home and with the four fingers
-    fully flexed: from home every finger can close without touching the thumb.
+    Fingers extended (0 deg). The thumb rests beside the index, its pad toward the index's
+    radial side, at least 1 mm from every other geom both at home and with the four fingers
+    fully flexed (so from home every finger can close without touching it). Found by a
+    search of the thumb's joint space, whatever its axes: on a grid of its three DoFs,
+    configurations are ranked by how far the pulp is from a point 5 mm beside the middle of
+    the index's proximal phalanx plus how far the pad turns away from that point, and the
+    best one MuJoCo finds clear is kept.
     """
     model = mujoco.MjModel.from_xml_string(hand_xml)
     data = mujoco.MjData(model)
     pairs = collision_pairs(model)
-    thumb_bodies = {model.body(link.body).id for link in geometry.chain("thumb").links}
+    thumb = geometry.chain("thumb")
+    thumb_bodies = {model.body(link.body).id for link in thumb.links}
     thumb_pairs = [
         p
         for p in pairs
@@ -359,30 +389,65 @@ def _home_configuration(geometry: HandGeometry, hand_xml: str) -> np.ndarray:
         != (model.geom_bodyid[p.geom2] in thumb_bodies)
     ]
     names = [a.name for a in geometry.actuators]
-    abd, flex = names.index("thumb_abd"), names.index("thumb_flex")
+    thumb_dofs = [names.index(n) for n in ("thumb_abd", "thumb_flex", "thumb_curl")]
     fingers = [names.index(f.name) for f in geometry.spec.fingers]
+    margin = m_from_mm(HOME_CLEARANCE_MM)
     home = np.array([a.range[0] for a in geometry.actuators])
-    home[abd] = geometry.actuators[abd].range[1]
-    lo, hi = geometry.actuators[flex].range
-    margin = m_from_mm(1.0)
-    for angle in np.arange(lo, hi + 1e-9, rad_from_deg(1.0)):
-        home[flex] = angle
-        fist = home.copy()
-        fist[fingers] = [geometry.actuators[k].range[1] for k in fingers]
+    fist = home.copy()
+    fist[fingers] = [geometry.actuators[i].range[1] for i in fingers]
+    # The pairs without the thumb do not depend on it: check them once, at home.
+    data.qpos[:] = expand_actuated(geometry, home)[0]
+    mujoco.mj_forward(model, data)
+    others = [p for p in pairs if p not in set(thumb_pairs)]
+    fingers_clear = not others or pair_distances(model, data, others, margin).min() >= margin
+    q_thumb, _ = chain_grid(geometry, thumb, rad_from_deg(HOME_STEP_DEG))
+    joints = [j.name for j in thumb.joints]
+    leaders = [joints.index(joint) for joint in _actuated_joints(geometry)]
+    # The fist rules out most configurations: check it first.
+    for k in np.argsort(_home_cost(geometry, q_thumb), kind="stable") if fingers_clear else []:
         clear = True
-        for u, checked in ((home, pairs), (fist, thumb_pairs)):
+        for u in (fist, home):
+            u[thumb_dofs] = q_thumb[k, leaders]
             data.qpos[:] = expand_actuated(geometry, u)[0]
             mujoco.mj_forward(model, data)
-            clear = clear and pair_distances(model, data, checked, margin).min() >= margin
+            if pair_distances(model, data, thumb_pairs, margin).min() < margin:
+                clear = False
+                break
         if clear:
             return home.copy()
-    thumb = geometry.spec.thumb
-    base = ", ".join(f"{v:g}" for v in thumb.base_mm)
+    base = ", ".join(f"{v:g}" for v in geometry.spec.thumb.base_mm)
     raise ModelError(
         f"hand {geometry.spec.name!r}: no home pose with the thumb base ({base}) mm, "
-        f"{thumb.theta_z_deg:g} deg: at every cmc_flex the thumb comes within 1 mm of the "
-        "palm or a finger, or the fingers of each other"
+        f"{geometry.spec.thumb.theta_z_deg:g} deg: at every thumb configuration (a "
+        f"{HOME_STEP_DEG:g} deg grid) the thumb comes within 1 mm of the palm or a finger, or "
+        "the fingers of each other"
     )
+
+
+def _actuated_joints(geometry: HandGeometry) -> list[str]:
+    """The thumb joints its three actuators drive, in actuator order."""
+    by_name = {a.name: a.joint for a in geometry.actuators}
+    return [by_name[n] for n in ("thumb_abd", "thumb_flex", "thumb_curl")]
+
+
+def _home_cost(geometry: HandGeometry, q_thumb: np.ndarray) -> np.ndarray:
+    """Per thumb configuration: pulp-to-goal distance [m] plus 10 mm per unit of pad turn."""
+    thumb, index = geometry.chain("thumb"), geometry.chain("index")
+    k, pulp = thumb.site("thumb_pulp")
+    distal = thumb.links[k]
+    cap = np.array([distal.capsule_end, 0.0, 0.0])
+    rot, pos = link_frames(thumb, q_thumb)[k]
+    p_pulp = pos + rot @ pulp
+    n_pulp = rot @ ((pulp - cap) / np.linalg.norm(pulp - cap))
+    proximal = index.links[0]
+    side = np.array([0.0, 1.0, 0.0])  # radial, toward the thumb, in the finger frame
+    local = proximal.length / 2 * np.array([1.0, 0.0, 0.0])
+    local = local + (proximal.radius + m_from_mm(_HOME_OFFSET_MM)) * side
+    goal = proximal.pos + proximal.rot @ local
+    to_goal = goal - p_pulp
+    distance = np.linalg.norm(to_goal, axis=1)
+    facing = np.einsum("ni,ni->n", n_pulp, to_goal) / np.maximum(distance, 1e-9)
+    return distance + m_from_mm(10.0) * (1.0 - facing)
 
 
 def scene_xml(model_name: str, hand_file: str = HAND_FILE) -> str:

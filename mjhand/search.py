@@ -56,6 +56,7 @@ from mjhand.opposability import FINGERS, Opposability
 from mjhand.placement import hand_length_mm
 from mjhand.runner import Done, Runner
 from mjhand.spec import HandSpec, _Reader, read_text
+from mjhand.targets import CREASE_JOINTS, chain_target
 from mjhand.units import m_from_mm, mm_from_m, rad_from_deg
 
 SPACE_DIR = Path(__file__).parent / "spaces"
@@ -191,11 +192,13 @@ def _levers(chain, link_index: int, local: np.ndarray) -> list[float]:
     """Per joint of ``chain``: an upper bound on its distance to a point of link ``link_index``.
 
     A joint sits at its link's origin; links are consecutive along x, so the point is at most
-    the lengths between plus its distance from its own link's origin away [m].
+    the lengths between plus its distance from its own link's origin away [m]. ``local`` is
+    the point in its link's frame, (3,) or (N, 3) for a point that moves on the link.
     """
     out = []
+    radius = float(np.linalg.norm(np.atleast_2d(local), axis=-1).max())
     for k, link in enumerate(chain.links):
-        reach = sum(chain.links[m].length for m in range(k, link_index)) + np.linalg.norm(local)
+        reach = sum(chain.links[m].length for m in range(k, link_index)) + radius
         out.extend([reach if k <= link_index else 0.0] * len(link.joints))
     return out
 
@@ -269,11 +272,18 @@ class ReachScreen:
             qf, fsamples = chain_grid(geometry, chain, rad_from_deg(finger_step_deg))
             frames = link_frames(chain, qf)
             for position in POSITIONS:
-                k, site = chain.site(f"{finger}_{position}_target")
+                k, local = chain_target(chain, position)
                 rot, pos = frames[k]
-                targets.append(pos + rot @ site)
+                points = local(qf)
+                targets.append(pos + np.einsum("nij,nj->ni", rot, points))
+                levers = _levers(chain, k, points)
+                if position in CREASE_JOINTS:
+                    # A crease also slides on its link as its joint turns: add its speed.
+                    fine = np.linspace(*chain.joints[k].range, 1001)
+                    speed = np.linalg.norm(np.diff(local(np.repeat(fine[:, None], 3, 1)), axis=0))
+                    levers[k] += float(speed.max() / (fine[1] - fine[0]))
                 finger_slack = _step_bound(
-                    geometry, chain, _levers(chain, k, site), _grid_steps(chain, fsamples)
+                    geometry, chain, levers, _grid_steps(chain, fsamples)
                 )
                 # Voxel centres stand for both points: each may be half a diagonal away.
                 slack.append(thumb_slack + finger_slack + math.sqrt(3.0) * voxel)

@@ -119,6 +119,9 @@ class ThumbSpec:
         range_deg: joint ranges [deg].
         coupling_ip: IP transmission ratio to the MCP (through a tendon).
         axis: joint axes in the thumb base frame at the zero pose (unit vectors).
+        pulp_deg: where the thumb's contact point (its pulp) sits on the distal end cap:
+            the angle from the cap's palmar side toward the tip [deg] (0: the middle of the
+            pad's side, 90: the very tip).
     """
 
     base_mm: tuple[float, float, float]
@@ -128,6 +131,7 @@ class ThumbSpec:
     range_deg: ThumbRanges
     coupling_ip: float
     axis: ThumbAxes
+    pulp_deg: float
 
 
 @dataclass(frozen=True)
@@ -307,6 +311,7 @@ def spec_toml(spec: HandSpec, comments: Sequence[str] = ()) -> str:
         + _inline({j: tuple(r) for j, r in zip(THUMB_JOINTS, t.range_deg, strict=True)}),
         f"coupling = {_inline({'ip': t.coupling_ip})}",
         f"axis = {_inline(dict(zip(THUMB_JOINTS, t.axis, strict=True)))}",
+        f"pulp_deg = {_num(t.pulp_deg)}",
         "",
         "[palm]",
         f"clearance_mm = {_num(spec.palm.clearance_mm)}",
@@ -528,7 +533,7 @@ class _Reader:
 
     def thumb(self, value: Any) -> ThumbSpec:
         required = ("base_mm", "theta_z_deg", "length_mm", "width_mm", "range_deg")
-        required += ("coupling", "axis")
+        required += ("coupling", "axis", "pulp_deg")
         table = self.table(value, "thumb", required)
         length = ThumbLinks(*self.links(table["length_mm"], "thumb.length_mm", THUMB_LINKS, "mm"))
         width = ThumbLinks(*self.links(table["width_mm"], "thumb.width_mm", THUMB_LINKS, "mm"))
@@ -553,6 +558,7 @@ class _Reader:
             range_deg=ranges,
             coupling_ip=coupling_ip,
             axis=axes,
+            pulp_deg=self.number(table["pulp_deg"], "thumb.pulp_deg", 0.0, 90.0, unit="deg"),
         )
 
     def axis(self, value: Any, path: str, joint: str) -> tuple[float, float, float]:

@@ -63,8 +63,10 @@ def test_sites_and_cameras(scene_model):
     m = scene_model
     sites = set(_names(m, mujoco.mjtObj.mjOBJ_SITE, m.nsite))
     for finger in FINGERS:
-        for position in ("mcp", "pip", "dip", "tip"):
+        for position in ("mcp", "tip"):
             assert f"{finger}_{position}_target" in sites
+        # The PIP and DIP targets are creases that move with the joint: not sites.
+        assert not {f"{finger}_pip_target", f"{finger}_dip_target"} & sites
         assert f"{finger}_tip" in sites and f"{finger}_nail" in sites
     assert {"thumb_pulp", "thumb_tip"} <= sites
     assert all(m.site_group[i] >= 3 for i in range(m.nsite)), "sites must be hidden"
@@ -121,18 +123,18 @@ def _settle(model, data, seconds=1.0):
 
 @pytest.mark.parametrize("actuator", ACTUATORS)
 def test_each_actuator_drives_its_joints(hand, scene_model, home_data, actuator):
-    """From home, drive one actuator to its upper limit; its joints, and only they, move.
+    """From home, drive one actuator across its range; its joints, and only they, move.
 
-    ``thumb_abd`` already sits at its upper limit at home; it is driven to its lower limit
-    instead, where the thumb swings into the palm plane and stops on the palm.
+    An actuator at the top of its range at home (``thumb_flex``: the thumb stands out in
+    front of the palm) is driven a quarter of its range back instead: farther, the thumb
+    lands on the flexed-in fingers' side.
     """
     m, d = scene_model, home_data
     a = m.actuator(actuator).id
     lo, hi = m.actuator_ctrlrange[a]
     leader = m.actuator(actuator).trnid[0]
     start = d.qpos.copy()
-    at_top = np.isclose(d.ctrl[a], hi)
-    target = lo if at_top else hi
+    target = hi - (hi - lo) / 4 if np.isclose(d.ctrl[a], hi) else hi
     d.ctrl[a] = target
     _settle(m, d)
     ratio = {
@@ -140,17 +142,12 @@ def test_each_actuator_drives_its_joints(hand, scene_model, home_data, actuator)
     }
     moved = {m.joint(leader).name, *ratio}
     travel = abs(d.qpos[m.jnt_qposadr[leader]] - start[m.jnt_qposadr[leader]])
-    if at_top:
-        assert travel > np.radians(10.0)
-        assert d.ncon > 0, "stopped short of its limit without touching anything"
-    else:
-        assert abs(d.qpos[m.jnt_qposadr[leader]] - target) < np.radians(3.0)
+    assert abs(d.qpos[m.jnt_qposadr[leader]] - target) < np.radians(3.0)
     for j in range(m.njnt):
         change = abs(d.qpos[m.jnt_qposadr[j]] - start[m.jnt_qposadr[j]])
         if m.joint(j).name in moved:
             assert change > 0.8 * travel * ratio.get(m.joint(j).name, 1.0)
         else:
-            # A contact may nudge the others a little (thumb_abd pressing on the palm).
             assert change < np.radians(2.0), m.joint(j).name
     assert sum(w.number for w in d.warning) == 0
 

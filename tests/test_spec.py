@@ -123,8 +123,16 @@ BAD_SPECS = {
         "joints.armature_kg_m2 = 0.0: out of range; accepted: > 0",
     ),
     "flexion axis along the thumb": (
-        ("cmc_flex = [0.0, 0.0, -1.0]", "cmc_flex = [1.0, 0.0, 0.0]"),
+        ("cmc_flex = [-0.1262, 0.8482, -0.5144]", "cmc_flex = [1.0, 0.0, 0.0]"),
         "thumb.axis.cmc_flex = [1.0, 0.0, 0.0]: (nearly) parallel",
+    ),
+    "pulp past the tip": (
+        ("pulp_deg = 70.0", "pulp_deg = 95.0"),
+        "thumb.pulp_deg = 95.0: out of range; accepted: >= 0 and <= 90 deg",
+    ),
+    "missing pulp": (
+        ("pulp_deg = 70.0", ""),
+        "thumb.pulp_deg: missing",
     ),
     "distal shorter than its radius": (
         ("distal = 15.7", "distal = 5.0"),
