@@ -18,7 +18,7 @@ import numpy as np
 from mjhand import __version__
 from mjhand.kinematics import site_positions
 from mjhand.model import HAND_FILE, SCENE_FILE, HandModel, build_model
-from mjhand.spec import HandSpec, spec_text
+from mjhand.spec import THUMB_JOINTS, HandSpec, spec_text
 from mjhand.units import deg_from_rad, mm_from_m
 
 IMAGE_FILE = "hand.png"
@@ -150,7 +150,32 @@ def model_card(hand: HandModel, model: mujoco.MjModel, summary: ModelSummary) ->
     for joint in geometry.joints:
         lo, hi = deg_from_rad(np.array(joint.range))
         lines.append(f"| `{joint.name}` | {lo:g} .. {hi:g} | {drivers[joint.name]} |")
+    home = {
+        joint.name: float(deg_from_rad(q))
+        for joint, q in zip(geometry.joints, model.key("home").qpos, strict=True)
+    }
     lines += [
+        "",
+        "### Thumb",
+        "",
+        "Axes in the thumb base frame at the zero pose (x along the extended thumb, "
+        f"{spec.thumb.theta_z_deg:g} deg from the hand x axis; z the hand's dorsal normal); "
+        "a positive angle turns by the right-hand rule.",
+        "",
+        "| joint | axis | what it does | home [deg] |",
+        "|---|---|---|---|",
+    ]
+    for name, axis in zip(THUMB_JOINTS, spec.thumb.axis, strict=True):
+        lines.append(
+            f"| `thumb_{name}` | ({', '.join(f'{v:.4f}' for v in axis)}) | "
+            f"{THUMB_ROLES[name]} | {home[f'thumb_{name}']:.0f} |"
+        )
+    lines += [
+        "",
+        f"The pulp (`thumb_pulp`), the thumb's contact point, sits on the distal end cap "
+        f"{spec.thumb.pulp_deg:g} deg from its palmar side toward the tip. The Kapandji PIP "
+        "and DIP targets are the joints' palmar creases, computed at each flexion "
+        "(`mjhand.targets`), not sites.",
         "",
         f"Every joint: armature {spec.joints.armature_kg_m2:g} kg m^2, damping "
         f"{spec.joints.damping_nms_per_rad:g} N m s/rad.",
@@ -213,6 +238,14 @@ def model_card(hand: HandModel, model: mujoco.MjModel, summary: ModelSummary) ->
 def _tuple(values) -> str:
     return "(" + ", ".join(f"{v:g}" for v in values) + ")"
 
+
+THUMB_ROLES = {
+    "cmc_abd": "swings the thumb's working plane from the radial side toward the little finger",
+    "cmc_flex": "palmar abduction: lifts the metacarpal out of the palm plane, in front of it",
+    "mcp": "counter-flexion toward the fingers' palmar surfaces (opposition)",
+    "ip": "follows the MCP through the tendon",
+}
+"""What each thumb joint does, in a hand designer's words (model card, README)."""
 
 COUPLING_TOL_RAD = 0.02
 """Largest follower - ratio * leader error a coupling may show while driven [rad]."""

@@ -198,9 +198,7 @@ class ContactIK:
 
     def check(self, q: np.ndarray, site: str, target: str) -> ContactCheck:
         """Re-check a pose in a fresh ``MjData`` with ``mj_forward``."""
-        return verify_contact(
-            self.model, q, site, self.target(target), self.pairs, self.couplings
-        )
+        return verify_contact(self.model, q, site, self.target(target), self.pairs, self.couplings)
 
     # -- solving -------------------------------------------------------------------------
 

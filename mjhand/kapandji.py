@@ -27,7 +27,8 @@ import mujoco
 import numpy as np
 
 from mjhand.errors import MjhandError
-from mjhand.ik import FINGERS, ContactIK, IKSettings
+from mjhand.ik import CHAIN_BODIES, FINGERS, ContactIK, IKSettings
+from mjhand.targets import target_point
 from mjhand.units import deg_from_rad, mm_from_m
 
 POSITIONS = ("mcp", "pip", "dip", "tip")
@@ -74,13 +75,18 @@ class TargetResult:
     """The opposed finger's MCP (PIP and DIP follow)."""
     iterations: int
     seconds: float
+    paper: PaperCriterion | None = None
+    """The paper's own criterion at this pose (None for the clinical-only positions)."""
 
     @property
     def site(self) -> str:
+        """The target's name (a site, or a crease computed by :mod:`mjhand.targets`)."""
+        if self.position.endswith("_target"):
+            return self.position
         return f"{self.finger}_{self.position}_target"
 
     def as_dict(self) -> dict:
-        return {
+        out = {
             "finger": self.finger,
             "position": self.position,
             "reached": self.reached,
@@ -91,14 +97,38 @@ class TargetResult:
             "q_finger_deg": round(self.q_finger_deg, 4),
             "iterations": self.iterations,
         }
+        if self.paper is not None:
+            out["paper_criterion"] = self.paper.as_dict()
+        return out
+
+
+class PaperCriterion(NamedTuple):
+    """The paper's check (design-method.md 5a): the pulp on the target and the thumb-tip
+    sphere (r_t) at least r_t + r_f - eps from the finger's sphere (r_f) at the target.
+
+    The thumb-tip sphere is the distal end cap's; a finger's is its distal end cap's at the
+    tip, and at a joint the joint's width (the thicker of the links meeting there) around
+    the joint centre. Lengths in [mm].
+    """
+
+    passed: bool
+    sphere_distance_mm: float
+    required_mm: float
+
+    def as_dict(self) -> dict:
+        return {
+            "passed": self.passed,
+            "sphere_distance_mm": round(self.sphere_distance_mm, 4),
+            "required_mm": round(self.required_mm, 4),
+        }
 
 
 @dataclass(frozen=True)
 class KapandjiResult:
     thumb_base: ThumbBase | None
     targets: tuple[TargetResult, ...]
-    clinical: tuple[tuple[int, bool], ...]
-    """(Kapandji position, reached) for positions 1..10."""
+    clinical: tuple[tuple[int, TargetResult], ...]
+    """(Kapandji position, its result) for positions 1..10."""
     tol_mm: float
     eps_mm: float
     seed: int
@@ -108,14 +138,19 @@ class KapandjiResult:
         return sum(t.reached for t in self.targets)
 
     @property
+    def paper_reached(self) -> int:
+        """Targets that pass the paper's own (sphere) criterion."""
+        return sum(t.paper is not None and t.paper.passed for t in self.targets)
+
+    @property
     def passed(self) -> bool:
         return self.reached == len(self.targets) > 0
 
     @property
     def kapandji_score(self) -> int:
         score = 0
-        for position, reached in self.clinical:
-            if not reached:
+        for position, result in self.clinical:
+            if not result.reached:
                 break
             score = position
         return score
@@ -138,30 +173,49 @@ class KapandjiResult:
             "reached": self.reached,
             "passed": self.passed,
             "kapandji_score": self.kapandji_score,
-            "clinical_positions": [{"position": p, "reached": r} for p, r in self.clinical],
+            "paper_criterion_reached": self.paper_reached,
+            "clinical_positions": [
+                {
+                    "position": p,
+                    "site": r.site,
+                    "reached": r.reached,
+                    "error_mm": round(r.error_mm, 4),
+                    "min_distance_mm": round(r.min_distance_mm, 4),
+                }
+                for p, r in self.clinical
+            ],
         }
 
     def table(self) -> str:
-        """The 16-row table a person reads."""
+        """The 16-row table a person reads, then the clinical positions."""
         lines = [
             f"{'finger':7s} {'target':6s} {'reached':7s} {'error mm':>9s} {'min dist mm':>11s} "
-            f"{'thumb abd/flex/mcp deg':>23s} {'finger deg':>10s} {'iters':>5s}"
+            f"{'paper':>5s} {'thumb abd/flex/mcp deg':>23s} {'finger deg':>10s} {'iters':>5s}"
         ]
         for t in self.targets:
             thumb = "/".join(f"{v:.1f}" for v in t.q_thumb_deg)
+            paper = "-" if t.paper is None else ("yes" if t.paper.passed else "NO")
             lines.append(
                 f"{t.finger:7s} {t.position:6s} {'yes' if t.reached else 'NO':7s} "
-                f"{t.error_mm:9.2f} {t.min_distance_mm:11.2f} {thumb:>23s} "
+                f"{t.error_mm:9.2f} {t.min_distance_mm:11.2f} {paper:>5s} {thumb:>23s} "
                 f"{t.q_finger_deg:10.1f} {t.iterations:5d}"
             )
         lines.append(
             f"reached {self.reached}/{len(self.targets)} (error <= {self.tol_mm:g} mm, "
             f"min distance >= -{self.eps_mm:g} mm): {'PASSED' if self.passed else 'FAILED'}; "
-            f"clinical Kapandji score {self.kapandji_score}/10"
+            f"paper criterion {self.paper_reached}/{len(self.targets)}"
         )
         unreached = [f"{t.site} ({t.error_mm:.2f} mm)" for t in self.targets if not t.reached]
         if unreached:
             lines.append("not reached: " + ", ".join(unreached))
+        if self.clinical:
+            cells = [
+                f"{p} {'yes' if r.reached else 'NO'} ({r.error_mm:.2f} mm)"
+                for p, r in self.clinical
+            ]
+            lines.append(
+                f"clinical Kapandji score {self.kapandji_score}/10; positions: " + ", ".join(cells)
+            )
         return "\n".join(lines)
 
 
@@ -222,7 +276,7 @@ def run_kapandji(
         for number, site, finger in CLINICAL_POSITIONS:
             if site not in results:
                 results[site] = _solve(ik, model, home, finger, site, rng(100 + number))
-            clinical_results.append((number, results[site].reached))
+            clinical_results.append((number, results[site]))
     done = tuple(results[f"{n}_target"] for n in all_targets if f"{n}_target" in results)
     return KapandjiResult(thumb_base, done, tuple(clinical_results), tol_mm, eps_mm, seed)
 
@@ -239,7 +293,8 @@ def thumb_base_of(model: mujoco.MjModel) -> ThumbBase:
 
 # Where a Kapandji render looks from, in the hand frame: the thumb side, below the palm.
 _VIEW_DIRECTION_HAND = np.array([-0.25, 0.8, -0.55])
-_VIEW_DISTANCE = 0.13  # [m]
+_VIEW_DISTANCE = 0.10  # [m]
+_MARKER_RADIUS = 1.6e-3  # [m]
 
 
 def render_kapandji(
@@ -257,15 +312,18 @@ def render_kapandji(
     out_dir = Path(out_dir)
     data = mujoco.MjData(model)
     images, labels, paths = [], [], []
+    # The thumb is drawn translucent, so that its pulp shows on the target (a red dot).
+    thumb = {model.body(b).id for b in CHAIN_BODIES["thumb"]}
     with Renderer(model, *size) as renderer:
         for target in result.targets:
             data.qpos[:] = target.q
             mujoco.mj_forward(model, data)
             palm_rot = data.body("palm").xmat.reshape(3, 3)
-            camera = look_at(
-                data.site(target.site).xpos, palm_rot @ _VIEW_DIRECTION_HAND, _VIEW_DISTANCE
+            point = target_point(model, target.site).position(model, data)
+            camera = look_at(point, palm_rot @ _VIEW_DIRECTION_HAND, _VIEW_DISTANCE)
+            image = renderer.render(
+                data, camera, markers=[(point, _MARKER_RADIUS)], see_through=thumb
             )
-            image = renderer.render(data, camera)
             paths.append(write_png(image, out_dir / f"{target.finger}_{target.position}.png"))
             images.append(image)
             verdict = "reached" if target.reached else "NOT reached"
@@ -303,6 +361,9 @@ def _solve(
     def angle(joint: str) -> float:
         return round(float(deg_from_rad(q[model.jnt_qposadr[model.joint(joint).id]])), 6) + 0.0
 
+    paper = None
+    if position in POSITIONS:
+        paper = _paper_criterion(model, q, finger, position, check.error, ik.settings)
     return TargetResult(
         finger=finger or "palm",
         position=position,
@@ -315,4 +376,53 @@ def _solve(
         q_finger_deg=angle(f"{finger}_mcp") if finger else 0.0,
         iterations=solution.iterations,
         seconds=seconds,
+        paper=paper,
     )
+
+
+def _paper_criterion(
+    model: mujoco.MjModel,
+    q: np.ndarray,
+    finger: str,
+    position: str,
+    error: float,
+    settings: IKSettings,
+) -> PaperCriterion:
+    """The paper's sphere check at pose ``q`` (see :class:`PaperCriterion`)."""
+    data = mujoco.MjData(model)
+    data.qpos[:] = q
+    mujoco.mj_kinematics(model, data)
+    thumb_center, r_t = _cap_sphere(model, data, "thumb_distal")
+    if position == "tip":
+        center, r_f = _cap_sphere(model, data, f"{finger}_distal")
+    else:
+        joint = model.joint(f"{finger}_{position}")
+        center = data.xanchor[joint.id].copy()
+        body = int(model.jnt_bodyid[joint.id])
+        radii = [_capsule(model, b)[1] for b in (body, int(model.body_parentid[body]))]
+        # At the MCP the parent is the palm (a box): the joint's width is the proximal link's.
+        r_f = max(r for r in radii if r is not None)
+    distance = float(np.linalg.norm(thumb_center - center))
+    required = r_t + r_f - settings.eps
+    passed = error <= settings.tol and distance >= required
+    return PaperCriterion(passed, float(mm_from_m(distance)), float(mm_from_m(required)))
+
+
+def _capsule(model: mujoco.MjModel, body: int) -> tuple[int, float | None]:
+    """(geom id, radius) of a body's collision capsule; radius None if it has none."""
+    geom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"{model.body(body).name}_collision")
+    if geom < 0 or model.geom_type[geom] != mujoco.mjtGeom.mjGEOM_CAPSULE:
+        return geom, None
+    return geom, float(model.geom_size[geom, 0])
+
+
+def _cap_sphere(model: mujoco.MjModel, data: mujoco.MjData, body: str) -> tuple[np.ndarray, float]:
+    """Centre [m] and radius [m] of the far end cap of a link's capsule (its tip sphere)."""
+    geom, radius = _capsule(model, model.body(body).id)
+    axis = data.geom_xmat[geom].reshape(3, 3)[:, 2]
+    # The capsule runs along its z axis from the link's origin; the far cap is the end away
+    # from the body origin.
+    ends = [data.geom_xpos[geom] + s * model.geom_size[geom, 1] * axis for s in (-1, 1)]
+    origin = data.xpos[model.body(body).id]
+    center = max(ends, key=lambda e: float(np.linalg.norm(e - origin)))
+    return center, radius

@@ -359,7 +359,7 @@ def _cameras(geometry: HandGeometry) -> list[dict]:
     return cameras
 
 
-HOME_STEP_DEG = 5.0
+HOME_STEP_DEG = 10.0
 """Grid step of the home pose search over the thumb's three DoFs [deg]."""
 HOME_CLEARANCE_MM = 1.0
 _HOME_OFFSET_MM = 5.0
@@ -369,13 +369,14 @@ _HOME_OFFSET_MM = 5.0
 def _home_configuration(geometry: HandGeometry, hand_xml: str) -> np.ndarray:
     """Actuated joint angles of the ``home`` pose [rad].
 
-    Fingers extended (0 deg). The thumb rests beside the index, its pad toward the index's
-    radial side, at least 1 mm from every other geom both at home and with the four fingers
-    fully flexed (so from home every finger can close without touching it). Found by a
-    search of the thumb's joint space, whatever its axes: on a grid of its three DoFs,
-    configurations are ranked by how far the pulp is from a point 5 mm beside the middle of
-    the index's proximal phalanx plus how far the pad turns away from that point, and the
-    best one MuJoCo finds clear is kept.
+    Fingers extended (0 deg). The thumb as near as it can be to resting beside the index,
+    its pad toward the index's radial side, while at least 1 mm from every other geom both
+    at home and with the four fingers fully flexed (so from home every finger can close
+    without touching it). Found by a search of the thumb's joint space, whatever its axes:
+    on a grid of its three DoFs, configurations are ranked by how far the pulp is from a
+    point 5 mm beside the middle of the index's proximal phalanx plus how far the pad turns
+    away from that point, and the best one MuJoCo finds clear is kept. Where no thumb
+    configuration clears the fist, the best one clear at home is kept.
     """
     model = mujoco.MjModel.from_xml_string(hand_xml)
     data = mujoco.MjData(model)
@@ -403,18 +404,24 @@ def _home_configuration(geometry: HandGeometry, hand_xml: str) -> np.ndarray:
     q_thumb, _ = chain_grid(geometry, thumb, rad_from_deg(HOME_STEP_DEG))
     joints = [j.name for j in thumb.joints]
     leaders = [joints.index(joint) for joint in _actuated_joints(geometry)]
-    # The fist rules out most configurations: check it first.
+    # Ranked by the goal; the first clear both at home and with the fist wins, else the
+    # first clear at home alone (a thumb base whose thumb always stands in the fist's way).
+    home_only = None
     for k in np.argsort(_home_cost(geometry, q_thumb), kind="stable") if fingers_clear else []:
-        clear = True
-        for u in (fist, home):
+        clear = []
+        for u in (home, fist):
             u[thumb_dofs] = q_thumb[k, leaders]
             data.qpos[:] = expand_actuated(geometry, u)[0]
             mujoco.mj_forward(model, data)
-            if pair_distances(model, data, thumb_pairs, margin).min() < margin:
-                clear = False
+            clear.append(pair_distances(model, data, thumb_pairs, margin).min() >= margin)
+            if not clear[0]:
                 break
-        if clear:
+        if all(clear):
             return home.copy()
+        if clear[0] and home_only is None:
+            home_only = home.copy()
+    if home_only is not None:
+        return home_only
     base = ", ".join(f"{v:g}" for v in geometry.spec.thumb.base_mm)
     raise ModelError(
         f"hand {geometry.spec.name!r}: no home pose with the thumb base ({base}) mm, "

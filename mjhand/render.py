@@ -17,6 +17,8 @@ import numpy as np
 from mjhand.errors import RenderError
 from mjhand.io import atomic_path
 
+_MARKER_RGBA = np.array([0.95, 0.1, 0.1, 1.0], dtype=np.float32)
+
 
 class Renderer:
     """Renders named cameras of one model; reuse it for many frames (the GL context is kept).
@@ -48,13 +50,41 @@ class Renderer:
             raise RenderError(f"camera {name!r} does not exist; available: {', '.join(names)}")
         return camera
 
-    def render(self, data: mujoco.MjData, camera: str | mujoco.MjvCamera) -> np.ndarray:
+    def render(
+        self,
+        data: mujoco.MjData,
+        camera: str | mujoco.MjvCamera,
+        markers: list[tuple[np.ndarray, float]] = (),
+        see_through: set[int] = frozenset(),
+    ) -> np.ndarray:
         """An RGB image (height, width, 3) of ``data`` seen from ``camera``.
 
-        ``camera`` is a named camera of the model or a free ``MjvCamera``.
+        ``camera`` is a named camera of the model or a free ``MjvCamera``; ``markers`` are
+        (world position [m], radius [m]) of red spheres drawn on top, e.g. a target point;
+        the geoms of the bodies ``see_through`` (ids) are drawn translucent.
         """
         chosen = self.camera_id(camera) if isinstance(camera, str) else camera
         self._renderer.update_scene(data, camera=chosen)
+        scene = self._renderer.scene
+        for k in range(scene.ngeom):
+            geom = scene.geoms[k]
+            if (
+                geom.objtype == mujoco.mjtObj.mjOBJ_GEOM
+                and self.model.geom_bodyid[geom.objid] in see_through
+            ):
+                geom.rgba[3] = min(geom.rgba[3], 0.35)
+        for pos, radius in markers:
+            if scene.ngeom >= scene.maxgeom:
+                break
+            mujoco.mjv_initGeom(
+                scene.geoms[scene.ngeom],
+                mujoco.mjtGeom.mjGEOM_SPHERE,
+                np.array([radius, 0.0, 0.0]),
+                np.asarray(pos, dtype=float),
+                np.eye(3).ravel(),
+                _MARKER_RGBA,
+            )
+            scene.ngeom += 1
         return self._renderer.render().copy()
 
     def close(self) -> None:

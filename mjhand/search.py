@@ -282,9 +282,7 @@ class ReachScreen:
                     fine = np.linspace(*chain.joints[k].range, 1001)
                     speed = np.linalg.norm(np.diff(local(np.repeat(fine[:, None], 3, 1)), axis=0))
                     levers[k] += float(speed.max() / (fine[1] - fine[0]))
-                finger_slack = _step_bound(
-                    geometry, chain, levers, _grid_steps(chain, fsamples)
-                )
+                finger_slack = _step_bound(geometry, chain, levers, _grid_steps(chain, fsamples))
                 # Voxel centres stand for both points: each may be half a diagonal away.
                 slack.append(thumb_slack + finger_slack + math.sqrt(3.0) * voxel)
         return cls(

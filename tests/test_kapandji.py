@@ -38,19 +38,26 @@ def test_every_verdict_follows_the_verified_figures(default_result):
     assert default_result.passed == (default_result.reached == 16)
 
 
-def test_the_paper_base_cannot_bring_the_pulp_to_the_index_mcp(spec, default_result):
-    """Why the paper's child hand fails the 16 targets with the paper's base: over every
-    joint value of the thumb and the index (collisions ignored), the pulp stays more than
-    the 1 mm tolerance from the index MCP target. The bound is the search screen's (see
-    mjhand/search.py); the IK's error there is at least that. This test fails, and the
-    design question reopens, when a spec makes that target reachable."""
+def test_the_paper_base_passes(default_result):
+    """The default hand with the paper's base (12, 2, -5) mm, 45 deg reaches all 16 targets,
+    by the full MuJoCo check and by the paper's own sphere criterion, each well inside the
+    tolerance: the IK converges toward 0.25 mm instead of stopping at the first iterate
+    under 1 mm."""
+    assert default_result.passed, default_result.table()
+    assert default_result.paper_reached == 16
+    for t in default_result.targets:
+        assert t.error_mm <= 0.5, t.site
+        assert t.paper.sphere_distance_mm >= t.paper.required_mm, t.site
+
+
+def test_the_screen_bounds_every_solved_error(spec, default_result):
+    """The search screen's lower bound on each target's error holds for the IK's answers."""
     from mjhand.geometry import hand_geometry
     from mjhand.search import TARGETS, ReachScreen
 
     bound = ReachScreen.of(hand_geometry(spec)).bounds(np.array([[12.0, 2.0, -5.0, 45.0]]))[0]
-    index_mcp = TARGETS.index("index_mcp")
-    assert bound[index_mcp] > 1.0
     solved = {f"{t.finger}_{t.position}": t.error_mm for t in default_result.targets}
+    assert bound.max() <= 1.0
     for name, lower in zip(TARGETS, bound, strict=True):
         assert solved[name] >= lower - 1e-6, name
 
@@ -73,6 +80,10 @@ def test_replaying_the_joint_values_reproduces_each_target(scene_model, default_
 
 def test_clinical_score_is_reported(default_result):
     assert [p for p, _ in default_result.clinical] == list(range(1, 11))
+    # Positions 3-9 are targets of the 16-target test, and the same results.
+    rows = {t.site: t for t in default_result.targets}
+    for _, result in default_result.clinical[2:9]:
+        assert result is rows[result.site]
     assert 0 <= default_result.kapandji_score <= 10
     assert default_result.as_dict()["kapandji_score"] == default_result.kapandji_score
 
@@ -83,27 +94,53 @@ def test_same_seed_same_json(scene_model):
     assert json.dumps(a.as_dict()) == json.dumps(b.as_dict())
 
 
+def test_target_order_does_not_change_results(scene_model, default_result):
+    """Each target draws from its own random stream: running them in another order, or
+    alone, gives the same figures (mutation checked: one shared generator fails this)."""
+    names = ["little_dip", "index_pip", "middle_tip"]
+    reordered = run_kapandji(scene_model, targets=names, order=names[::-1])
+    full = {t.site: t.as_dict() for t in default_result.targets}
+    for t in reordered.targets:
+        assert t.as_dict() == full[t.site]
+
+
+def test_the_json_is_identical_across_processes(tmp_path):
+    """Two separate processes write byte-identical JSON (no state shared between them)."""
+    import subprocess
+    import sys
+
+    argv = [sys.executable, "-m", "mjhand", "kapandji", "--target", "ring_pip", "--json"]
+    outs = [subprocess.run(argv, capture_output=True, check=True).stdout for _ in range(2)]
+    assert outs[0] == outs[1] and json.loads(outs[0])["targets"][0]["reached"]
+
+
+BAD_BASE_TARGETS = ["index_tip", "middle_pip", "little_tip"]
+
+
 @pytest.mark.parametrize(
     "base",
     [(12.0, 2.0, -5.0, -45.0), (12.0, -38.0, -5.0, 45.0)],
     ids=["theta_minus_45", "40mm_toward_little"],
 )
-def test_a_bad_base_fails_and_names_the_unreached_targets(capsys, base):
-    argv = [
-        "kapandji",
-        "--thumb-base",
-        *map(str, base),
-        "--target",
-        "index_tip",
-        "--target",
-        "little_tip",
-        "--json",
-    ]
-    assert main(argv) == 1
+def test_a_bad_base_fails_and_names_the_unreached_targets(capsys, default_result, base):
+    """Targets the paper's base reaches are lost at a bad base, and the table names them."""
+    argv = ["kapandji", "--thumb-base", *map(str, base)]
+    for target in BAD_BASE_TARGETS:
+        argv += ["--target", target]
+    assert main([*argv, "--json"]) == 1
     result = json.loads(capsys.readouterr().out)
     assert not result["passed"]
-    unreached = [t for t in result["targets"] if not t["reached"]]
-    assert unreached and all(t["error_mm"] > 1.0 or t["min_distance_mm"] < -0.5 for t in unreached)
+    good = {f"{t.finger}_{t.position}": t.reached for t in default_result.targets}
+    assert all(good[name] for name in BAD_BASE_TARGETS)
+    lost = [f"{t['finger']}_{t['position']}" for t in result["targets"] if not t["reached"]]
+    assert lost
+    for t in result["targets"]:
+        if not t["reached"]:
+            assert t["error_mm"] > 1.0 or t["min_distance_mm"] < -0.5
+    assert main(argv) == 1
+    table = capsys.readouterr().out
+    line = next(x for x in table.splitlines() if x.startswith("not reached: "))
+    assert all(f"{name}_target" in line for name in lost)
 
 
 @pytest.mark.parametrize(

@@ -50,11 +50,11 @@
       <geom name="electronics" class="lumped_mass" size="0.01584 0.02 0.001" mass="0.025" pos="0.0198 -0.006 0.008"/>
       <site name="palm_center" pos="0.0265 -0.006 -0.0104"/>
       <site name="palm_crease_target" pos="0.0331 -0.02415 -0.0104"/>
-      <camera name="front" fovy="45" pos="0.05940642641 -0.002650866977 -0.234601112" xyaxes="0 1 0 1 0 0"/>
-      <camera name="palm" fovy="45" pos="-0.006773549875 0.02743094043 -0.1540966698" xyaxes="0 0.9701425001 0.242535625 0.8822631571 0.1141752321 -0.4567009284"/>
-      <camera name="side" fovy="45" pos="0.05940642641 0.1979302349 -0.04379849531" xyaxes="0 0.04993761694 0.9987523389 1 0 0"/>
-      <camera name="back" fovy="45" pos="0.05940642641 -0.002650866977 0.1670622315" xyaxes="0 -1 0 1 0 0"/>
-      <camera name="perspective" fovy="45" pos="0.009371938763 0.1641307585 -0.1338384155" xyaxes="0 0.5144957554 0.8574929257 0.9684683962 0.2136327345 -0.1281796407"/>
+      <camera name="front" fovy="45" pos="0.06375 0.006842216549 -0.205136158" xyaxes="0 1 0 1 0 0"/>
+      <camera name="palm" fovy="45" pos="0.001371129511 0.03519624859 -0.1292555601" xyaxes="0 0.9701425001 0.242535625 0.8822631571 0.1141752321 -0.4567009284"/>
+      <camera name="side" fovy="45" pos="0.06375 0.1959027644 -0.02529245936" xyaxes="0 0.04993761694 0.9987523389 1 0 0"/>
+      <camera name="back" fovy="45" pos="0.06375 0.006842216549 0.1734572941" xyaxes="0 -1 0 1 0 0"/>
+      <camera name="perspective" fovy="45" pos="0.01658928765 0.1640445911 -0.1101608567" xyaxes="0 0.5144957554 0.8574929257 0.9684683962 0.2136327345 -0.1281796407"/>
       <body name="index_proximal" pos="0.0593 0.0181 -0.0018" xyaxes="0.9924822049 0.1223890226 0 -0.1223890226 0.9924822049 0">
         <joint name="index_mcp" class="range_0_90" axis="0 1 0"/>
         <geom name="index_proximal_collision" class="collision" size="0.0075" fromto="0 0 0 0.0264 0 0"/>
@@ -66,7 +66,6 @@
           <geom name="index_middle_collision" class="collision" size="0.007" fromto="0 0 0 0.0171 0 0"/>
           <geom name="index_middle_visual" class="visual" type="capsule" size="0.00686" material="shell" fromto="0 0 0 0.0171 0 0"/>
           <geom name="index_middle_axle_visual" class="visual" type="cylinder" size="0.00315" material="joint" fromto="0 -0.00714 0 0 0.00714 0"/>
-          <site name="index_pip_target" pos="0 0 -0.0075"/>
           <site name="index_middle_lateral_target" pos="0.00855 0.007 0"/>
           <body name="index_distal" pos="0.0171 0 0">
             <joint name="index_dip" class="range_0_90" axis="0 1 0"/>
@@ -74,7 +73,6 @@
             <geom name="index_distal_visual" class="visual" type="capsule" size="0.00637" material="shell" fromto="0 0 0 0.0103 0 0"/>
             <geom name="index_distal_axle_visual" class="visual" type="cylinder" size="0.002925" material="joint" fromto="0 -0.00663 0 0 0.00663 0"/>
             <geom name="index_distal_pad_visual" class="visual" type="ellipsoid" size="0.004875 0.004875 0.00468" material="pad" pos="0.0103 0 -0.002275" zaxis="0 0 -1"/>
-            <site name="index_dip_target" pos="0 0 -0.007"/>
             <site name="index_tip_target" pos="0.0103 0 -0.0065"/>
             <site name="index_tip" pos="0.0168 0 0"/>
             <site name="index_nail" pos="0.0103 0 0.0065"/>
@@ -93,14 +91,12 @@
           <geom name="middle_middle_collision" class="collision" size="0.007" fromto="0 0 0 0.0191 0 0"/>
           <geom name="middle_middle_visual" class="visual" type="capsule" size="0.00686" material="shell" fromto="0 0 0 0.0191 0 0"/>
           <geom name="middle_middle_axle_visual" class="visual" type="cylinder" size="0.00315" material="joint" fromto="0 -0.00714 0 0 0.00714 0"/>
-          <site name="middle_pip_target" pos="0 0 -0.0075"/>
           <body name="middle_distal" pos="0.0191 0 0">
             <joint name="middle_dip" class="range_0_90" axis="0 1 0"/>
             <geom name="middle_distal_collision" class="collision" size="0.0065" fromto="0 0 0 0.0117 0 0"/>
             <geom name="middle_distal_visual" class="visual" type="capsule" size="0.00637" material="shell" fromto="0 0 0 0.0117 0 0"/>
             <geom name="middle_distal_axle_visual" class="visual" type="cylinder" size="0.002925" material="joint" fromto="0 -0.00663 0 0 0.00663 0"/>
             <geom name="middle_distal_pad_visual" class="visual" type="ellipsoid" size="0.004875 0.004875 0.00468" material="pad" pos="0.0117 0 -0.002275" zaxis="0 0 -1"/>
-            <site name="middle_dip_target" pos="0 0 -0.007"/>
             <site name="middle_tip_target" pos="0.0117 0 -0.0065"/>
             <site name="middle_tip" pos="0.0182 0 0"/>
             <site name="middle_nail" pos="0.0117 0 0.0065"/>
@@ -118,14 +114,12 @@
           <geom name="ring_middle_collision" class="collision" size="0.007" fromto="0 0 0 0.0185 0 0"/>
           <geom name="ring_middle_visual" class="visual" type="capsule" size="0.00686" material="shell" fromto="0 0 0 0.0185 0 0"/>
           <geom name="ring_middle_axle_visual" class="visual" type="cylinder" size="0.00315" material="joint" fromto="0 -0.00714 0 0 0.00714 0"/>
-          <site name="ring_pip_target" pos="0 0 -0.0075"/>
           <body name="ring_distal" pos="0.0185 0 0">
             <joint name="ring_dip" class="range_0_90" axis="0 1 0"/>
             <geom name="ring_distal_collision" class="collision" size="0.0065" fromto="0 0 0 0.0116 0 0"/>
             <geom name="ring_distal_visual" class="visual" type="capsule" size="0.00637" material="shell" fromto="0 0 0 0.0116 0 0"/>
             <geom name="ring_distal_axle_visual" class="visual" type="cylinder" size="0.002925" material="joint" fromto="0 -0.00663 0 0 0.00663 0"/>
             <geom name="ring_distal_pad_visual" class="visual" type="ellipsoid" size="0.004875 0.004875 0.00468" material="pad" pos="0.0116 0 -0.002275" zaxis="0 0 -1"/>
-            <site name="ring_dip_target" pos="0 0 -0.007"/>
             <site name="ring_tip_target" pos="0.0116 0 -0.0065"/>
             <site name="ring_tip" pos="0.0181 0 0"/>
             <site name="ring_nail" pos="0.0116 0 0.0065"/>
@@ -143,14 +137,12 @@
           <geom name="little_middle_collision" class="collision" size="0.006" fromto="0 0 0 0.0131 0 0"/>
           <geom name="little_middle_visual" class="visual" type="capsule" size="0.00588" material="shell" fromto="0 0 0 0.0131 0 0"/>
           <geom name="little_middle_axle_visual" class="visual" type="cylinder" size="0.0027" material="joint" fromto="0 -0.00612 0 0 0.00612 0"/>
-          <site name="little_pip_target" pos="0 0 -0.0065"/>
           <body name="little_distal" pos="0.0131 0 0">
             <joint name="little_dip" class="range_0_90" axis="0 1 0"/>
             <geom name="little_distal_collision" class="collision" size="0.0055" fromto="0 0 0 0.0102 0 0"/>
             <geom name="little_distal_visual" class="visual" type="capsule" size="0.00539" material="shell" fromto="0 0 0 0.0102 0 0"/>
             <geom name="little_distal_axle_visual" class="visual" type="cylinder" size="0.002475" material="joint" fromto="0 -0.00561 0 0 0.00561 0"/>
             <geom name="little_distal_pad_visual" class="visual" type="ellipsoid" size="0.004125 0.004125 0.00396" material="pad" pos="0.0102 0 -0.001925" zaxis="0 0 -1"/>
-            <site name="little_dip_target" pos="0 0 -0.006"/>
             <site name="little_tip_target" pos="0.0102 0 -0.0055"/>
             <site name="little_tip" pos="0.0157 0 0"/>
             <site name="little_nail" pos="0.0102 0 0.0055"/>
@@ -158,23 +150,23 @@
         </body>
       </body>
       <body name="thumb_metacarpal" pos="0.012 0.002 -0.005" xyaxes="0.7071067812 0.7071067812 0 -0.7071067812 0.7071067812 0">
-        <joint name="thumb_cmc_abd" class="range_0_90" axis="1 0 0"/>
-        <joint name="thumb_cmc_flex" class="range_0_90" axis="0 0 -1"/>
+        <joint name="thumb_cmc_abd" class="range_0_90" axis="0.2379023433 -0.4775047034 -0.8458083313"/>
+        <joint name="thumb_cmc_flex" class="range_0_90" axis="-0.1262014488 0.8482097375 -0.5144059054"/>
         <geom name="thumb_metacarpal_collision" class="collision" size="0.0125" fromto="0 0 0 0.0308 0 0"/>
         <geom name="thumb_metacarpal_visual" class="visual" type="capsule" size="0.01225" material="shell" fromto="0 0 0 0.0308 0 0"/>
-        <geom name="thumb_metacarpal_axle_visual" class="visual" type="cylinder" size="0.005625" material="joint" fromto="0 0 0.01275 0 0 -0.01275"/>
+        <geom name="thumb_metacarpal_axle_visual" class="visual" type="cylinder" size="0.005625" material="joint" fromto="0.001609068472 -0.01081467415 0.006558675294 -0.001609068472 0.01081467415 -0.006558675294"/>
         <body name="thumb_proximal" pos="0.0308 0 0">
-          <joint name="thumb_mcp" class="range_0_90" axis="0 0 -1"/>
+          <joint name="thumb_mcp" class="range_0_90" axis="0.3103179695 -0.8471490556 0.4313249766"/>
           <geom name="thumb_proximal_collision" class="collision" size="0.008" fromto="0 0 0 0.0226 0 0"/>
           <geom name="thumb_proximal_visual" class="visual" type="capsule" size="0.00784" material="shell" fromto="0 0 0 0.0226 0 0"/>
-          <geom name="thumb_proximal_axle_visual" class="visual" type="cylinder" size="0.0036" material="joint" fromto="0 0 0.00816 0 0 -0.00816"/>
+          <geom name="thumb_proximal_axle_visual" class="visual" type="cylinder" size="0.0036" material="joint" fromto="-0.002532194631 0.006912736294 -0.003519611809 0.002532194631 -0.006912736294 0.003519611809"/>
           <body name="thumb_distal" pos="0.0226 0 0">
-            <joint name="thumb_ip" class="range_0_90" axis="0 0 -1"/>
+            <joint name="thumb_ip" class="range_0_90" axis="0.3103179695 -0.8471490556 0.4313249766"/>
             <geom name="thumb_distal_collision" class="collision" size="0.008" fromto="0 0 0 0.0127 0 0"/>
             <geom name="thumb_distal_visual" class="visual" type="capsule" size="0.00784" material="shell" fromto="0 0 0 0.0127 0 0"/>
-            <geom name="thumb_distal_axle_visual" class="visual" type="cylinder" size="0.0036" material="joint" fromto="0 0 0.00816 0 0 -0.00816"/>
-            <geom name="thumb_distal_pad_visual" class="visual" type="ellipsoid" size="0.006 0.006 0.00576" material="pad" pos="0.0127 -0.0028 0" zaxis="0 -1 0"/>
-            <site name="thumb_pulp" pos="0.0127 -0.008 0"/>
+            <geom name="thumb_distal_axle_visual" class="visual" type="cylinder" size="0.0036" material="joint" fromto="-0.002532194631 0.006912736294 -0.003519611809 0.002532194631 -0.006912736294 0.003519611809"/>
+            <geom name="thumb_distal_pad_visual" class="visual" type="ellipsoid" size="0.006 0.006 0.00576" material="pad" pos="0.01533113934 0.0004345117445 0.0008534080658" zaxis="0.9396926208 0.1551827659 0.3047885949"/>
+            <site name="thumb_pulp" pos="0.02021754097 0.001241462127 0.00243830876"/>
             <site name="thumb_tip" pos="0.0207 0 0"/>
           </body>
         </body>
@@ -215,7 +207,7 @@
     <position name="thumb_curl" class="range_0_90" forcerange="-0.5 0.5" joint="thumb_mcp"/>
   </actuator>
   <keyframe>
-    <key name="home" qpos="0 0 0 0 0 0 0 0 0 0 0 0 1.570796327 1.082104136 0 0" ctrl="0 0 0 0 1.570796327 1.082104136 0"/>
+    <key name="home" qpos="0 0 0 0 0 0 0 0 0 0 0 0 1.221730476 1.570796327 0.5235987756 0.5235987756" ctrl="0 0 0 0 1.221730476 1.570796327 0.5235987756"/>
   </keyframe>
 </mujoco>
 
