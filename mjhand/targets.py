@@ -190,3 +190,24 @@ def chain_target(chain: Chain, position: str) -> tuple[int, Callable[[np.ndarray
         return k, lambda q: crease_point(q[:, k], *radii, palmar)
     k, pos = chain.site(f"{chain.name}_{position}_target")
     return k, lambda q: np.broadcast_to(pos, (len(q), 3))
+
+
+def target_positions(geometry, q: np.ndarray, names: tuple[str, ...]) -> dict[str, np.ndarray]:
+    """Kapandji targets ``<finger>_<mcp|pip|dip|tip>`` for configurations ``q`` (N, 16) [rad],
+    in the hand frame (N, 3) [m]: the numpy counterpart of :func:`target_point`."""
+    from mjhand.kinematics import link_frames
+
+    q = np.atleast_2d(q)
+    out, column = {}, 0
+    for chain in geometry.chains:
+        columns = q[:, column : column + len(chain.joints)]
+        column += len(chain.joints)
+        wanted = [n for n in names if n.startswith(f"{chain.name}_")]
+        if not wanted:
+            continue
+        frames = link_frames(chain, columns)
+        for name in wanted:
+            k, local = chain_target(chain, name.split("_", 1)[1])
+            rot, pos = frames[k]
+            out[name] = pos + np.einsum("nij,nj->ni", rot, local(columns))
+    return out

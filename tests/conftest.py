@@ -22,8 +22,8 @@ y_mm = { min = -2.0, max = 6.0, step = 4.0 }
 z_mm = { min = -8.0, max = -2.0, step = 3.0 }
 theta_deg = { min = 45.0, max = 60.0, step = 15.0 }
 """
-# The fingertip pads at 2 mm: a test many of these bases pass, so that searches have a
-# ranking to compare (with all 16 targets no base of the child hand passes).
+# The fingertip pads at 2 mm: a cheap test many of these bases pass, so that searches have
+# a ranking to compare in seconds (a full 16-target verification costs several seconds).
 PADS = {"targets": ("index_tip", "middle_tip"), "tol_mm": 2.0, "eps_mm": 2.0}
 
 

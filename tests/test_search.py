@@ -18,6 +18,7 @@ from mjhand.search import (
     run_search,
     write_search,
 )
+from mjhand.targets import target_positions
 
 from conftest import PADS, SMALL_SPACE, run_cli
 
@@ -88,9 +89,10 @@ def test_the_screen_bound_is_below_every_real_distance(spec):
     closest = np.full_like(bounds, np.inf)
     for b, base in enumerate(bases):
         moved = hand_geometry(spec.with_thumb_base(*base))
-        sites = site_positions(moved, q, sites=("thumb_pulp", *(f"{t}_target" for t in TARGETS)))
+        pulp = site_positions(moved, q, sites=("thumb_pulp",))["thumb_pulp"]
+        targets = target_positions(moved, q, TARGETS)
         for j, t in enumerate(TARGETS):
-            gap = np.linalg.norm(sites["thumb_pulp"] - sites[f"{t}_target"], axis=1) * 1e3
+            gap = np.linalg.norm(pulp - targets[t], axis=1) * 1e3
             closest[b, j] = gap.min()
     assert np.all(closest >= bounds - 1e-6)
     # ... and it is not vacuous: within a few mm of the sampled closest approach.

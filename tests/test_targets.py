@@ -101,3 +101,22 @@ def test_contact_task_jacobian_matches_finite_differences(scene_model, target):
                 - task.compute_error(TendonConfiguration(model, minus))
             ) / (2 * h)
             np.testing.assert_allclose(jacobian[:, k], fd, atol=1e-7)
+
+
+def test_numpy_targets_equal_the_model_targets(hand, scene_model):
+    """The search screen's targets (numpy FK) are where the IK's targets (MuJoCo) are."""
+    from mjhand.geometry import MOUNT_POS, MOUNT_ROT
+    from mjhand.kinematics import sample_configurations
+    from mjhand.targets import target_positions
+
+    names = tuple(f"{f}_{p}" for f in ("index", "little") for p in ("mcp", "pip", "dip", "tip"))
+    q = sample_configurations(hand.geometry, 20, np.random.default_rng(5))
+    numpy_targets = target_positions(hand.geometry, q, names)
+    data = mujoco.MjData(scene_model)
+    for n, row in enumerate(q):
+        data.qpos[:] = row
+        mujoco.mj_forward(scene_model, data)
+        for name in names:
+            world = target_point(scene_model, f"{name}_target").position(scene_model, data)
+            hand_frame = MOUNT_ROT.T @ (world - MOUNT_POS)
+            np.testing.assert_allclose(numpy_targets[name][n], hand_frame, atol=1e-9)
