@@ -550,8 +550,10 @@ def _kapandji(p: _Page) -> str:
     k = ("kapandji",)
     out = [
         f"<p>Targets reached: {p.v(*k, 'reached')}; passed: {p.v(*k, 'passed')} (a target "
-        f"counts when the thumb pulp is within {p.v(*k, 'tol_mm')} mm of it and no thumb geom "
-        f"penetrates the hand deeper than {p.v(*k, 'eps_mm')} mm; seed {p.v(*k, 'seed')}).</p>"
+        f"counts when the thumb pulp is within {p.v(*k, 'tol_mm')} mm of it and no geom pair "
+        f"of the hand penetrates deeper than {p.v(*k, 'eps_mm')} mm; seed {p.v(*k, 'seed')}). "
+        f"By the paper's own criterion (the thumb-tip sphere against the finger's sphere at "
+        f"the target): {p.v(*k, 'paper_criterion_reached')}.</p>"
     ]
     if isinstance(p.get(*k, "thumb_base"), dict):
         out.append(f"<p>Thumb base tested: {_thumb_base(p, *k, 'thumb_base')}.</p>")
@@ -565,6 +567,7 @@ def _kapandji(p: _Page) -> str:
                 p.v(*t, "reached"),
                 p.v(*t, "error_mm"),
                 p.v(*t, "min_distance_mm"),
+                p.v(*t, "paper_criterion", "passed"),
                 p.cell(*t, "closest_pair"),
                 " / ".join(p.v(*t, "q_thumb_deg", j) for j in range(p.length(*t, "q_thumb_deg"))),
                 p.v(*t, "q_finger_deg"),
@@ -579,6 +582,7 @@ def _kapandji(p: _Page) -> str:
                 "reached",
                 "error [mm]",
                 "min distance [mm]",
+                "paper criterion",
                 "closest geom pair",
                 "thumb abd / flex / mcp [deg]",
                 "finger MCP [deg]",
@@ -599,8 +603,15 @@ def _kapandji(p: _Page) -> str:
         for i in range(clinical):
             c = (*k, "clinical_positions", i)
             site = sites.get(p.get(*c, "position"), "")
-            rows.append([p.v(*c, "position"), f"<code>{_esc(site)}</code>", p.v(*c, "reached")])
-        out.append(_table(["position", "site", "reached"], rows))
+            rows.append(
+                [
+                    p.v(*c, "position"),
+                    f"<code>{_esc(site)}</code>",
+                    p.v(*c, "reached"),
+                    p.v(*c, "error_mm"),
+                ]
+            )
+        out.append(_table(["position", "site", "reached", "error [mm]"], rows))
     else:
         out.append(
             _note("notrun", "Clinical score not run (only a subset of the targets was tested).")
