@@ -1,6 +1,7 @@
 """Every gesture file is reachable, kinematically and through the actuators; bad files fail."""
 
 import imageio.v3 as iio
+import mujoco
 import numpy as np
 import pytest
 
@@ -85,6 +86,90 @@ def test_an_impossible_gesture_is_not_reachable_and_says_why(solver, library):
     )
 
 
+def _forward(model, q):
+    data = mujoco.MjData(model)
+    data.qpos[:] = q
+    mujoco.mj_forward(model, data)
+    return data
+
+
+def test_ok_closes_the_ring_pulp_on_the_index_pad(solver, library):
+    ok = library[0]["ok"]
+    assert ok.thumb_site == "thumb_pulp" and ok.thumb_contact == "index_tip_target"
+    assert ("thumb_pulp", "index_tip_target") in ok.touch
+    q = solver.pose(ok)
+    data = _forward(solver.model, q)
+    gap_mm = np.linalg.norm(data.site("thumb_pulp").xpos - data.site("index_tip_target").xpos) * 1e3
+    assert gap_mm <= 1.0
+    result = solver.check(ok, q)
+    assert result.reachable, result.failures
+    assert result.kinematic["touch_mm"]["thumb_pulp/index_tip_target"] == pytest.approx(
+        gap_mm, abs=1e-3
+    )
+
+
+def _palm_frame(data, point):
+    """``point`` in the palm frame [mm]: x toward the fingers, z the dorsal normal."""
+    palm = data.body("palm")
+    return palm.xmat.reshape(3, 3).T @ (point - palm.xpos) * 1e3
+
+
+def test_fist_thumb_closes_over_the_curled_fingers(solver, library):
+    """In the fist the thumb lies on the outside of the middle phalanges, not under them."""
+    model = solver.model
+    fist = library[0]["count_cn_10"]
+    data = _forward(model, solver.pose(fist))
+    fromto = np.zeros(6)
+    gaps, outer = [], []
+    for finger in ("index", "middle", "ring", "little"):
+        phalanx = model.geom(f"{finger}_middle_collision")
+        gaps.append(
+            min(
+                mujoco.mj_geomDistance(
+                    model, data, phalanx.id, model.geom(f"thumb_{link}_collision").id, 0.05, fromto
+                )
+                for link in ("proximal", "distal")
+            )
+            * 1e3
+        )
+        # The palmar (outer) surface of the curled finger's middle phalanx.
+        outer.append(_palm_frame(data, data.geom_xpos[phalanx.id])[2] - phalanx.size[0] * 1e3)
+    assert -0.5 <= min(gaps) <= 2.0, gaps
+    assert _palm_frame(data, data.site("thumb_pulp").xpos)[2] < min(outer)
+
+
+def test_folded_thumb_lies_across_the_palm_pad_toward_it(solver, library):
+    model = solver.model
+    four = library[0]["count_cn_4"]
+    result = solver.check(four)
+    assert result.reachable, result.failures
+    assert result.kinematic["palm_distance_mm"]["thumb_pulp"] <= 8.0
+    data = _forward(model, solver.pose(four))
+    pad = data.geom("thumb_distal_pad_visual").xmat.reshape(3, 3)[:, 2]
+    dorsal = data.body("palm").xmat.reshape(3, 3)[:, 2]
+    assert pad @ dorsal > 0.7
+    # Across the palm: the pulp is on the ulnar half, below the little finger.
+    assert _palm_frame(data, data.site("thumb_pulp").xpos)[1] < -20.0
+
+
+@pytest.mark.parametrize("name", ["count_eu", "count_cn", "greeting"])
+def test_every_sequence_reaches_and_holds_each_gesture(solver, library, name):
+    """The actuators alone get through every transition: no step is blocked by a collision."""
+    gestures, sequences = library
+    sequence = sequences[name]
+    poses = {s.gesture: solver.pose(gestures[s.gesture]) for s in sequence.steps}
+    _, figures = play_sequence(solver, sequence, poses)
+    errors = figures["end_of_hold_error_deg"]
+    assert len(errors) == len(sequence.steps)
+    blocked = {
+        f"{k}:{s.gesture}": e
+        for k, (s, e) in enumerate(zip(sequence.steps, errors, strict=True))
+        if e >= 3.0
+    }
+    assert not blocked, f"{name}: steps not reached (deg): {blocked}"
+    assert figures["warnings"] == 0
+
+
 def test_sequence_video_has_the_stated_length(solver, library, tmp_path):
     gestures, sequences = library
     sequence = sequences["count_eu"]
@@ -113,7 +198,7 @@ BAD = {
     ),
     "unknown site": ('"middle_tip"', '"middle_knuckle"', "= 'middle_knuckle': no such site"),
     "contact that cannot touch": (
-        'touch = [["thumb_tip", "index_tip_target"]]',
+        'touch = [["thumb_pulp", "index_tip_target"]]',
         'touch = [["index_tip", "index_mcp_target"]]',
         "both sites are on the index, which cannot touch itself",
     ),
