@@ -51,6 +51,10 @@ FAR_MM = 30.0
 """A site ``far_from_palm`` is at least this far from every palm geom [mm]."""
 NEAR_MM = 8.0
 """A site ``near_palm`` is at most this far from the nearest palm geom [mm]."""
+THUMB_GRID_DEG = 10.0
+"""Grid step of the search for the nearest clear thumb pose [deg]."""
+THUMB_CLEARANCE_MM = 1.0
+"""Clearance a fixed-angle thumb pose keeps from the rest of the hand [mm]."""
 DYNAMIC_TOL_DEG = 3.0
 REACH_S = 1.0
 HOLD_S = 1.0
@@ -375,7 +379,7 @@ class GestureSolver:
         if gesture.thumb_deg is not None:
             for dof, value in gesture.thumb_deg.items():
                 q[self._qadr(f"thumb_{dof}")] = rad_from_deg(value)
-            return self.ik.couple(q)
+            return self._nearest_clear_thumb(gesture, self.ik.couple(q))
         contact_finger = next((f for f, s in gesture.fingers.items() if s == "contact"), None)
         solution, _ = self.ik.solve(
             gesture.thumb_contact,
@@ -385,6 +389,37 @@ class GestureSolver:
             thumb_site=gesture.thumb_site,
         )
         return solution.q
+
+    def _nearest_clear_thumb(self, gesture: Gesture, q: np.ndarray) -> np.ndarray:
+        """``q``, or, when its thumb collides or fails a check on this hand, the thumb
+        configuration nearest to the file's angles (in joint space, on a grid of
+        :data:`THUMB_GRID_DEG` over the thumb's three DoFs) that passes every kinematic check
+        with :data:`THUMB_CLEARANCE_MM` to spare (a candidate's margin for the motion there).
+
+        A gesture file's thumb angles are the pose on the hand it was written for; another
+        thumb base or hand keeps the gesture's meaning (its checks) with the nearest pose it
+        can take. The check reports the thumb angles used.
+        """
+        if self._clear(gesture, q, -self.eps * 1e3):
+            return q
+        adr = [self._qadr(f"thumb_{dof}") for dof in THUMB_DOFS]
+        ranges = [self.model.jnt_range[self.model.joint(f"thumb_{dof}").id] for dof in THUMB_DOFS]
+        axes = [np.arange(lo, hi + 1e-9, rad_from_deg(THUMB_GRID_DEG)) for lo, hi in ranges]
+        grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+        order = np.argsort(np.linalg.norm(grid - q[adr], axis=1), kind="stable")
+        for k in order:
+            candidate = q.copy()
+            candidate[adr] = grid[k]
+            candidate = self.ik.couple(candidate)
+            if self._clear(gesture, candidate, THUMB_CLEARANCE_MM):
+                return candidate
+        return q
+
+    def _clear(self, gesture: Gesture, q: np.ndarray, margin_mm: float) -> bool:
+        """Every kinematic check passes at ``q`` with ``margin_mm`` between all geoms."""
+        failures: list[str] = []
+        figures = self._kinematic(gesture, q, failures)
+        return not failures and figures["min_distance_mm"] >= margin_mm
 
     def check(self, gesture: Gesture, q: np.ndarray | None = None) -> GestureCheck:
         """Kinematic and dynamic reachability of ``gesture`` (at pose ``q`` if given)."""

@@ -375,8 +375,9 @@ def _home_configuration(geometry: HandGeometry, hand_xml: str) -> np.ndarray:
     without touching it). Found by a search of the thumb's joint space, whatever its axes:
     on a grid of its three DoFs, configurations are ranked by how far the pulp is from a
     point 5 mm beside the middle of the index's proximal phalanx plus how far the pad turns
-    away from that point, and the best one MuJoCo finds clear is kept. Where no thumb
-    configuration clears the fist, the best one clear at home is kept.
+    away from that point, and the best one MuJoCo finds clear is kept. A thumb base where no
+    configuration clears the fist has no home pose (:class:`ModelError`): that hand cannot
+    close its fingers whatever its thumb does, and the thumb-base search fails the base.
     """
     model = mujoco.MjModel.from_xml_string(hand_xml)
     data = mujoco.MjData(model)
@@ -404,24 +405,18 @@ def _home_configuration(geometry: HandGeometry, hand_xml: str) -> np.ndarray:
     q_thumb, _ = chain_grid(geometry, thumb, rad_from_deg(HOME_STEP_DEG))
     joints = [j.name for j in thumb.joints]
     leaders = [joints.index(joint) for joint in _actuated_joints(geometry)]
-    # Ranked by the goal; the first clear both at home and with the fist wins, else the
-    # first clear at home alone (a thumb base whose thumb always stands in the fist's way).
-    home_only = None
+    # The fist rules out most configurations: check it first.
     for k in np.argsort(_home_cost(geometry, q_thumb), kind="stable") if fingers_clear else []:
-        clear = []
-        for u in (home, fist):
+        clear = True
+        for u in (fist, home):
             u[thumb_dofs] = q_thumb[k, leaders]
             data.qpos[:] = expand_actuated(geometry, u)[0]
             mujoco.mj_forward(model, data)
-            clear.append(pair_distances(model, data, thumb_pairs, margin).min() >= margin)
-            if not clear[0]:
+            if pair_distances(model, data, thumb_pairs, margin).min() < margin:
+                clear = False
                 break
-        if all(clear):
+        if clear:
             return home.copy()
-        if clear[0] and home_only is None:
-            home_only = home.copy()
-    if home_only is not None:
-        return home_only
     base = ", ".join(f"{v:g}" for v in geometry.spec.thumb.base_mm)
     raise ModelError(
         f"hand {geometry.spec.name!r}: no home pose with the thumb base ({base}) mm, "

@@ -271,3 +271,31 @@ def test_committed_gesture_render_matches_a_fresh_one(solver, library, name):
     assert np.abs(committed.astype(int) - fresh.astype(int)).mean() < 1.0, (
         "renders/gestures drifted: run `mjhand gesture render --all`"
     )
+
+
+def test_file_thumb_angles_are_kept_where_they_are_clear(solver, library):
+    """On the hand the library was written for, every fixed thumb is the file's, exactly."""
+    for gesture in library[0].values():
+        if gesture.thumb_deg is None:
+            continue
+        q = solver.pose(gesture)
+        for dof, value in gesture.thumb_deg.items():
+            used = np.degrees(q[solver.model.joint(f"thumb_{dof}").qposadr[0]])
+            assert used == pytest.approx(value, abs=1e-9), (gesture.name, dof)
+
+
+def test_a_colliding_thumb_moves_to_the_nearest_clear_pose(solver, library):
+    """A thumb whose file angles collide on this hand (here the thumb folded into the palm
+    with cmc_flex 0) is moved to the nearest pose on a 10 deg grid that passes every check
+    with 1 mm to spare. Mutation checked: returning the file's pose fails the clearance."""
+    import dataclasses
+
+    gesture = library[0]["count_eu_5"]
+    bad = dataclasses.replace(gesture, thumb_deg={"cmc_abd": 0.0, "cmc_flex": 0.0, "mcp": 0.0})
+    q = solver.pose(bad)
+    check = solver.check(bad, q)
+    assert check.kinematic["min_distance_mm"] >= 1.0
+    assert not [f for f in check.failures if not f.startswith("dynamic")]
+    thumb = [np.degrees(q[solver.model.joint(f"thumb_{d}").qposadr[0]]) for d in bad.thumb_deg]
+    assert thumb != [0.0, 0.0, 0.0]
+    assert all(abs(v / 10.0 - round(v / 10.0)) < 1e-6 for v in thumb)
