@@ -453,8 +453,9 @@ def run_search(
             :mod:`mjhand.opposability`).
         progress: ``progress(stage, total)`` returns a context manager with ``advance()``
             (e.g. :class:`mjhand.progress.Progress`).
-        budget: at most this many Kapandji verifications on the fast path; the bases left
-            that could change the answer are marked ``unverified``.
+        budget: at most this many Kapandji tests on the fast path (bases without a home
+            pose do not count); the bases left that could change the answer are marked
+            ``unverified``.
         runner: where the verifications run (default: this process).
         journal: an SQLite file that keeps each verification as it is known; a search run
             again with the same journal reads them back (see :mod:`mjhand.journal`).
@@ -538,20 +539,23 @@ def run_search(
                 (k for k in screened if rows[k].rsd_percent < threshold),
                 key=lambda k: -rows[k].toi,
             )
-            limit = len(order) if budget is None else min(budget, len(order))
-            found = 0
-            with progress("kapandji", limit) as bar:
-                stream = verified(order[:limit], stop=True)
-                for k, _ in stream:
+            # The budget counts Kapandji tests: a base found to have no home pose costs a
+            # fraction of one and does not spend it.
+            found, spent, done = 0, 0, 0
+            with progress("kapandji", len(order)) as bar:
+                stream = verified(order, stop=True)
+                for k, result in stream:
                     bar.advance()
+                    done += 1
+                    spent += result["checked"] > 0
                     if rows[k].passed:
                         rows[k].kept = True
                         found += 1
-                        if found >= top:
-                            break
+                    if found >= top or (budget is not None and spent >= budget):
+                        break
                 stream.close()
             if found < top:
-                for k in order[limit:]:
+                for k in order[done:]:
                     rows[k].status = "unverified"
     finally:
         if store is not None:
