@@ -21,6 +21,12 @@ carries it (the start of the lift on a table, the release of a fixture). The che
 when that pose never moves by 5 mm or turns by 5 deg, the object never touches the table
 or the floor after lift-off, and MuJoCo raises no warning. It stops at the first failure.
 
+At the end of the hold (or at the failure, if it comes first) the result reports the normal
+force the object takes from each chain (the four fingers, the thumb, the palm), the thumb's
+share of the total, and for each thumb contact the link and the side of it that presses on
+the object (:func:`contact_side`): ``palmar`` is a thumb that opposes the fingers with its
+pad or the palmar surface of its phalanges.
+
 :func:`run_grasps` adds the torque margin: the smallest common scale on the actuators' force
 limits at which the check still passes, found by bisection, then each actuator's own limit
 bisected down from there in turn (:func:`min_torques`), in [N m]: the designer's motor
@@ -32,7 +38,7 @@ from __future__ import annotations
 import math
 import tomllib
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -96,6 +102,13 @@ FORCE_SCALE_TOLERANCE = 0.01
 CHAINS = ("index", "middle", "ring", "little", "thumb", "palm")
 """Per-finger force report: the hand's bodies grouped by the chain they belong to."""
 
+SIDE_CONE_DEG = 60.0
+"""Half-angle of the palmar and dorsal sectors of a link, seen along its axis."""
+END_CONE_DEG = 15.0
+"""A contact normal this close to the link's own axis presses on the end of the link."""
+THUMB_SIDES = ("palmar", "dorsal", "lateral")
+"""The values of a thumb contact's ``thumb_contact_side``."""
+
 VIDEO_SIZE = (480, 360)
 VIDEO_FPS = 30
 IMAGE_SIZE = (640, 480)
@@ -130,6 +143,8 @@ class Scenario:
         close: actuator targets of the grasp [rad].
         close_time: duration of the ramp from preshape to close [s].
         squeeze_time: time the close command is held before the lift [s].
+        view: direction from the object toward the ``closeup`` camera, hand frame (unit);
+            ``None``: from the palmar side, behind the fingertips, a little above.
     """
 
     name: str
@@ -145,6 +160,7 @@ class Scenario:
     close: dict[str, float]
     close_time: float
     squeeze_time: float
+    view: np.ndarray | None = None
 
 
 def scenario_names() -> list[str]:
@@ -207,7 +223,17 @@ def parse_scenario(data: dict, name: str) -> Scenario:
         return {a: rad_from_deg(number(t[a], f"{path}.{a}", -180.0, 180.0)) for a in ACTUATOR_NAMES}
 
     keys = ("name", "description", "object", "support", "hand", "object_pose", "approach")
-    table(data, "scenario", (*keys, "preshape", "close"))
+    optional = ("view",)
+    table(
+        {k: v for k, v in data.items() if k not in optional},
+        "scenario",
+        (*keys, "preshape", "close"),
+    )
+    view = None
+    if "view" in data:
+        view = vector(
+            table(data["view"], "view", ("direction",))["direction"], "view.direction", 1e3, True
+        )
     if data["name"] != name:
         raise GraspError(f"{where}: name = {data['name']!r}: accepted: {name!r} (the file name)")
     objects = object_names()
@@ -247,6 +273,7 @@ def parse_scenario(data: dict, name: str) -> Scenario:
         close=targets(close, "close", ("duration_s", "squeeze_s")),
         close_time=number(close["duration_s"], "close.duration_s", 0.01, 10.0),
         squeeze_time=number(close["squeeze_s"], "close.squeeze_s", 0.0, 10.0),
+        view=view,
     )
 
 
@@ -280,6 +307,9 @@ class Scene:
     """The pedestal and the floor."""
     chain_of_geom: dict[int, str]
     """Hand collision geom id -> chain name (``index`` .. ``thumb``, ``palm``)."""
+    thumb_link_of_geom: dict[int, tuple[int, str, np.ndarray]]
+    """Thumb collision geom id -> (body id, link body name, the link's palmar direction in
+    its body frame)."""
     fixture: int | None
     """Equality id of the fixture weld, if any."""
     force_limits: np.ndarray
@@ -439,14 +469,19 @@ def _add_cameras(
         z = eye - target
         z = z / np.linalg.norm(z)
         x = np.cross([0.0, 0.0, 1.0], z)
+        if np.linalg.norm(x) < 1e-6:  # looking straight down or up: image x along world x
+            x = np.array([1.0, 0.0, 0.0])
         x = x / np.linalg.norm(x)
         return np.concatenate([x, np.cross(z, x)])
 
-    # Seen from the side the palm faces, a little above and behind the fingertips.
-    palmar = -s.R_world_hand[:, 2]
-    side = np.cross(palmar, [0.0, 0.0, 1.0])
-    side = side / (np.linalg.norm(side) or 1.0)
-    direction = 0.55 * palmar + 0.7 * side + np.array([0.0, 0.0, 0.45])
+    if s.view is not None:
+        direction = s.R_world_hand @ s.view
+    else:
+        # Seen from the side the palm faces, a little above and behind the fingertips.
+        palmar = -s.R_world_hand[:, 2]
+        side = np.cross(palmar, [0.0, 0.0, 1.0])
+        side = side / (np.linalg.norm(side) or 1.0)
+        direction = 0.55 * palmar + 0.7 * side + np.array([0.0, 0.0, 0.45])
     direction = direction / np.linalg.norm(direction)
     target = p_world_object
     # The closeup camera in the mocap body's frame, placed as seen at the grasp pose.
@@ -477,14 +512,21 @@ def _scene(
 ) -> Scene:
     geometry = hand.geometry
     chain_of_body = {"palm": "palm"}
+    link_of_body = {}
     for chain in geometry.chains:
         for link in chain.links:
             chain_of_body[link.body] = chain.name
+            link_of_body[link.body] = link
     chain_of_geom = {}
+    thumb_link_of_geom = {}
     for g in range(model.ngeom):
         body = model.body(model.geom_bodyid[g]).name
         if body.startswith(_PREFIX) and model.geom_contype[g]:
-            chain_of_geom[g] = chain_of_body[body[len(_PREFIX) :]]
+            name = body[len(_PREFIX) :]
+            chain_of_geom[g] = chain_of_body[name]
+            if chain_of_geom[g] == "thumb":
+                link = link_of_body[name]
+                thumb_link_of_geom[g] = (int(model.geom_bodyid[g]), name, link.palmar.copy())
     object_body = model.body(f"{_OBJECT_PREFIX}object").id if has_object else -1
     object_geoms = frozenset(
         g for g in range(model.ngeom) if has_object and model.geom_bodyid[g] == object_body
@@ -510,6 +552,7 @@ def _scene(
         object_geoms=object_geoms,
         support_geoms=frozenset(support),
         chain_of_geom=chain_of_geom,
+        thumb_link_of_geom=thumb_link_of_geom,
         fixture=fixture,
         force_limits=limits,
         qpos_start=qpos,
@@ -576,10 +619,11 @@ class GraspResult:
     max_slip_deg: float
     final_slip_mm: float
     contacts: int
-    """Hand-object contacts at the end of the hold."""
+    """Hand-object contacts at the end of the hold (or at the failure, if it came before)."""
     normal_force_n: float
-    """Sum of the hand-object normal forces at the end of the hold."""
+    """Sum of the hand-object normal forces, same moment."""
     per_finger_force_n: dict[str, float]
+    """Normal force per chain (:data:`CHAINS`: each finger, the thumb, the palm), same moment."""
     warnings: dict[str, int]
     failure: str | None
     min_force_scale: float | None = None
@@ -587,6 +631,15 @@ class GraspResult:
     force_scale: float = 1.0
     duration_s: float = 0.0
     """Simulated time until the end of the check or the failure."""
+    thumb_contacts: list[dict] = field(default_factory=list)
+    """Each thumb-object contact, same moment: ``link`` (the thumb body), ``side``
+    (``palmar``, ``dorsal`` or ``lateral``, :func:`contact_side`) and ``normal_force_n``."""
+
+    @property
+    def thumb_force_share(self) -> float:
+        """The thumb's part of the total hand-object normal force (0 when there is none)."""
+        total = self.normal_force_n
+        return self.per_finger_force_n.get("thumb", 0.0) / total if total > 0 else 0.0
 
     def as_dict(self) -> dict:
         return {
@@ -598,6 +651,15 @@ class GraspResult:
             "contacts": self.contacts,
             "normal_force_n": round(self.normal_force_n, 3),
             "per_finger_force_n": {k: round(v, 3) for k, v in self.per_finger_force_n.items()},
+            "thumb_force_share": round(self.thumb_force_share, 3),
+            "thumb_contacts": [
+                {
+                    "link": c["link"],
+                    "thumb_contact_side": c["side"],
+                    "normal_force_n": round(c["normal_force_n"], 3),
+                }
+                for c in self.thumb_contacts
+            ],
             "min_force_scale": self.min_force_scale,
             "min_torque_nm": self.min_torque_nm,
             "warnings": dict(self.warnings),
@@ -616,22 +678,62 @@ def _angle_deg(R: np.ndarray) -> float:
     return math.degrees(math.acos(min(1.0, max(-1.0, (np.trace(R) - 1.0) / 2.0))))
 
 
-def _hand_forces(data: mujoco.MjData, scene: Scene) -> tuple[int, dict[str, float]]:
-    """Hand-object contact count and normal force per chain [N]."""
+def contact_side(normal: np.ndarray, R_world_link: np.ndarray, palmar: np.ndarray) -> str:
+    """Which side of a link an object presses on: ``palmar``, ``dorsal`` or ``lateral``.
+
+    ``normal`` is the outward normal of the link's surface at the contact (from the link into
+    the object, world frame); ``R_world_link`` the link body's orientation, whose x axis runs
+    along the link; ``palmar`` the link's palmar direction in its body frame
+    (:attr:`mjhand.geometry.Link.palmar`, the side its last joint flexes it toward).
+
+    The rule, seen along the link's axis: the normal's component across the link is compared
+    with the palmar direction. Within :data:`SIDE_CONE_DEG` of it the contact is ``palmar``,
+    within that angle of its opposite ``dorsal``, in between ``lateral`` (the flanks). A
+    normal within :data:`END_CONE_DEG` of the link's axis presses on the very end of the
+    link, which faces neither way: ``lateral`` too. So the pulp, on the distal end cap but
+    turned toward the palmar side, is ``palmar``; the nail side is ``dorsal``.
+    """
+    n = R_world_link.T @ np.asarray(normal, dtype=float)
+    n = n / np.linalg.norm(n)
+    across = n - n[0] * np.array([1.0, 0.0, 0.0])
+    if np.linalg.norm(across) < math.sin(math.radians(END_CONE_DEG)):
+        return "lateral"
+    cos = float(across @ palmar) / float(np.linalg.norm(across) * np.linalg.norm(palmar))
+    limit = math.cos(math.radians(SIDE_CONE_DEG))
+    if cos >= limit:
+        return "palmar"
+    if cos <= -limit:
+        return "dorsal"
+    return "lateral"
+
+
+def _hand_forces(
+    data: mujoco.MjData, scene: Scene
+) -> tuple[int, dict[str, float], list[dict[str, Any]]]:
+    """Hand-object contact count, normal force per chain [N] and the thumb's contacts."""
     force = np.zeros(6)
     per_chain = dict.fromkeys(CHAINS, 0.0)
+    thumb = []
     count = 0
     for i in range(data.ncon):
         contact = data.contact[i]
         g1, g2 = int(contact.geom1), int(contact.geom2)
+        # MuJoCo's contact normal points from geom1 to geom2: make it point from the hand
+        # geom into the object.
+        normal = np.array(contact.frame[:3])
         if g1 in scene.object_geoms:
             g1, g2 = g2, g1
+            normal = -normal
         if g2 not in scene.object_geoms or g1 not in scene.chain_of_geom:
             continue
         mujoco.mj_contactForce(scene.model, data, i, force)
         per_chain[scene.chain_of_geom[g1]] += float(force[0])
         count += 1
-    return count, per_chain
+        if g1 in scene.thumb_link_of_geom:
+            body, link, palmar = scene.thumb_link_of_geom[g1]
+            side = contact_side(normal, data.xmat[body].reshape(3, 3), palmar)
+            thumb.append({"link": link, "side": side, "normal_force_n": float(force[0])})
+    return count, per_chain, thumb
 
 
 def _touches_support(data: mujoco.MjData, scene: Scene) -> bool:
@@ -686,7 +788,7 @@ def simulate(
     max_slip = max_deg = slip = 0.0
     lifted_off = False
     failure = None
-    contacts, per_chain = 0, dict.fromkeys(CHAINS, 0.0)
+    contacts, per_chain, thumb = 0, dict.fromkeys(CHAINS, 0.0), []
     hold_end = round(timeline["hold"].end / dt)
     next_frame = 0.0
     phase_names = list(timeline)
@@ -723,8 +825,8 @@ def simulate(
         warnings = _warnings(data)
         if warnings and failure is None:
             failure = f"MuJoCo warning {', '.join(warnings)} at t = {t:.2f} s ({phase})"
-        if step == hold_end and has_object:
-            contacts, per_chain = _hand_forces(data, scene)
+        if has_object and (step == hold_end or (failure is not None and step < hold_end)):
+            contacts, per_chain, thumb = _hand_forces(data, scene)
         if on_frame is not None and t >= next_frame - 1e-9:
             on_frame(data, phase)
             next_frame += 1.0 / fps
@@ -749,6 +851,7 @@ def simulate(
         failure=failure,
         force_scale=force_scale,
         duration_s=data.time,
+        thumb_contacts=thumb,
     )
 
 
@@ -815,7 +918,8 @@ def min_torques(scene: Scene, common_scale: float) -> np.ndarray:
             else:
                 lo = mid
         scales[k] = hi
-    return np.round(scales * scene.force_limits, 4)
+    # Rounded up to 0.1 mN m, so that the reported set is no weaker than the one that held.
+    return np.ceil(scales * scene.force_limits * 1e4 - 1e-9) / 1e4
 
 
 def check_grasp(

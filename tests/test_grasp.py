@@ -2,6 +2,7 @@
 
 import json
 import tomllib
+from dataclasses import replace
 from importlib import resources
 
 import mujoco
@@ -9,10 +10,14 @@ import numpy as np
 import pytest
 
 from mjhand.errors import MjhandError
+from mjhand.geometry import rot_z
 from mjhand.grasp import (
+    CHAINS,
+    THUMB_SIDES,
     GraspError,
     build_scene,
     check_grasp,
+    contact_side,
     load_scenario,
     object_xml,
     run_grasps,
@@ -30,6 +35,8 @@ KEYS = {
     "contacts",
     "normal_force_n",
     "per_finger_force_n",
+    "thumb_force_share",
+    "thumb_contacts",
     "min_force_scale",
     "min_torque_nm",
     "warnings",
@@ -62,8 +69,71 @@ def test_the_default_hand_holds_through_lift_hold_and_shake(results, name):
     assert set(r.as_dict()) == KEYS
     assert r.max_slip_mm < 5.0 and r.max_slip_deg < 5.0
     assert r.contacts >= 3 and r.normal_force_n > 0
-    assert r.per_finger_force_n["thumb"] > 0, "the thumb must oppose the fingers"
     assert r.warnings == {}
+
+
+@pytest.mark.parametrize("name", ["can", "phone"])
+def test_the_thumb_opposes_the_fingers_with_its_palmar_side(results, name):
+    """The thumb touches the object with its pad or the palmar surface of its phalanges,
+    and the fingers press from the other side."""
+    d = results[name].as_dict()
+    assert set(d["per_finger_force_n"]) == set(CHAINS)
+    assert d["per_finger_force_n"]["thumb"] > 0, "the thumb must touch the object"
+    assert d["thumb_contacts"], "the thumb must touch the object"
+    for contact in d["thumb_contacts"]:
+        assert contact["link"].startswith("thumb_")
+        assert contact["thumb_contact_side"] in THUMB_SIDES
+    palmar = sum(
+        c["normal_force_n"] for c in d["thumb_contacts"] if c["thumb_contact_side"] == "palmar"
+    )
+    assert palmar >= 0.9 * d["per_finger_force_n"]["thumb"], d["thumb_contacts"]
+    fingers = sum(d["per_finger_force_n"][f] for f in ("index", "middle", "ring", "little"))
+    assert fingers > 0, "the fingers must hold the other side"
+
+
+def test_the_thumb_carries_at_least_15_percent_of_the_can(results):
+    d = results["can"].as_dict()
+    share = d["per_finger_force_n"]["thumb"] / d["normal_force_n"]
+    assert share >= 0.15, d["per_finger_force_n"]
+    assert d["thumb_force_share"] == pytest.approx(share, abs=1e-3)
+
+
+def test_a_thumb_left_flat_is_seen(hand):
+    """The thumb report is not a constant: with the thumb left flat beside the palm (its
+    targets 0 on the approach and the close), the can gets no force from it and the
+    fingers alone push it away."""
+    s = load_scenario("can")
+    thumb = ("thumb_abd", "thumb_flex", "thumb_curl")
+    preshape = {a: (0.0 if a in thumb else v) for a, v in s.preshape.items()}
+    close = {a: (0.0 if a in thumb else v) for a, v in s.close.items()}
+    r = simulate(build_scene(hand, replace(s, preshape=preshape, close=close)))
+    assert not r.passed, "the fingers alone push the can away"
+    assert r.per_finger_force_n["thumb"] < 0.15 * max(r.normal_force_n, 1e-9)
+    assert not any(c["side"] == "palmar" and c["normal_force_n"] > 0.5 for c in r.thumb_contacts)
+
+
+@pytest.mark.parametrize(
+    "normal, side",
+    [
+        ([0.0, 0.0, -1.0], "palmar"),  # straight onto the pad side
+        ([0.0, 0.0, 1.0], "dorsal"),  # the back of the link
+        ([0.0, 1.0, 0.0], "lateral"),  # a flank
+        ([0.0, 0.7, -0.71], "palmar"),  # 45 deg round from the palmar side
+        ([0.0, 0.87, -0.5], "lateral"),  # 60.1 deg round
+        ([0.0, -0.9, 0.4], "lateral"),  # 66 deg from the back
+        ([0.0, -0.5, 0.87], "dorsal"),
+        ([0.94, 0.0, -0.34], "palmar"),  # the pulp on the end cap, 70 deg toward the tip
+        ([1.0, 0.0, -0.05], "lateral"),  # the very end of the tip faces neither way
+    ],
+)
+def test_contact_side_rule(normal, side):
+    """Seen along the link (x), a normal within 60 deg of the palmar direction is palmar,
+    within 60 deg of its opposite dorsal, else lateral; within 15 deg of the axis, lateral."""
+    palmar = np.array([0.0, 0.0, -1.0])
+    assert contact_side(np.array(normal), np.eye(3), palmar) == side
+    # The same contact seen in a turned link: the rule works in the link's own frame.
+    R = rot_z(0.7) @ np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
+    assert contact_side(R @ np.array(normal), R, palmar) == side
 
 
 @pytest.mark.parametrize("name", ["can", "phone"])
@@ -83,14 +153,16 @@ def test_the_per_actuator_torques_hold_together(results, can_scene):
     assert min(torques.values()) < max(torques.values()), "per actuator, not one common scale"
 
 
-def test_can_slips_with_five_percent_of_the_force(can_scene):
-    r = simulate(can_scene, force_scale=0.05)
+@pytest.mark.parametrize("name", ["can", "phone"])
+def test_slips_with_five_percent_of_the_force(hand, name):
+    r = simulate(build_scene(hand, load_scenario(name)), force_scale=0.05)
     assert not r.passed and r.failure
     assert r.max_slip_mm >= 5.0 or r.max_slip_deg >= 5.0 or "touched" in r.failure
 
 
-def test_can_slips_with_friction_005(spec):
-    r = check_grasp(spec, "can", friction=0.05, torque_margin=False)
+@pytest.mark.parametrize("name", ["can", "phone"])
+def test_slips_with_friction_005(hand, name):
+    r = check_grasp(hand, name, friction=0.05, torque_margin=False)
     assert not r.passed and r.failure
 
 
