@@ -62,7 +62,7 @@ import numpy as np
 
 from mjhand import model as _model
 from mjhand.contacts import GeomPair, collision_pairs, pair_distances
-from mjhand.errors import MjhandError
+from mjhand.errors import MjhandError, ModelError
 from mjhand.geometry import hand_geometry
 from mjhand.io import atomic_path
 from mjhand.model import build_model
@@ -957,7 +957,7 @@ def _verify(
     """The placed spec builds with build_model, and its kept angles are clear there too."""
     try:
         model = build_model(spec).compile(scene=True)
-    except RuntimeError:  # the home keyframe search found no contact-free pose
+    except ModelError:  # the home keyframe search found no contact-free pose
         raise PlacementError(f"place: {_build_failure(spec)}") from None
     for scan in scans.values():
         distance = neighbour_distance_mm(

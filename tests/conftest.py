@@ -67,3 +67,45 @@ def pads_search(spec: HandSpec):
     from mjhand.search import parse_space, run_search
 
     return run_search(spec, parse_space(SMALL_SPACE), **PADS)
+
+
+@pytest.fixture(scope="session")
+def default_kapandji(scene_model):
+    """The 16-target Kapandji test of the default hand at the paper's base, seed 0 (about
+    7 s): shared by test_kapandji and the README's figures."""
+    from mjhand.kapandji import run_kapandji, thumb_base_of
+
+    return run_kapandji(scene_model, thumb_base=thumb_base_of(scene_model))
+
+
+@pytest.fixture(scope="session")
+def reach_screen(spec):
+    """The thumb-base search's reach screen of the default hand (several seconds to build)."""
+    from mjhand.geometry import hand_geometry
+    from mjhand.search import ReachScreen
+
+    return ReachScreen.of(hand_geometry(spec))
+
+
+def image_drift(a, b) -> tuple[float, float]:
+    """(mean absolute difference [0-255], share of pixels [%] with a channel more than 40
+    apart) between two images of one shape."""
+    import numpy as np
+
+    a, b = np.asarray(a, dtype=int), np.asarray(b, dtype=int)
+    assert a.shape == b.shape, (a.shape, b.shape)
+    diff = np.abs(a - b)
+    return float(diff.mean()), float((diff.max(axis=2) > 40).mean() * 100.0)
+
+
+# A committed render is redrawn pixel for pixel here (measured drift 0, 0). A pose moved by
+# 2 deg at one joint drifts far more: hand.png 0.14 mean / 0.09 % of pixels (thumb_cmc_abd,
+# the smallest found) to 0.66 / 0.56 % (index_mcp); the index-tip Kapandji render 0.17 / 0.06 %
+# at 1 deg of thumb_cmc_abd. The old limit (mean < 1) passed all of those.
+DRIFT_MEAN = 0.05
+DRIFT_PIXELS_PERCENT = 0.02
+
+
+def assert_no_drift(committed, fresh, what: str) -> None:
+    mean, pixels = image_drift(committed, fresh)
+    assert mean < DRIFT_MEAN and pixels < DRIFT_PIXELS_PERCENT, (what, mean, pixels)

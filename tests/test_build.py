@@ -3,13 +3,15 @@
 import json
 
 import imageio.v3 as iio
+import mujoco
 import numpy as np
 import pytest
 
-from mjhand.build import build_model_dir
+from mjhand.build import IMAGE_CAMERA, IMAGE_SIZE, build_model_dir
 from mjhand.cli import main
+from mjhand.render import Renderer
 
-from conftest import REPO, run_cli
+from conftest import REPO, assert_no_drift, run_cli
 
 COMMITTED = REPO / "models" / "child_hand"
 TEXT_FILES = ("hand.xml", "scene.xml", "README.md", "spec.toml")
@@ -21,16 +23,30 @@ def fresh_build(tmp_path_factory, spec):
     return out, summary
 
 
-def test_committed_model_matches_a_fresh_build(fresh_build):
+def test_committed_model_matches_a_fresh_build(fresh_build, scene_model):
+    """The text files are identical; hand.png within a drift that a pose moved by 2 deg at
+    one joint exceeds (the control below renders that pose and must be caught).
+
+    Mutation checked: the control's 2 deg thumb_cmc_abd shift (the smallest drift of the
+    joints measured) is caught; under the old limit (mean < 1) it passed.
+    """
     out, _ = fresh_build
     for name in TEXT_FILES:
         assert (COMMITTED / name).read_text() == (out / name).read_text(), (
             f"models/child_hand/{name} drifted: run `mjhand build --out models/child_hand`"
         )
-    committed = iio.imread(COMMITTED / "hand.png").astype(int)
-    fresh = iio.imread(out / "hand.png").astype(int)
-    assert committed.shape == fresh.shape
-    assert np.abs(committed - fresh).mean() < 1.0, "models/child_hand/hand.png drifted"
+    committed = iio.imread(COMMITTED / "hand.png")
+    drifted = "models/child_hand/hand.png drifted: run `mjhand build --out models/child_hand`"
+    assert_no_drift(committed, iio.imread(out / "hand.png"), drifted)
+    # Control: the same view with the thumb turned 2 deg about its CMC abduction axis.
+    data = mujoco.MjData(scene_model)
+    data.qpos[:] = scene_model.key("home").qpos
+    data.qpos[scene_model.joint("thumb_cmc_abd").qposadr[0]] += np.radians(2.0)
+    mujoco.mj_forward(scene_model, data)
+    with Renderer(scene_model, *IMAGE_SIZE) as renderer:
+        moved = renderer.render(data, IMAGE_CAMERA)
+    with pytest.raises(AssertionError):
+        assert_no_drift(committed, moved, "2 deg")
 
 
 def test_summary(fresh_build):

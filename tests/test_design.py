@@ -6,7 +6,7 @@ import mujoco
 import pytest
 from test_report import check_page
 
-import mjhand.gestures
+import mjhand.design
 from mjhand.design import STAGES, DesignOptions, run_design
 from mjhand.search import parse_space
 
@@ -62,7 +62,8 @@ def test_an_interrupted_run_keeps_the_old_report_and_reuses_the_search(other, mo
     def interrupted(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(mjhand.gestures, "write_gesture_renders", interrupted)
+    # Interrupted at the model stage, right after the search has read its journal back.
+    monkeypatch.setattr(mjhand.design, "build_model_dir", interrupted)
     lines: list[str] = []
     with pytest.raises(KeyboardInterrupt):
         run_design(out, length_mm=180.0, breadth_mm=80.0, options=_options(lines))
@@ -92,3 +93,37 @@ def test_bad_sizes_exit_2_with_one_line_and_write_nothing(tmp_path, capsys, argv
     assert status == 2
     assert err.count("\n") == 1 and message in err, err
     assert not out.exists()
+
+
+@pytest.mark.parametrize(("failed", "status"), [(None, 0), ("grasps", 1), ("kapandji", 1)])
+def test_the_design_command_exits_0_only_when_every_check_passes(
+    tmp_path, monkeypatch, capsys, failed, status
+):
+    """``mjhand design``'s exit status follows the summary's checks (the run itself is
+    replaced by a summary, so this costs nothing): 0 when all pass, 1 when any fails, and
+    the closing lines name each check's verdict.
+
+    Mutations checked: ``_design`` returning ``EXIT_OK`` unconditionally, and ``any``
+    for ``all`` over the checks, both fail this test.
+    """
+    checks = {name: name != failed for name in ("model", "kapandji", "balance", "gestures")}
+    checks["grasps"] = failed != "grasps"
+
+    def fake_run_design(out, *args, **kwargs):
+        return {
+            "placement": {
+                "thumb_base": {"x_mm": 12.0, "y_mm": 2.0, "z_mm": -5.0, "theta_deg": 45.0},
+                "thumb_base_from": "the spec's base",
+            },
+            "checks": checks,
+            "seconds": {"search": 1.0},
+            "report": str(out / "report" / "index.html"),
+        }
+
+    monkeypatch.setattr(mjhand.design, "run_design", fake_run_design)
+    from mjhand.cli import main
+
+    assert main(["design", "--out", str(tmp_path / "out")]) == status
+    out = capsys.readouterr().out
+    for name, ok in checks.items():
+        assert f"  {name:12s} {'pass' if ok else 'FAIL'}" in out

@@ -17,8 +17,8 @@ FINGERS = ("index", "middle", "ring", "little")
 
 
 @pytest.fixture(scope="module")
-def default_result(scene_model):
-    return run_kapandji(scene_model, thumb_base=thumb_base_of(scene_model))
+def default_result(default_kapandji):
+    return default_kapandji
 
 
 def test_thumb_base_is_read_from_the_model(scene_model):
@@ -50,12 +50,11 @@ def test_the_paper_base_passes(default_result):
         assert t.paper.sphere_distance_mm >= t.paper.required_mm, t.site
 
 
-def test_the_screen_bounds_every_solved_error(spec, default_result):
+def test_the_screen_bounds_every_solved_error(reach_screen, default_result):
     """The search screen's lower bound on each target's error holds for the IK's answers."""
-    from mjhand.geometry import hand_geometry
-    from mjhand.search import TARGETS, ReachScreen
+    from mjhand.search import TARGETS
 
-    bound = ReachScreen.of(hand_geometry(spec)).bounds(np.array([[12.0, 2.0, -5.0, 45.0]]))[0]
+    bound = reach_screen.bounds(np.array([[12.0, 2.0, -5.0, 45.0]]))[0]
     solved = {f"{t.finger}_{t.position}": t.error_mm for t in default_result.targets}
     assert bound.max() <= 1.0
     for name, lower in zip(TARGETS, bound, strict=True):
@@ -184,15 +183,28 @@ def test_kapandji_on_a_model_file(tmp_path, capsys, hand):
 
 
 def test_committed_kapandji_render_matches_a_fresh_one(scene_model, tmp_path):
+    """Within a drift that the same contact with the thumb turned 1 deg exceeds.
+
+    Mutation checked: the control (thumb_cmc_abd + 1 deg; measured drift 0.17 mean, 0.06 %
+    of pixels) is caught; under the old limit (mean < 1) it passed.
+    """
+    import dataclasses
+
     import imageio.v3 as iio
 
     from mjhand.kapandji import render_kapandji
 
-    from conftest import REPO
+    from conftest import REPO, assert_no_drift
 
     result = run_kapandji(scene_model, targets=["index_tip"])
-    (path, _) = render_kapandji(scene_model, result, tmp_path)
-    committed = iio.imread(REPO / "renders" / "kapandji" / "index_tip.png").astype(int)
-    assert np.abs(committed - iio.imread(path).astype(int)).mean() < 1.0, (
-        "renders/kapandji drifted: run `mjhand kapandji --render renders/kapandji`"
-    )
+    (path, _) = render_kapandji(scene_model, result, tmp_path / "fresh")
+    committed = iio.imread(REPO / "renders" / "kapandji" / "index_tip.png")
+    drifted = "renders/kapandji drifted: run `mjhand kapandji --render renders/kapandji`"
+    assert_no_drift(committed, iio.imread(path), drifted)
+    target = result.targets[0]
+    q = target.q.copy()
+    q[scene_model.joint("thumb_cmc_abd").qposadr[0]] += np.radians(1.0)
+    moved = dataclasses.replace(result, targets=(dataclasses.replace(target, q=q),))
+    (path, _) = render_kapandji(scene_model, moved, tmp_path / "moved")
+    with pytest.raises(AssertionError):
+        assert_no_drift(committed, iio.imread(path), "1 deg")

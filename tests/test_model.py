@@ -209,3 +209,30 @@ def test_collision_pairs_match_mujoco(hand, scene_model):
 def test_fk_fixture_sites_exist(hand):
     q = np.zeros(len(hand.geometry.joint_names))
     assert set(site_positions(hand.geometry, q)) == set(hand.geometry.site_names)
+
+
+def test_home_pose_keeps_1_mm_clear_at_home_and_with_the_fist_closed(hand, scene_model):
+    """The ``home`` key: every geom pair of the hand at least 1 mm apart (MuJoCo's
+    mj_geomDistance), and every pair with the thumb still 1 mm apart when the four fingers
+    close fully from there (so they can close without touching the thumb).
+
+    Mutation checked: ``HOME_CLEARANCE_MM = 0.0`` in mjhand.model picks a home pose nearer
+    the index that is under 1 mm from the fist and fails this test.
+    """
+    m = scene_model
+    data = mujoco.MjData(m)
+    pairs = collision_pairs(m)
+    thumb = {m.body(n).id for n in ("thumb_metacarpal", "thumb_proximal", "thumb_distal")}
+    with_thumb = [p for p in pairs if {m.geom_bodyid[p.geom1], m.geom_bodyid[p.geom2]} & thumb]
+    home = m.key("home").qpos.copy()
+    data.qpos[:] = home
+    mujoco.mj_forward(m, data)
+    assert pair_distances(m, data, pairs, 0.01).min() >= 1e-3 - 1e-9
+    fist = home.copy()
+    for finger in FINGERS:
+        for joint in ("mcp", "pip", "dip"):
+            j = m.joint(f"{finger}_{joint}")
+            fist[j.qposadr[0]] = j.range[1]
+    data.qpos[:] = fist
+    mujoco.mj_forward(m, data)
+    assert pair_distances(m, data, with_thumb, 0.01).min() >= 1e-3 - 1e-9

@@ -7,7 +7,7 @@ import pytest
 
 from mjhand.cli import main
 from mjhand.geometry import hand_geometry
-from mjhand.opposability import swept_cells, thumb_opposability
+from mjhand.opposability import Opposability, swept_cells, thumb_opposability
 
 from conftest import run_cli
 
@@ -90,3 +90,84 @@ def test_cli_json_is_deterministic(capsys):
 def test_bad_input(capsys, argv, expected):
     status, err = run_cli(argv, capsys)
     assert status == 2 and expected in err and err.count("\n") == 1
+
+
+def _far_cap(model, data, geom: str, body: str) -> np.ndarray:
+    """World centre of a capsule's end cap farther from its body's origin (MuJoCo's)."""
+    g = model.geom(geom).id
+    axis = data.geom_xmat[g].reshape(3, 3)[:, 2]
+    ends = [data.geom_xpos[g] + s * model.geom_size[g, 1] * axis for s in (-1.0, 1.0)]
+    return max(ends, key=lambda e: np.linalg.norm(e - data.xpos[model.body(body).id]))
+
+
+def _swept_cells_by_brute_force(centres_m: np.ndarray, radius_m: float, cell_m: float) -> set:
+    """The grid cells within ``radius`` (in cells, centre to centre) of a cell holding a ball
+    centre: the TOI's definition, by a KD-tree over every cell of the bounding box."""
+    from scipy.spatial import cKDTree
+
+    marked = np.unique(np.floor(centres_m / cell_m).astype(np.int64), axis=0)
+    pad = int(np.ceil(radius_m / cell_m)) + 1
+    lows, highs = marked.min(0), marked.max(0)
+    axes = [np.arange(lo - pad, hi + pad + 1) for lo, hi in zip(lows, highs, strict=True)]
+    cells = np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, 3)
+    distance, _ = cKDTree(marked).query(cells, distance_upper_bound=radius_m / cell_m + 1e-9)
+    return {tuple(c) for c in cells[np.isfinite(distance)]}
+
+
+def test_one_shared_volume_computed_independently(spec, hand):
+    """v_ij of the index tip, recomputed from MuJoCo alone: the thumb's distal end-cap
+    centres over a 24^3 joint grid and the index's over 181 flexions (``mj_kinematics`` on
+    the compiled model, in the palm's frame), swept into 2 mm cells by a KD-tree, counted
+    and times the cell's 8 mm^3. It must equal ``Opposability``'s within 1 % (a cell or two
+    can fall either side of a floor). Measured: 3456 mm^3 both ways (432 cells).
+
+    (The grid definition itself sits above the continuous volume: points on a 0.5 mm
+    lattice give 2626 mm^3 for this pair at 48 samples, against 3608 at 2 mm cells and 3186
+    at 1 mm; that bias is the definition's, stated in the README by the 1 mm figure.)
+
+    Mutations checked: the cell volume ``cell_mm**2`` and the thumb centres left in metres
+    (``self._thumb_centres_mm = centres``) in ``Opposability`` both fail this test.
+    """
+    import itertools
+
+    import mujoco
+
+    model = hand.compile(scene=False)
+    data = mujoco.MjData(model)
+    palm = model.body("palm").id
+
+    def adr(joint: str) -> int:
+        return int(model.jnt_qposadr[model.joint(joint).id])
+
+    def in_palm(point: np.ndarray) -> np.ndarray:
+        return data.xmat[palm].reshape(3, 3).T @ (point - data.xpos[palm])
+
+    samples = 24
+    grids = [
+        np.linspace(*model.jnt_range[model.joint(f"thumb_{j}").id], samples)
+        for j in ("cmc_abd", "cmc_flex", "mcp")
+    ]
+    thumb = []
+    for abd, flex, mcp in itertools.product(*grids):
+        data.qpos[:] = 0.0
+        data.qpos[[adr("thumb_cmc_abd"), adr("thumb_cmc_flex"), adr("thumb_mcp")]] = abd, flex, mcp
+        data.qpos[adr("thumb_ip")] = spec.thumb.coupling_ip * mcp
+        mujoco.mj_kinematics(model, data)
+        thumb.append(in_palm(_far_cap(model, data, "thumb_distal_collision", "thumb_distal")))
+    index = []
+    for q in np.linspace(0.0, np.radians(90.0), 181):
+        data.qpos[:] = 0.0
+        data.qpos[[adr("index_mcp"), adr("index_pip"), adr("index_dip")]] = q
+        mujoco.mj_kinematics(model, data)
+        index.append(in_palm(_far_cap(model, data, "index_distal_collision", "index_distal")))
+    cell = 2e-3
+    radius = {
+        g: model.geom_size[model.geom(f"{g}_distal_collision").id, 0] for g in ("thumb", "index")
+    }
+    shared = _swept_cells_by_brute_force(np.array(thumb), radius["thumb"], cell)
+    shared &= _swept_cells_by_brute_force(np.array(index), radius["index"], cell)
+    brute = len(shared) * 8.0  # mm^3
+    library = Opposability(hand_geometry(spec), thumb_samples=samples)
+    measured = library.measure(*spec.thumb.base_mm, spec.thumb.theta_z_deg)
+    assert brute > 1000.0
+    assert measured.volumes_mm3["index"]["tip"] == pytest.approx(brute, rel=0.01)

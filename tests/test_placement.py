@@ -26,7 +26,7 @@ from mjhand.placement import (
     scan_inclinations,
     write_placement,
 )
-from mjhand.spec import FINGER_NAMES, default_spec, load_spec, parse_spec, spec_text
+from mjhand.spec import FINGER_NAMES, default_spec, load_spec, parse_spec, spec_text, spec_toml
 from mjhand.units import mm_from_m, rad_from_deg
 
 from conftest import run_cli
@@ -318,9 +318,19 @@ def test_bad_link_overrides_raise_one_line(links, match):
     assert "\n" not in str(info.value)
 
 
-def test_spec_text_round_trips_and_is_written_atomically(child, tmp_path):
-    again = parse_spec(child.text)
-    assert again.fingers == child.spec.fingers and again.thumb == child.spec.thumb
+def test_spec_text_round_trips_and_is_written_atomically(child, adult, tmp_path):
+    """The placed spec written by ``spec_toml`` parses back to the same spec, field for
+    field, for the child and for a scaled hand whose figures are uneven floats.
+
+    Mutation checked: ``spec_toml`` writing a finger's ``base_mm`` as ``round(v, 1)`` fails
+    it. The placement itself is parsed from ``spec_toml``'s text, so a lossy writer is
+    self-consistent there; the last assertion (the adult's bases keep their three decimals)
+    is what catches it (test_spec.py's round trip covers the other fields).
+    """
+    for placed in (child, adult):
+        again = parse_spec(spec_toml(placed.spec), source=placed.spec.source)
+        assert again == placed.spec
+    assert any(v != round(v, 1) for f in adult.spec.fingers for v in f.base_mm)
     path = tmp_path / "placed" / "hand.toml"
     written = write_placement(child, path)
     assert written.fingers == child.spec.fingers and written.source == str(path)
@@ -357,3 +367,27 @@ def test_cli_places_and_writes_a_spec_or_refuses_with_one_line(tmp_path, capsys)
     )
     status, err = run_cli(["place", "--length", "5000", "--breadth", "2000"], capsys)
     assert status == 2 and err.count("\n") == 1 and "length_mm = 5000" in err
+
+
+def test_a_placed_hand_that_does_not_build_is_one_line_saying_why(spec):
+    """``_verify`` turns build_model's ModelError into a PlacementError naming the cause:
+    fingers too close at rest (the pair and its distance), or a thumb with no home pose.
+
+    Mutation checked: ``except RuntimeError`` around ``build_model`` (as it was) lets the
+    ModelError through and fails this test.
+    """
+    crowded = dataclasses.replace(
+        spec,
+        fingers=tuple(
+            dataclasses.replace(f, base_mm=(59.3, 14.0, -1.8)) if f.name == "index" else f
+            for f in spec.fingers
+        ),
+    )
+    with pytest.raises(placement.PlacementError) as info:
+        placement._verify(crowded, {}, 5.0, 1.0)
+    message = str(info.value)
+    assert "\n" not in message and message.startswith("place: the placed hand child_hand")
+    assert "index_proximal_collision and middle_proximal_collision are -0.834 mm apart" in message
+    # The README's base whose thumb blocks the fist: no home pose.
+    with pytest.raises(placement.PlacementError, match="its thumb finds no home pose 1 mm"):
+        placement._verify(spec.with_thumb_base(20, 8, -12, 40), {}, 5.0, 1.0)

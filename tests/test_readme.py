@@ -2,6 +2,8 @@
 
 import re
 
+import numpy as np
+
 from mjhand.build import summarize
 from mjhand.units import mm_from_m
 
@@ -30,3 +32,95 @@ def test_readme_figures_are_the_measured_ones(hand):
     assert f"| {summary.breadth_mm:.1f} mm |" in README
     tops = ", ".join(f"{name} {mm_from_m(z):.1f}" for name, z in hand.geometry.flexed_tops.items())
     assert tops + " mm" in README
+
+
+def _section(title: str) -> str:
+    return README.split(f"\n## {title}\n", 1)[1].split("\n## ", 1)[0]
+
+
+def test_readme_toi_figures_are_the_measured_ones(spec):
+    """TOI, sigma_r, the per-finger volumes and d_t of the paper's base, and the TOI and
+    sigma_r of each base of the search's top-10 table, as ``Opposability`` measures them.
+
+    Mutations checked: the cell volume ``cell_mm**2`` in ``Opposability.measure`` and a
+    README TOI changed in its last digit (0.2398 -> 0.2397) each fail this test.
+    """
+    from mjhand.geometry import hand_geometry
+    from mjhand.opposability import Opposability
+
+    measure = Opposability(hand_geometry(spec))
+    toi = measure.measure(*spec.thumb.base_mm, spec.thumb.theta_z_deg)
+    text = _section("Thumb Opposability Index")
+    assert f"**TOI {toi.toi:.3f}**" in text
+    assert f"relative standard\ndeviation of **{toi.rsd_percent:.1f} %**" in text
+    volumes = ", ".join(f"{f} {v:,.0f}" for f, v in toi.per_finger_mm3.items())
+    assert f"({volumes} mm^3;" in " ".join(text.split()).replace("( ", "(")
+    assert f"d_t the thumb length, {toi.thumb_length_mm:.1f} mm" in " ".join(text.split())
+    search = _section("Thumb-base search")
+    assert f"45 deg has TOI {toi.toi:.3f}" in " ".join(search.split())
+    rows = re.findall(
+        r"^\| (\d+) \| (-?\d+) \| (-?\d+) \| (-?\d+) \| (\d+) \| (0\.\d{4}) \| ([\d.]+) \|$",
+        search,
+        flags=re.M,
+    )
+    assert [int(r[0]) for r in rows] == list(range(1, 11))
+    shown = [(float(r[5]), float(r[6])) for r in rows]
+    measured = [measure.measure(*map(float, r[1:5])) for r in rows]
+    assert [f"{t:.4f}" for t, _ in shown] == [f"{m.toi:.4f}" for m in measured]
+    assert [f"{s:.1f}" for _, s in shown] == [f"{m.rsd_percent:.1f}" for m in measured]
+    assert [t for t, _ in shown] == sorted((t for t, _ in shown), reverse=True)
+
+
+def test_readme_kapandji_figures_are_the_measured_ones(default_kapandji):
+    """The Kapandji section: the pass (16/16, both criteria), the per-target error table
+    (within its 0.01 mm rounding), the ranges stated for seed 0, the clinical score and the
+    clinical positions' misses.
+
+    Mutations checked: ``IKSettings.converge`` 0.25 -> 0.9 mm (errors grow past the
+    table's) and a README error 0.29 -> 0.39 each fail this test.
+    """
+    result = default_kapandji
+    text = " ".join(_section("Kapandji test").split())
+    assert result.passed and result.reached == 16 and result.paper_reached == 16
+    assert "45 deg passes: 16/16**, and 16/16 by the paper's criterion" in text
+    table = {
+        m[0]: [float(v) for v in m[1:]]
+        for m in re.findall(
+            r"\| (index|middle|ring|little) \| ([\d.]+) mm \| ([\d.]+) mm \| ([\d.]+) mm \| "
+            r"([\d.]+) mm \|",
+            text,
+        )
+    }
+    assert list(table) == ["index", "middle", "ring", "little"]
+    positions = ("mcp", "pip", "dip", "tip")
+    for t in result.targets:
+        stated = table[t.finger][positions.index(t.position)]
+        assert abs(stated - t.error_mm) <= 0.005 + 1e-9, (t.site, stated, t.error_mm)
+    errors = [t.error_mm for t in result.targets]
+    assert "errors 0.01 to 0.32 mm, smallest distance -0.44 mm" in text
+    assert 0.005 <= min(errors) and max(errors) < 0.325
+    assert f"{min(t.min_distance_mm for t in result.targets):.2f}" == "-0.44"
+    assert "the opposed finger flexed 0 to 41 deg" in text
+    flexion = [t.q_finger_deg for t in result.targets]
+    assert min(flexion) >= 0.0 and round(max(flexion)) == 41
+    clinical = dict(result.clinical)
+    reached = [p for p, r in clinical.items() if r.reached]
+    assert reached == list(range(3, 10)) and result.kapandji_score == 0
+    assert "**Clinical score: 0/10** (positions 3-9 reached; 1, 2 and 10 not)" in text
+    stops = f"The IK stops {clinical[1].error_mm:.1f} and {clinical[2].error_mm:.1f} mm short"
+    assert stops in text
+    assert f"missed by {clinical[10].error_mm:.2f} mm" in text
+
+
+def test_readme_home_pose_is_the_models(scene_model):
+    """The model section's home pose of the child hand: cmc_abd 70, cmc_flex 90, mcp 30 deg.
+
+    Mutation checked: ``HOME_STEP_DEG`` 10 -> 15 in mjhand.model moves the pose (to another
+    grid) and fails this test."""
+    home = scene_model.key("home").qpos
+    angles = [
+        round(float(np.degrees(home[scene_model.joint(f"thumb_{j}").qposadr[0]])))
+        for j in ("cmc_abd", "cmc_flex", "mcp")
+    ]
+    stated = "that is cmc_abd {}, cmc_flex {}, mcp {} deg".format(*angles)
+    assert stated in " ".join(_section("The model").split())

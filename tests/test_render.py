@@ -28,6 +28,12 @@ def test_render_is_sized_not_blank_and_follows_the_pose(hand, scene_model, tmp_p
 
 
 def test_every_camera_sees_the_hand(scene_model):
+    """Each camera shows the hand, and the hand does not touch the image's border.
+
+    Mutation checked: the cameras placed at half their distance (``_cameras`` in
+    mjhand.model, ``distance * scale * 0.5``) fail this test: the front view's top row is
+    then 30 % hand, which the old check (top row under 50 %) let pass.
+    """
     data = mujoco.MjData(scene_model)
     mujoco.mj_resetDataKeyframe(scene_model, data, scene_model.key("home").id)
     mujoco.mj_forward(scene_model, data)
@@ -36,8 +42,15 @@ def test_every_camera_sees_the_hand(scene_model):
             image = renderer.render(data, scene_model.camera(i).name)
             hand_pixels = (image.min(axis=2) > 150).mean()
             assert hand_pixels > 0.05, scene_model.camera(i).name
-            # Not clipped: the border rows are mostly background.
-            assert (image[0].min(axis=1) > 150).mean() < 0.5, scene_model.camera(i).name
+            # Not clipped: no border shows the hand (measured: 0 % on every border, except
+            # the close-up palm view, whose bottom row cuts the wrist end of the palm, 40 %).
+            name = scene_model.camera(i).name
+            borders = {"top": image[0], "bottom": image[-1], "left": image[:, 0]}
+            borders["right"] = image[:, -1]
+            for side, pixels in borders.items():
+                hand_share = (pixels.min(axis=1) > 150).mean()
+                limit = 0.5 if (name, side) == ("palm", "bottom") else 0.05
+                assert hand_share < limit, (name, side, hand_share)
 
 
 def test_unknown_camera_is_a_clear_error(scene_model):

@@ -8,11 +8,10 @@ import pytest
 
 from mjhand.cli import main
 from mjhand.geometry import hand_geometry
-from mjhand.kinematics import sample_configurations, site_positions
+from mjhand.kinematics import expand_actuated, site_positions
 from mjhand.opposability import Opposability
 from mjhand.search import (
     TARGETS,
-    ReachScreen,
     default_space,
     parse_space,
     run_search,
@@ -35,7 +34,11 @@ def fast(pads_search):
 
 @pytest.fixture(scope="module")
 def exact(spec, small):
-    return run_search(spec, small, exact=True, **PADS)
+    """The reference: every base through the whole test, on 2 worker processes."""
+    from mjhand.runner import Runner
+
+    with Runner(2) as runner:
+        return run_search(spec, small, exact=True, runner=runner, **PADS)
 
 
 def test_the_default_space_has_the_issues_40131_bases(spec):
@@ -70,11 +73,46 @@ def test_the_shortcuts_skip_work(fast, exact):
     assert exact.counts()["rejected"] == exact.counts()["not_needed"] == 0
 
 
-def test_the_screen_bound_is_below_every_real_distance(spec):
-    """For random bases and random joint values, the pulp-to-target distance (forward
-    kinematics) is never below the screen's lower bound."""
+def _closest_approach(spec, geometry, base, rng, samples=2000, rounds=8, tries=32):
+    """Per target, the smallest pulp-to-target distance [mm] forward kinematics finds at
+    ``base``: the best of ``samples`` random configurations, then ``rounds`` of random local
+    search around each target's best (steps shrinking from an eighth of each range)."""
+    moved = hand_geometry(spec.with_thumb_base(*base))
+    lo = np.array([a.range[0] for a in geometry.actuators])
+    hi = np.array([a.range[1] for a in geometry.actuators])
+
+    def distances(u, names):
+        q = expand_actuated(geometry, u)
+        pulp = site_positions(moved, q, sites=("thumb_pulp",))["thumb_pulp"]
+        targets = target_positions(moved, q, names)
+        return np.stack([np.linalg.norm(pulp - targets[t], axis=1) for t in names], 1) * 1e3
+
+    u = rng.uniform(lo, hi, size=(samples, len(lo)))
+    d = distances(u, TARGETS)
+    out = d.min(axis=0)
+    for j, name in enumerate(TARGETS):
+        best_u, step = u[d[:, j].argmin()], (hi - lo) / 8
+        for _ in range(rounds):
+            trial = np.clip(best_u + rng.normal(size=(tries, len(lo))) * step, lo, hi)
+            near = distances(trial, (name,))[:, 0]
+            if near.min() < out[j]:
+                out[j], best_u = near.min(), trial[near.argmin()]
+            step = step * 0.7
+    return out
+
+
+def test_the_screen_bound_is_below_every_real_distance(spec, reach_screen):
+    """For random bases, the closest pulp-to-target approach forward kinematics finds (random
+    joint values refined by a local search) is never below the screen's lower bound, and the
+    bound is tight: the measured gap is 2.9 mm at the least and 4.4 mm at the median (the
+    screen's slack, 2.6 to 3.5 mm plus the voxel diagonal, is most of it; the old check's
+    400 random configurations left a median gap near 15 mm).
+
+    Mutations checked: ``ReachScreen.bounds`` returning the bound 3 mm higher (slack less 3
+    mm) fails the first assertion; 3.5 mm lower (slack doubled) fails the second.
+    """
     geometry = hand_geometry(spec)
-    screen = ReachScreen.of(geometry)
+    screen = reach_screen
     rng = np.random.default_rng(7)
     bases = np.column_stack(
         [
@@ -85,18 +123,11 @@ def test_the_screen_bound_is_below_every_real_distance(spec):
         ]
     )
     bounds = screen.bounds(bases)
-    q = sample_configurations(geometry, 400, rng)
-    closest = np.full_like(bounds, np.inf)
-    for b, base in enumerate(bases):
-        moved = hand_geometry(spec.with_thumb_base(*base))
-        pulp = site_positions(moved, q, sites=("thumb_pulp",))["thumb_pulp"]
-        targets = target_positions(moved, q, TARGETS)
-        for j, t in enumerate(TARGETS):
-            gap = np.linalg.norm(pulp - targets[t], axis=1) * 1e3
-            closest[b, j] = gap.min()
-    assert np.all(closest >= bounds - 1e-6)
-    # ... and it is not vacuous: within a few mm of the sampled closest approach.
-    assert np.median(closest - bounds) < 15.0
+    closest = np.array([_closest_approach(spec, geometry, base, rng) for base in bases])
+    gap = closest - bounds
+    assert gap.min() >= -1e-6, np.unravel_index(gap.argmin(), gap.shape)
+    # ... and it is not vacuous: within a few mm of the closest approach found.
+    assert np.median(gap) < 5.0, np.median(gap)
 
 
 def test_the_top_five_is_stable_under_finer_cells_and_sampling(spec, fast):
@@ -190,3 +221,53 @@ def test_the_progress_bar_draws_on_a_terminal_only():
                 bar.advance()
         text = stream.getvalue()
         assert ("4/4" in text and "ETA" in text) == drawn
+
+
+def test_a_spent_budget_leaves_unverified_rows_and_an_incomplete_result(
+    spec, small, reach_screen, monkeypatch, tmp_path
+):
+    """With a budget of one Kapandji test, the bases that could still change the answer are
+    ``unverified``, the result and best.json say ``complete: false`` and the table says so.
+    The bases with no home pose verified on the way (ten here, at x = 16 mm) fail with that
+    note and spend nothing: exactly one verification ran targets.
+
+    Mutations checked: ``run_search`` ignoring the budget (``budget is not None and False``)
+    and counting every verification against it (``spent += 1``) both fail this test.
+    """
+    import mjhand.search as search
+
+    monkeypatch.setattr(search.ReachScreen, "of", classmethod(lambda cls, *a, **k: reach_screen))
+    result = run_search(spec, small, budget=1, **PADS)
+    counts = result.counts()
+    verified = [r for r in result.rows if r.status in ("pass", "fail")]
+    assert sum(r.checked > 0 for r in verified) == 1
+    homeless = [r for r in verified if r.note == "no home pose"]
+    assert len(homeless) == 10 and all(r.status == "fail" and r.checked == 0 for r in homeless)
+    assert counts["unverified"] > 0 and not result.complete
+    write_search(result, tmp_path)
+    best = json.loads((tmp_path / "best.json").read_text())
+    assert best["complete"] is False and best["statuses"]["unverified"] == counts["unverified"]
+    assert "incomplete: the budget of verifications ran out" in search.top_table(result)
+
+
+def test_a_base_with_no_home_pose_fails_with_the_note(spec):
+    """The README's base (20, 8, -12) mm, 40 deg: the thumb's metacarpal blocks the fist, the
+    model has no home pose, and the verification fails it with the note ``no home pose``
+    without running a target (so it spends no budget).
+
+    Mutation checked: ``_verify`` catching ``RuntimeError`` instead of ``ModelError`` lets
+    the error through and fails this test.
+    """
+    from mjhand.search import Row, _Check, _verify
+
+    check = _Check(0, spec, (20.0, 8.0, -12.0, 40.0), 1.0, 0.5, 0, TARGETS, None)
+    k, verification = _verify(check)
+    assert k == 0 and verification == {
+        "checked": 0,
+        "reached": 0,
+        "passed": False,
+        "note": "no home pose",
+    }
+    row = Row(20.0, 8.0, -12.0, 40.0)
+    row.record(verification)
+    assert (row.status, row.note) == ("fail", "no home pose")

@@ -42,7 +42,8 @@ def _same(a, b) -> bool:
     return all(filecmp.cmp(a / f, b / f, shallow=False) for f in OUTPUTS)
 
 
-@pytest.mark.parametrize(("workers", "scheduler"), [(2, None), (2, "local")])
+# Dask's LocalCluster is compared with the reference by the worker-kill test below.
+@pytest.mark.parametrize(("workers", "scheduler"), [(2, None)])
 def test_workers_and_dask_give_the_same_outputs(spec, tmp_path, reference, workers, scheduler):
     with Runner(workers, scheduler) as runner:
         result = run_search(spec, parse_space(SMALL_SPACE), runner=runner, **PADS)
@@ -117,24 +118,64 @@ def test_without_dask_the_scheduler_option_says_how_to_install_it(monkeypatch, c
 
 
 def test_a_dask_worker_killed_mid_search_loses_and_repeats_nothing(spec, tmp_path, reference):
-    """SIGKILL one worker of a LocalCluster while verifications are in flight: Dask runs its
-    tasks again elsewhere, and the outputs are those of the uninterrupted run."""
+    """SIGKILL one worker of a LocalCluster at a moment the scheduler shows it running a
+    verification: Dask runs that task again elsewhere, each verification's result is taken
+    exactly once (as many as the reference verified, no base twice, the killed tasks among
+    them), and the outputs are those of the uninterrupted run.
+
+    Mutation checked: ``Runner.imap`` yielding each result twice (in its windowed loop)
+    fails the "taken once" assertion. The kill waits for the scheduler to show a task on
+    that worker (the old fixed 3 s timer could fire between tasks and check nothing).
+    """
     import threading
 
+    from mjhand.search import _Check
+
     with Runner(2, scheduler="local") as runner:
-        pids = sorted(runner._client.run(os.getpid).values())
-        killed = []
+        client = runner._client
+        pid_of = client.run(os.getpid)
+        victim = min(pid_of, key=pid_of.get)
+        submitted: dict[str, int] = {}
+        submit = runner._submit
 
-        def kill_one():
-            os.kill(pids[0], signal.SIGKILL)
-            killed.append(pids[0])
+        def recording_submit(fn, task):
+            future = submit(fn, task)
+            if isinstance(task, _Check):
+                submitted[future.key] = task.k
+            return future
 
-        timer = threading.Timer(3.0, kill_one)
-        timer.start()
+        runner._submit = recording_submit
+        taken: list[int] = []
+        imap = runner.imap
+
+        def counting_imap(fn, tasks):
+            for k, result in imap(fn, tasks):
+                taken.append(k)
+                yield k, result
+
+        runner.imap = counting_imap
+        in_flight: list[str] = []
+        stop = threading.Event()
+
+        def kill_when_busy():
+            while not stop.is_set():
+                running = client.processing(workers=[victim]).get(victim, ())
+                if running:
+                    in_flight.extend(str(key) for key in running)
+                    os.kill(pid_of[victim], signal.SIGKILL)
+                    return
+                time.sleep(0.02)
+
+        killer = threading.Thread(target=kill_when_busy, daemon=True)
+        killer.start()
         try:
             result = run_search(spec, parse_space(SMALL_SPACE), runner=runner, **PADS)
         finally:
-            timer.cancel()
-    assert killed, "the search ended before a worker could be killed"
+            stop.set()
+            killer.join()
+    assert in_flight, "the search ended before its worker had a task to lose"
+    verified = [k for k, r in enumerate(reference[1].rows) if r.status in ("pass", "fail")]
+    assert sorted(taken) == sorted(set(taken)) == verified
+    assert {submitted[key] for key in in_flight if key in submitted} <= set(taken)
     write_search(result, tmp_path)
     assert _same(reference[0], tmp_path)

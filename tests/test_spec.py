@@ -1,5 +1,6 @@
 """Hand spec loading and validation: every bad input is one line naming the field."""
 
+import dataclasses
 import math
 import subprocess
 import sys
@@ -16,6 +17,7 @@ from mjhand.spec import (
     load_spec,
     parse_spec,
     spec_text,
+    spec_toml,
 )
 
 
@@ -58,6 +60,15 @@ def test_with_thumb_base(spec):
         spec.with_thumb_base(10, 0, -4, float("nan"))
 
 
+def _finger_table(name: str) -> str:
+    """The default TOML's ``[[fingers]]`` table of ``name``, to its blank line."""
+    text = spec_text(default_spec())
+    start = text.index(f'[[fingers]]\nname = "{name}"')
+    return text[start : text.index("\n\n", start) + 2]
+
+
+_LITTLE_TABLE = _finger_table("little")
+
 # (edit of the default TOML, text expected in the message)
 BAD_SPECS = {
     "unknown key": (
@@ -69,9 +80,11 @@ BAD_SPECS = {
         "colour: unknown key",
     ),
     "missing key": (("theta_z_deg = 45.0\n", ""), "thumb.theta_z_deg: missing"),
+    # The little finger's whole [[fingers]] table removed (replacing its name by another's
+    # would be "listed twice", not this branch).
     "missing finger": (
-        ('name = "little"', 'name = "ring"'),
-        "fingers[3].name = 'ring': listed twice",
+        (_LITTLE_TABLE, ""),
+        "fingers: 'little' is missing; required: index, middle, ring, little",
     ),
     "finger listed twice": (
         ('name = "middle"', 'name = "index"'),
@@ -208,5 +221,44 @@ def test_missing_spec_file(tmp_path, capsys):
     assert "no such file" in capsys.readouterr().err
 
 
-def test_default_spec_roundtrip_is_stable():
-    assert default_spec() == default_spec()
+def test_spec_toml_round_trips_every_field(spec):
+    """``parse_spec(spec_toml(s)) == s`` for the default and for a spec whose every kind of
+    field differs from it (non-unit couplings, uneven floats, other ranges, axes, limits).
+
+    Mutations checked: ``spec_toml`` writing ``_num`` with ``:.6g`` (loses 12.3456789) and
+    writing a finger's coupling as ``{pip, pip}``: both fail this test.
+    """
+    index = spec.finger("index")
+    odd_finger = dataclasses.replace(
+        index,
+        base_mm=(59.31234567, 18.1, -1.8),
+        orientation_deg=-3.3333333333,
+        length_mm=index.length_mm._replace(middle=17.125),
+        range_deg=index.range_deg._replace(dip=type(index.range_deg.dip)(0.0, 80.0)),
+        coupling=index.coupling._replace(pip=0.8, dip=0.6),
+    )
+    thumb = spec.thumb
+    odd = dataclasses.replace(
+        spec.with_thumb_base(12.3456789, -2.5, -5.125, 47.5),
+        name="odd_hand",
+        description='an "odd" hand: every field moved',
+        fingers=(odd_finger, *spec.fingers[1:]),
+        actuators=dataclasses.replace(
+            spec.actuators, force_limit_nm={**spec.actuators.force_limit_nm, "ring": 0.3125}
+        ),
+    )
+    odd = dataclasses.replace(
+        odd,
+        thumb=dataclasses.replace(
+            odd.thumb,
+            coupling_ip=0.75,
+            pulp_deg=62.5,
+            axis=thumb.axis._replace(mcp=(0.6, -0.8, 0.0)),
+        ),
+    )
+    for original in (spec, odd):
+        text = spec_toml(original)
+        again = parse_spec(text, source=original.source)
+        assert again == original
+        assert spec_toml(again) == text
+    assert odd != spec and odd.finger("index").coupling == (0.8, 0.6)
