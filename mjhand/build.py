@@ -16,6 +16,7 @@ import mujoco
 import numpy as np
 
 from mjhand import __version__
+from mjhand.io import output_errors
 from mjhand.kinematics import site_positions
 from mjhand.model import HAND_FILE, SCENE_FILE, HandModel, build_model
 from mjhand.spec import THUMB_JOINTS, HandSpec, spec_text
@@ -83,23 +84,24 @@ def build_model_dir(
     hand = build_model(spec) if hand is None else hand
     model = hand.compile(scene=True)
     summary = summarize(hand)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}."))
-    try:
-        (staging / HAND_FILE).write_text(hand.hand_xml, encoding="utf-8")
-        (staging / SCENE_FILE).write_text(hand.scene_xml, encoding="utf-8")
-        (staging / SPEC_FILE).write_text(spec_text(spec), encoding="utf-8")
-        (staging / CARD_FILE).write_text(model_card(hand, model, summary), encoding="utf-8")
-        data = mujoco.MjData(model)
-        mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
-        mujoco.mj_forward(model, data)
-        with Renderer(model, *IMAGE_SIZE) as renderer:
-            write_png(renderer.render(data, IMAGE_CAMERA), staging / IMAGE_FILE)
-        out.mkdir(parents=True, exist_ok=True)
-        for name in (HAND_FILE, SCENE_FILE, SPEC_FILE, CARD_FILE, IMAGE_FILE):
-            (staging / name).replace(out / name)
-    finally:
-        shutil.rmtree(staging, ignore_errors=True)
+    with output_errors(out):
+        out.parent.mkdir(parents=True, exist_ok=True)
+        staging = Path(tempfile.mkdtemp(dir=out.parent, prefix=f".{out.name}."))
+        try:
+            (staging / HAND_FILE).write_text(hand.hand_xml, encoding="utf-8")
+            (staging / SCENE_FILE).write_text(hand.scene_xml, encoding="utf-8")
+            (staging / SPEC_FILE).write_text(spec_text(spec), encoding="utf-8")
+            (staging / CARD_FILE).write_text(model_card(hand, model, summary), encoding="utf-8")
+            data = mujoco.MjData(model)
+            mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
+            mujoco.mj_forward(model, data)
+            with Renderer(model, *IMAGE_SIZE) as renderer:
+                write_png(renderer.render(data, IMAGE_CAMERA), staging / IMAGE_FILE)
+            out.mkdir(parents=True, exist_ok=True)
+            for name in (HAND_FILE, SCENE_FILE, SPEC_FILE, CARD_FILE, IMAGE_FILE):
+                (staging / name).replace(out / name)
+        finally:
+            shutil.rmtree(staging, ignore_errors=True)
     return out, summary
 
 

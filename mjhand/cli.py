@@ -1,7 +1,9 @@
 """The ``mjhand`` command: a thin layer over the library.
 
 Each subcommand parses its arguments and calls one library function. Bad input exits with
-status 2 and a one-line message naming the field, the value and what is accepted.
+status 2 and a one-line message naming the field, the value and what is accepted; an
+environment fault (an output that cannot be written) with status 1 and a line naming the
+path and the reason; SIGINT, SIGTERM and SIGHUP with 128 + the signal (130, 143, 129).
 """
 
 from __future__ import annotations
@@ -14,10 +16,16 @@ from pathlib import Path
 
 import mjhand
 from mjhand.errors import MjhandError
+from mjhand.lifecycle import exit_status, signals
 
 EXIT_OK = 0
 EXIT_FAILED = 1
 EXIT_BAD_INPUT = 2
+
+
+FRESH_HELP = (
+    "start afresh: move an existing --out folder aside to DIR.old-N instead of resuming its journal"
+)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -134,6 +142,7 @@ def _parser() -> argparse.ArgumentParser:
         "(default 60: mjhand.design.DEFAULT_BUDGET)",
     )
     design.add_argument("--workers", type=int, help="local processes (default: all cores)")
+    design.add_argument("--fresh", action="store_true", help=FRESH_HELP)
     design.set_defaults(run=_design)
 
     place = commands.add_parser(
@@ -194,6 +203,7 @@ def _parser() -> argparse.ArgumentParser:
         help="run on a dask.distributed cluster (tcp://host:8786), or 'local' for a "
         "LocalCluster of --workers processes",
     )
+    search.add_argument("--fresh", action="store_true", help=FRESH_HELP)
     search.add_argument("--json", action="store_true", help="print best.json")
     search.set_defaults(run=_search)
 
@@ -299,6 +309,11 @@ def _render(args: argparse.Namespace) -> int:
             raise MjhandError(
                 f"--qpos: {len(args.qpos)} values given; accepted: {model.nq} joint angles [deg]"
             )
+        if not np.isfinite(args.qpos).all():  # NaN crashes MuJoCo's renderer
+            raise MjhandError(
+                f"--qpos {' '.join(f'{v:g}' for v in args.qpos)}: accepted: finite joint "
+                "angles [deg]"
+            )
         qpos = rad_from_deg(np.array(args.qpos))
     else:
         key = args.key or "home"
@@ -402,6 +417,7 @@ def _toi(args: argparse.Namespace) -> int:
 
 def _design(args: argparse.Namespace) -> int:
     from mjhand.design import DesignOptions, run_design, summary_lines
+    from mjhand.lock import hold
     from mjhand.search import load_space
 
     if args.spec is not None and (args.length is not None or args.breadth is not None):
@@ -424,13 +440,10 @@ def _design(args: argparse.Namespace) -> int:
     name = spec.name if spec is not None else None
     if name is None:
         name = "child_hand" if args.length is None else f"hand_{args.length:g}x{args.breadth:g}"
-    summary = run_design(
-        args.out or Path("design") / name,
-        spec,
-        length_mm=args.length,
-        breadth_mm=args.breadth,
-        options=options,
-    )
+    with hold(args.out or Path("design") / name, fresh=args.fresh) as out:
+        summary = run_design(
+            out, spec, length_mm=args.length, breadth_mm=args.breadth, options=options
+        )
     print("\n".join(summary_lines(summary)))
     return EXIT_OK if all(summary["checks"].values()) else EXIT_FAILED
 
@@ -450,27 +463,35 @@ def _place(args: argparse.Namespace) -> int:
 
 
 def _search(args: argparse.Namespace) -> int:
+    from mjhand.lock import hold
+
+    spec = _load_spec(args.spec)
+    # The folder first, before the heavy imports: a second run into it is refused at once.
+    with hold(args.out or Path("search") / spec.name, fresh=args.fresh) as out:
+        from mjhand.search import TARGETS, default_space, load_space, top_table
+
+        _check_tolerances(args)
+        targets = tuple(args.target or TARGETS)
+        if args.method == "de" and args.exact:
+            raise MjhandError("--exact: accepted only with --method grid")
+        space = load_space(args.space) if args.space is not None else default_space(spec)
+        settings = {"tol_mm": args.tol, "eps_mm": args.eps, "seed": args.seed, "targets": targets}
+        result = _search_in(args, spec, space, out, settings)
+    if args.json:
+        print(json.dumps(result.as_dict(), indent=2))
+    else:
+        print(top_table(result))
+        print(f"wrote {out}/candidates.csv, best.json and maps")
+    return EXIT_OK if result.best is not None else EXIT_FAILED
+
+
+def _search_in(args: argparse.Namespace, spec, space, out: Path, settings: dict):
     from mjhand.journal import FILE as JOURNAL
     from mjhand.optimiser import run_optimiser
     from mjhand.progress import Progress
     from mjhand.runner import Runner
-    from mjhand.search import (
-        TARGETS,
-        default_space,
-        load_space,
-        run_search,
-        top_table,
-        write_search,
-    )
+    from mjhand.search import run_search, write_search
 
-    spec = _load_spec(args.spec)
-    _check_tolerances(args)
-    targets = tuple(args.target or TARGETS)
-    if args.method == "de" and args.exact:
-        raise MjhandError("--exact: accepted only with --method grid")
-    space = load_space(args.space) if args.space is not None else default_space(spec)
-    out = args.out or Path("search") / spec.name
-    settings = {"tol_mm": args.tol, "eps_mm": args.eps, "seed": args.seed, "targets": targets}
     with Runner(args.workers, args.scheduler) as runner:
         if args.method == "de":
             result = run_optimiser(
@@ -493,12 +514,7 @@ def _search(args: argparse.Namespace) -> int:
                 **settings,
             )
     write_search(result, out)
-    if args.json:
-        print(json.dumps(result.as_dict(), indent=2))
-    else:
-        print(top_table(result))
-        print(f"wrote {out}/candidates.csv, best.json and maps")
-    return EXIT_OK if result.best is not None else EXIT_FAILED
+    return result
 
 
 def _grasp(args: argparse.Namespace) -> int:
@@ -584,6 +600,8 @@ def _gesture_render(args: argparse.Namespace) -> int:
     solver, gestures, sequences = _gesture_library(args)
     if args.all:
         out = args.out or Path("renders") / "gestures"
+        if out.suffix.lower() == ".png":
+            raise MjhandError(f"--out {out}: one file for every gesture; give a folder")
         paths = write_gesture_renders(solver, gestures, sequences, out)
         print(f"wrote {len(paths)} files to {out}")
         return EXIT_OK
@@ -626,14 +644,39 @@ def _gesture_play(args: argparse.Namespace) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit status."""
     args = _parser().parse_args(argv)
+    command = f"mjhand {args.command}"
     try:
-        return args.run(args)
+        with signals():
+            status = args.run(args)
+            sys.stdout.flush()  # here, so that a closed pipe is met below, not at exit
+            return status
     except MjhandError as exc:
-        print(f"mjhand {args.command}: error: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
-    except KeyboardInterrupt:
-        print(f"mjhand {args.command}: interrupted", file=sys.stderr)
-        return 130
+        print(f"{command}: error: {exc}", file=sys.stderr)
+        return exc.exit_status
+    except KeyboardInterrupt as exc:
+        status, name = exit_status(exc)
+        print(f"{command}: interrupted ({name}); finished results are kept", file=sys.stderr)
+        return status
+    except BrokenPipeError:
+        # The reader of stdout went away (``| head``): stop quietly, as Unix tools do.
+        _silence_stdout()
+        return EXIT_FAILED
+    except OSError as exc:  # an environment fault no library function named a path for
+        from mjhand.io import describe
+
+        where = f"{exc.filename}: " if exc.filename is not None else ""
+        print(f"{command}: error: {where}{describe(exc, exc.filename)}", file=sys.stderr)
+        return EXIT_FAILED
+
+
+def _silence_stdout() -> None:
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
 
 
 if __name__ == "__main__":

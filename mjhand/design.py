@@ -123,11 +123,8 @@ def run_design(
     summary["spec"] = spec.name
 
     space = options.space or default_space(spec)
-    runner = Runner(options.workers)
-    try:
+    with Runner(options.workers) as runner:
         return _stages(out, spec, source, space, summary, stage, options, runner)
-    finally:
-        runner.close()
 
 
 def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:

@@ -2,7 +2,8 @@
 
 Every error a user can cause derives from :class:`MjhandError`; its message is one line
 that names the bad field, the bad value and what is accepted. The CLI prints that line and
-exits with status 2.
+exits with the error's :attr:`~MjhandError.exit_status`: 2 for bad input, 1 for an
+environment that failed (:class:`OutputError`).
 """
 
 from __future__ import annotations
@@ -10,6 +11,8 @@ from __future__ import annotations
 
 class MjhandError(Exception):
     """Root of every error mjhand raises on bad input or an unusable environment."""
+
+    exit_status = 2
 
 
 class SpecError(MjhandError):
@@ -22,3 +25,14 @@ class ModelError(MjhandError):
 
 class RenderError(MjhandError):
     """Off-screen rendering is unavailable or was asked for something that does not exist."""
+
+
+class OutputError(MjhandError):
+    """An output cannot be written: a full disk, a read-only or missing place, a path under
+    a regular file. An environment fault, not bad input."""
+
+    exit_status = 1
+
+    def __init__(self, message: str, reason: str = ""):
+        super().__init__(message)
+        self.reason = reason or message

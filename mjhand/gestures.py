@@ -42,6 +42,8 @@ import numpy as np
 from mjhand.contacts import pair_distances
 from mjhand.errors import MjhandError
 from mjhand.ik import ContactIK, IKSettings
+from mjhand.spec import read_text
+from mjhand.stability import unstable_reason
 from mjhand.units import deg_from_rad, rad_from_deg
 
 FINGERS = ("index", "middle", "ring", "little")
@@ -162,10 +164,9 @@ def load_library(
 
 
 def _read(path: Path) -> dict:
+    text = read_text(path, "gesture", GestureError)
     try:
-        return tomllib.loads(Path(path).read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise GestureError(f"{path}: no such file") from None
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise GestureError(f"{path}: not valid TOML: {exc}") from None
 
@@ -524,9 +525,18 @@ class GestureSolver:
         steps = round((REACH_S + HOLD_S) / m.opt.timestep)
         settle = None
         worst_hold = 0.0
+        unstable = None
         for step in range(steps):
             mujoco.mj_step(m, data)
             t = (step + 1) * m.opt.timestep
+            unstable = unstable_reason(data)
+            if unstable is not None:
+                # MuJoCo resets a diverging simulation (and its warning counts): stop here.
+                failures.append(
+                    f"dynamic: the simulation went unstable at t = {t:.3f} s: {unstable}"
+                )
+                settle = None
+                break
             error = np.abs(data.qpos[adr] - target)
             if settle is None and np.all(error <= tol):
                 settle = t
@@ -536,7 +546,7 @@ class GestureSolver:
                 worst_hold = max(worst_hold, float(error.max()))
         warnings = int(sum(w.number for w in data.warning))
         final = np.degrees(np.abs(data.qpos[adr] - target))
-        if settle is None or settle > REACH_S:
+        if unstable is None and (settle is None or settle > REACH_S):
             worst = int(np.argmax(final))
             failures.append(
                 f"dynamic: {m.actuator(worst).name} ends {final[worst]:.1f} deg from its target "
@@ -548,6 +558,7 @@ class GestureSolver:
             "max_error_deg": round(float(np.degrees(worst_hold)), 3),
             "settle_s": None if settle is None else round(settle, 3),
             "warnings": warnings,
+            "unstable": unstable,
         }
 
 
@@ -592,6 +603,7 @@ def play_sequence(
     renderer = Renderer(m, *size) if render else None
     t, next_frame = 0.0, 0.0
     step_errors = []
+    unstable = None
     try:
         for step in sequence.steps:
             start = data.ctrl.copy()
@@ -606,6 +618,8 @@ def play_sequence(
                 data.ctrl[:] = start + s * (target - start)
                 mujoco.mj_step(m, data)
                 t += m.opt.timestep
+                if unstable is None and (reason := unstable_reason(data)) is not None:
+                    unstable = f"at t = {t:.3f} s: {reason}"
             step_errors.append(round(float(np.degrees(np.abs(data.qpos[adr] - target).max())), 3))
     finally:
         if renderer is not None:
@@ -613,7 +627,9 @@ def play_sequence(
     figures = {
         "steps": [s.gesture for s in sequence.steps],
         "end_of_hold_error_deg": step_errors,
-        "warnings": int(sum(w.number for w in data.warning)),
+        # A diverging simulation is reset by MuJoCo, counts included: it counts as one here.
+        "warnings": int(sum(w.number for w in data.warning)) + (unstable is not None),
+        "unstable": unstable,
         "duration_s": round(sequence.duration_s, 3),
         "frames": len(frames),
         "fps": sequence.fps,

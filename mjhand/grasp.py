@@ -51,6 +51,7 @@ from mjhand.errors import MjhandError
 from mjhand.kinematics import expand_actuated
 from mjhand.model import HandModel, build_model
 from mjhand.spec import ACTUATOR_NAMES, HandSpec
+from mjhand.stability import unstable_reason
 from mjhand.units import m_from_mm, rad_from_deg
 
 # --------------------------------------------------------------------------------------
@@ -822,9 +823,9 @@ def simulate(
                 failure = f"slip {mm:.1f} mm >= {limit:g} mm at t = {t:.2f} s ({phase})"
             elif angle >= MAX_SLIP_DEG:
                 failure = f"slip {angle:.1f} deg >= {MAX_SLIP_DEG:g} deg at t = {t:.2f} s ({phase})"
-        warnings = _warnings(data)
-        if warnings and failure is None:
-            failure = f"MuJoCo warning {', '.join(warnings)} at t = {t:.2f} s ({phase})"
+        unstable = unstable_reason(data)
+        if unstable is not None and failure is None:
+            failure = f"{unstable} at t = {t:.2f} s ({phase})"
         if has_object and (step == hold_end or (failure is not None and step < hold_end)):
             contacts, per_chain, thumb = _hand_forces(data, scene)
         if on_frame is not None and t >= next_frame - 1e-9:

@@ -46,7 +46,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from mjhand.io import atomic_path
+from mjhand.io import atomic_path, output_errors
 
 SUMMARY_FILE = "summary.json"
 REPORT_DIR = "report"
@@ -131,21 +131,22 @@ def write_report(summary: dict, out_dir: str | Path) -> Path:
         out_dir: the run's output folder; image paths are relative to it.
     """
     out_dir = Path(out_dir)
-    out_dir.mkdir(parents=True, exist_ok=True)
     text = json.dumps(summary, indent=2, default=_json_default) + "\n"
     data = json.loads(text)
     final = out_dir / REPORT_DIR
-    staging = Path(tempfile.mkdtemp(dir=out_dir, prefix=f".{REPORT_DIR}."))
-    try:
-        images = _copy_images(data, out_dir, staging / IMAGES_DIR)
-        (staging / INDEX_FILE).write_text(_render_html(data, images), encoding="utf-8")
-        # mkdtemp makes the folder private; give it the permissions a plain mkdir would.
-        os.chmod(staging, 0o777 & ~_umask())
-        with atomic_path(out_dir / SUMMARY_FILE) as tmp:
-            tmp.write_text(text, encoding="utf-8")
-        _replace_dir(staging, final)
-    finally:
-        shutil.rmtree(staging, ignore_errors=True)
+    with output_errors(final):
+        out_dir.mkdir(parents=True, exist_ok=True)
+        staging = Path(tempfile.mkdtemp(dir=out_dir, prefix=f".{REPORT_DIR}."))
+        try:
+            images = _copy_images(data, out_dir, staging / IMAGES_DIR)
+            (staging / INDEX_FILE).write_text(_render_html(data, images), encoding="utf-8")
+            # mkdtemp makes the folder private; give it the permissions a plain mkdir would.
+            os.chmod(staging, 0o777 & ~_umask())
+            with atomic_path(out_dir / SUMMARY_FILE) as tmp:
+                tmp.write_text(text, encoding="utf-8")
+            _replace_dir(staging, final)
+        finally:
+            shutil.rmtree(staging, ignore_errors=True)
     return final / INDEX_FILE
 
 

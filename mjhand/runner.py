@@ -12,6 +12,10 @@ same results.
   workers need mjhand installed. ``scheduler="local"`` starts a ``LocalCluster`` of
   ``workers`` processes. A task whose worker dies is run again by Dask elsewhere; its
   result is taken once.
+
+The local workers and a LocalCluster's end by themselves when this process dies, however
+it dies (:func:`mjhand.lifecycle.watch_parent`); leaving the ``with`` block by an exception
+(Ctrl-C, SIGTERM) stops them at once instead of letting running tasks finish.
 """
 
 from __future__ import annotations
@@ -25,6 +29,7 @@ from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
 from mjhand.errors import MjhandError
+from mjhand.lifecycle import watch_parent
 
 INSTALL_DASK = "pip install 'mjhand[distributed]'"
 
@@ -64,7 +69,10 @@ class Runner:
             self._connect(scheduler)
         elif self.workers > 1:
             self._pool = ProcessPoolExecutor(
-                self.workers, mp_context=multiprocessing.get_context("spawn")
+                self.workers,
+                mp_context=multiprocessing.get_context("spawn"),
+                initializer=watch_parent,
+                initargs=(os.getpid(),),
             )
 
     def _connect(self, scheduler: str) -> None:
@@ -82,6 +90,7 @@ class Runner:
                 silence_logs=logging.ERROR,
             )
             self._client = Client(self._cluster)
+            self._client.register_plugin(_watch_plugin(os.getpid()), name="mjhand-watch-parent")
         else:
             try:
                 self._client = Client(scheduler, timeout="10s")
@@ -124,16 +133,36 @@ class Runner:
             return self._client.submit(fn, task, pure=False)
         return self._pool.submit(fn, task)
 
-    def close(self) -> None:
+    def close(self, abort: bool = False) -> None:
+        """Stop the workers: after their running tasks, or at once when ``abort``."""
         if self._pool is not None:
+            if abort:
+                # The executor has no public way to stop running tasks: end its processes.
+                for process in list(getattr(self._pool, "_processes", {}).values()):
+                    process.terminate()
             self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
         if self._client is not None:
             self._client.close()
+            self._client = None
         if self._cluster is not None:
             self._cluster.close()
+            self._cluster = None
 
     def __enter__(self) -> Runner:
         return self
 
-    def __exit__(self, *exc) -> None:
-        self.close()
+    def __exit__(self, exc_type, *_) -> None:
+        self.close(abort=exc_type is not None)
+
+
+def _watch_plugin(parent: int):
+    """A Dask worker plugin: the LocalCluster's workers (and those the nannies restart) end
+    when this process dies. Defined here so that importing mjhand does not import Dask."""
+    from distributed import WorkerPlugin
+
+    class WatchParent(WorkerPlugin):
+        def setup(self, worker) -> None:
+            watch_parent(parent)
+
+    return WatchParent()

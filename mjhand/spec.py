@@ -339,15 +339,40 @@ def load_spec(path: str | Path) -> HandSpec:
     return parse_spec(read_text(path, "spec", SpecError), source=str(path))
 
 
+MAX_TEXT_BYTES = 1_000_000
+"""The largest data file (spec, space, gesture) read: these are a few kB; anything near this
+is not one, and parsing it would take minutes."""
+
+
 def read_text(path: str | Path, what: str, error: type[MjhandError]) -> str:
-    """The UTF-8 text of a data file, or ``error`` with one line naming ``what`` it is."""
+    """The UTF-8 text of a data file, or ``error`` with one line naming ``what`` it is and
+    what is wrong: missing, unreadable, too large, binary, not UTF-8."""
     path = Path(path)
     try:
-        return path.read_text(encoding="utf-8")
+        with path.open("rb") as f:
+            data = f.read(MAX_TEXT_BYTES + 1)
     except FileNotFoundError:
         raise error(f"{what} {path}: no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise error(f"{what} {path}: cannot be read ({exc})") from None
+    except IsADirectoryError:
+        raise error(f"{what} {path}: a folder; accepted: a TOML file") from None
+    except OSError as exc:
+        raise error(f"{what} {path}: cannot be read ({exc.strerror or exc})") from None
+    if len(data) > MAX_TEXT_BYTES:
+        raise error(
+            f"{what} {path}: more than {MAX_TEXT_BYTES // 1000} kB; accepted: a TOML file "
+            f"of at most {MAX_TEXT_BYTES // 1000} kB"
+        )
+    if not data.strip():
+        raise error(f"{what} {path}: an empty file; accepted: a TOML file")
+    if b"\0" in data:
+        raise error(f"{what} {path}: a binary file (NUL bytes); accepted: a UTF-8 TOML file")
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise error(
+            f"{what} {path}: not UTF-8 (byte 0x{data[exc.start]:02x} at offset {exc.start}); "
+            "accepted: a UTF-8 TOML file"
+        ) from None
 
 
 def parse_spec(text: str, source: str = "<string>") -> HandSpec:

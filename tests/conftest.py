@@ -109,3 +109,25 @@ DRIFT_PIXELS_PERCENT = 0.02
 def assert_no_drift(committed, fresh, what: str) -> None:
     mean, pixels = image_drift(committed, fresh)
     assert mean < DRIFT_MEAN and pixels < DRIFT_PIXELS_PERCENT, (what, mean, pixels)
+
+
+def assert_jacobian_matches_finite_differences(model, task, q, atol: float = 1e-7) -> None:
+    """A mink task's Jacobian at ``q`` against central differences of its error, each taken
+    along one tangent direction with ``mj_integratePos``."""
+    import numpy as np
+
+    from mjhand.ik import TendonConfiguration
+
+    jacobian = task.compute_jacobian(TendonConfiguration(model, q))
+    h = 1e-6
+    for k in range(model.nv):
+        dv = np.zeros(model.nv)
+        dv[k] = h
+        plus, minus = q.copy(), q.copy()
+        mujoco.mj_integratePos(model, plus, dv, 1.0)
+        mujoco.mj_integratePos(model, minus, -dv, 1.0)
+        fd = (
+            task.compute_error(TendonConfiguration(model, plus))
+            - task.compute_error(TendonConfiguration(model, minus))
+        ) / (2 * h)
+        np.testing.assert_allclose(jacobian[:, k], fd, atol=atol)

@@ -17,7 +17,7 @@ from mjhand.gestures import (
     write_video,
 )
 
-from conftest import REPO, run_cli
+from conftest import REPO, assert_no_drift, run_cli
 
 GESTURE_FILES = sorted((REPO / "gestures").glob("*.toml"))
 REQUIRED = (
@@ -267,10 +267,7 @@ def test_committed_gesture_render_matches_a_fresh_one(solver, library, name):
     gestures, _ = library
     fresh = render_gesture(solver.model, solver.pose(gestures[name]), gestures[name].camera)
     committed = iio.imread(REPO / "renders" / "gestures" / f"{name}.png")
-    assert committed.shape == fresh.shape
-    assert np.abs(committed.astype(int) - fresh.astype(int)).mean() < 1.0, (
-        "renders/gestures drifted: run `mjhand gesture render --all`"
-    )
+    assert_no_drift(committed, fresh, "renders/gestures drifted: run `mjhand gesture render --all`")
 
 
 def test_file_thumb_angles_are_kept_where_they_are_clear(solver, library):

@@ -9,6 +9,8 @@ from mjhand.errors import ModelError
 from mjhand.ik import ContactIK, TendonConfiguration, verify_contact
 from mjhand.kinematics import sample_configurations
 
+from conftest import assert_jacobian_matches_finite_differences
+
 
 def _efc_equality(model, q):
     data = mujoco.MjData(model)
@@ -34,18 +36,7 @@ def test_tendon_configuration_fixes_the_coupling_jacobian(hand, scene_model):
         row = jacobian[-1]
         assert row[model.joint("thumb_mcp").dofadr[0]] == pytest.approx(1.0)
         assert row[model.joint("thumb_ip").dofadr[0]] == pytest.approx(-1.0)
-        h = 1e-6
-        for k in range(model.nv):
-            dv = np.zeros(model.nv)
-            dv[k] = h
-            plus, minus = q.copy(), q.copy()
-            mujoco.mj_integratePos(model, plus, dv, 1.0)
-            mujoco.mj_integratePos(model, minus, -dv, 1.0)
-            fd = (
-                task.compute_error(TendonConfiguration(model, plus))
-                - task.compute_error(TendonConfiguration(model, minus))
-            ) / (2 * h)
-            np.testing.assert_allclose(jacobian[:, k], fd, atol=1e-7)
+        assert_jacobian_matches_finite_differences(model, task, q)
 
 
 def test_couple_and_verify(hand, scene_model):

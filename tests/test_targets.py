@@ -4,8 +4,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjhand.ik import ContactTask, TendonConfiguration
+from mjhand.ik import ContactTask
 from mjhand.targets import crease_offset, crease_point, target_point
+
+from conftest import assert_jacobian_matches_finite_differences
 
 R = 7e-3
 
@@ -87,20 +89,8 @@ def test_contact_task_jacobian_matches_finite_differences(scene_model, target):
     task = ContactTask(model, "thumb_pulp", target_point(model, target))
     rng = np.random.default_rng(3)
     lo, hi = model.jnt_range.T
-    h = 1e-6
     for q in rng.uniform(lo, hi, size=(5, model.nq)):
-        jacobian = task.compute_jacobian(TendonConfiguration(model, q))
-        for k in range(model.nv):
-            dv = np.zeros(model.nv)
-            dv[k] = h
-            plus, minus = q.copy(), q.copy()
-            mujoco.mj_integratePos(model, plus, dv, 1.0)
-            mujoco.mj_integratePos(model, minus, -dv, 1.0)
-            fd = (
-                task.compute_error(TendonConfiguration(model, plus))
-                - task.compute_error(TendonConfiguration(model, minus))
-            ) / (2 * h)
-            np.testing.assert_allclose(jacobian[:, k], fd, atol=1e-7)
+        assert_jacobian_matches_finite_differences(model, task, q)
 
 
 def test_numpy_targets_equal_the_model_targets(hand, scene_model):
