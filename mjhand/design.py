@@ -82,6 +82,9 @@ class DesignOptions:
     tol_mm: float = 1.0
     eps_mm: float = 0.5
     seed: int = 0
+    torque_margins: bool = True
+    """Bisect each grasp's force limits for the smallest torques that hold (most of the
+    grasp stage's time); without, each grasp is checked at the stated limits only."""
     log: Callable[[str], Any] = print
     progress: Callable = Progress
     seconds: dict[str, float] = field(default_factory=dict)
@@ -231,7 +234,7 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
 
         # One scenario per worker: each check bisects its torques (dozens of simulations),
         # then renders its image and video.
-        tasks = [(spec, name, out / "grasps") for name in scenario_names()]
+        tasks = [(spec, name, out / "grasps", options.torque_margins) for name in scenario_names()]
         grasps = list(runner.imap(_grasp, tasks))
         summary["grasps"] = [g.as_dict() for g in grasps]
         summary["images"]["grasps"] = {g.object: f"grasps/{g.object}.png" for g in grasps}
@@ -257,11 +260,11 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
     return summary
 
 
-def _grasp(task: tuple[HandSpec, str, Path]):
+def _grasp(task: tuple[HandSpec, str, Path, bool]):
     from mjhand.grasp import check_grasp, write_grasp_renders
 
-    spec, name, out_dir = task
-    result = check_grasp(spec, name)
+    spec, name, out_dir, torque_margins = task
+    result = check_grasp(spec, name, torque_margin=torque_margins)
     write_grasp_renders(spec, out_dir, [name])
     return result
 

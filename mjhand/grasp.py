@@ -882,13 +882,15 @@ def _check_inputs(names: list[str] | None, force_scale: float, friction: float |
     return list(names)
 
 
-def min_force_scale(scene: Scene, hi: float = 1.0) -> float | None:
+def min_force_scale(scene: Scene, hi: float = 1.0, holds_at_hi: bool | None = None) -> float | None:
     """Smallest common scale on the force limits at which the check passes, by bisection.
 
     ``None`` when the check fails at ``hi``. Assumes a grasp that holds at some scale holds at
-    every larger one; the bracket shrinks to :data:`FORCE_SCALE_TOLERANCE`.
+    every larger one; the bracket shrinks to :data:`FORCE_SCALE_TOLERANCE`. ``holds_at_hi``
+    is the verdict at ``hi`` when the caller already simulated it (simulations are
+    deterministic, so it is not run again).
     """
-    if not simulate(scene, hi).passed:
+    if not (simulate(scene, hi).passed if holds_at_hi is None else holds_at_hi):
         return None
     lo = 0.0
     while hi - lo > FORCE_SCALE_TOLERANCE:
@@ -941,7 +943,8 @@ def check_grasp(
     else:
         result = simulate(scene, force_scale)
     if torque_margin and with_object:
-        scale = min_force_scale(scene)
+        # The full-force run above is the bisection's upper end: reuse its verdict.
+        scale = min_force_scale(scene, 1.0, result.passed if force_scale == 1.0 else None)
         result.min_force_scale = scale
         if scale is not None:
             torques = min_torques(scene, scale)

@@ -22,7 +22,10 @@ theta_deg = { min = 45.0, max = 45.0, step = 5.0 }
 
 
 def _options(lines):
-    return DesignOptions(space=parse_space(TINY), budget=2, workers=1, log=lines.append)
+    # The grasps' torque bisections are tested in test_grasp; here they would only cost time.
+    return DesignOptions(
+        space=parse_space(TINY), budget=2, workers=1, torque_margins=False, log=lines.append
+    )
 
 
 @pytest.fixture(scope="module")

@@ -5,6 +5,7 @@ import tomllib
 from dataclasses import replace
 from importlib import resources
 
+import imageio.v3 as iio
 import mujoco
 import numpy as np
 import pytest
@@ -25,6 +26,8 @@ from mjhand.grasp import (
     simulate,
 )
 from mjhand.spec import ACTUATOR_NAMES
+
+from conftest import REPO, assert_no_drift
 
 KEYS = {
     "object",
@@ -242,3 +245,24 @@ def test_scene_is_composed_with_scoped_names_and_pads(can_scene):
     for finger in ("index", "middle", "ring", "little", "thumb"):
         assert m.geom_friction[m.geom(f"hand/{finger}_distal_collision").id, 0] == 1.0
     assert m.nmocap == 1
+
+
+def test_the_reported_minimum_scale_is_a_true_bracket(results, can_scene):
+    """The can holds at the reported common force scale and slips one bisection step below
+    it, so the figure is the threshold to within FORCE_SCALE_TOLERANCE. Mutation checked:
+    returning ``lo`` instead of ``hi`` from the bisection reports a scale that slips."""
+    from mjhand.grasp import FORCE_SCALE_TOLERANCE
+
+    scale = results["can"].min_force_scale
+    assert simulate(can_scene, scale).passed
+    assert not simulate(can_scene, scale - FORCE_SCALE_TOLERANCE).passed
+
+
+def test_committed_grasp_render_matches_a_fresh_one(can_scene):
+    """renders/grasps/can.png is what this code draws (the thumb on the can, end of hold)."""
+    from mjhand.grasp import held_image
+
+    committed = iio.imread(REPO / "renders" / "grasps" / "can.png")
+    assert_no_drift(
+        committed, held_image(can_scene), "renders/grasps drifted: mjhand grasp --renders"
+    )
