@@ -61,6 +61,34 @@ def run_cli(argv: list[str], capsys) -> tuple[int, str]:
     return status, capsys.readouterr().err
 
 
+SEARCH_OUTPUTS = ("candidates.csv", "best.json")
+
+
+def same_search_outputs(a: Path, b: Path) -> bool:
+    """Whether two search folders hold byte-identical candidates.csv and best.json."""
+    import filecmp
+
+    return all(filecmp.cmp(a / f, b / f, shallow=False) for f in SEARCH_OUTPUTS)
+
+
+@pytest.fixture(scope="session")
+def space_file(tmp_path_factory) -> Path:
+    """SMALL_SPACE as a file, for the CLI."""
+    path = tmp_path_factory.mktemp("space") / "small.toml"
+    path.write_text(SMALL_SPACE)
+    return path
+
+
+@pytest.fixture(scope="session")
+def pads_search_dir(pads_search, tmp_path_factory) -> Path:
+    """The outputs of the uninterrupted pads search (one worker, in this process)."""
+    from mjhand.search import write_search
+
+    out = tmp_path_factory.mktemp("pads_search")
+    write_search(pads_search, out)
+    return out
+
+
 @pytest.fixture(scope="session")
 def pads_search(spec: HandSpec):
     """The fast search of the small space on the pads test, one worker, no journal."""

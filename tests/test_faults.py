@@ -7,7 +7,6 @@ the process lifecycle on real searches: SIGTERM, SIGKILL of the parent alone, tw
 into one folder.
 """
 
-import filecmp
 import os
 import resource
 import signal
@@ -19,10 +18,9 @@ from pathlib import Path
 
 import pytest
 
-from conftest import SMALL_SPACE, run_cli
+from conftest import SMALL_SPACE, run_cli, same_search_outputs
 
 PADS_ARGS = ["--target", "index_tip", "--target", "middle_tip", "--tol", "2", "--eps", "2"]
-OUTPUTS = ("candidates.csv", "best.json")
 ENV = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
 
 
@@ -351,28 +349,7 @@ def _alive(pid: int) -> bool:
         return False
 
 
-@pytest.fixture(scope="module")
-def space_file(tmp_path_factory):
-    path = tmp_path_factory.mktemp("space") / "small.toml"
-    path.write_text(SMALL_SPACE)
-    return path
-
-
-@pytest.fixture(scope="module")
-def lone(pads_search, tmp_path_factory):
-    """The uninterrupted run of the same search, alone, in this process."""
-    from mjhand.search import write_search
-
-    out = tmp_path_factory.mktemp("lone")
-    write_search(pads_search, out)
-    return out
-
-
-def _same(a: Path, b: Path) -> bool:
-    return all(filecmp.cmp(a / f, b / f, shallow=False) for f in OUTPUTS)
-
-
-def test_sigterm_stops_the_whole_group_and_the_rerun_resumes(tmp_path, space_file, lone):
+def test_sigterm_stops_the_whole_group_and_the_rerun_resumes(tmp_path, space_file, pads_search_dir):
     """SIGTERM to the parent of ``search --workers 2``: exit 143, one line, no process of
     its group left within 5 s; a truncated candidates.csv left in the folder is rewritten
     whole by the rerun, which resumes from the journal and matches the lone run.
@@ -397,7 +374,7 @@ def test_sigterm_stops_the_whole_group_and_the_rerun_resumes(tmp_path, space_fil
     assert kept >= 2
     done = subprocess.run(_search_argv(space_file, out), env=ENV, capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
-    assert _same(lone, out)
+    assert same_search_outputs(pads_search_dir, out)
     with sqlite3.connect(out / "journal.sqlite") as db:
         computed = db.execute("SELECT COUNT(*) FROM computed").fetchone()[0]
         distinct = db.execute("SELECT COUNT(DISTINCT k) FROM computed").fetchone()[0]
@@ -420,7 +397,7 @@ def test_workers_end_by_themselves_when_the_parent_is_killed(tmp_path, space_fil
 
 
 def test_a_second_search_into_a_busy_folder_is_refused_and_the_first_is_unharmed(
-    tmp_path, space_file, lone
+    tmp_path, space_file, pads_search_dir
 ):
     """The lock's mutation (no LOCK_NB: the second run waits) is checked by the cheaper
     test_a_busy_folder_is_refused_at_once_naming_the_holder."""
@@ -439,7 +416,7 @@ def test_a_second_search_into_a_busy_folder_is_refused_and_the_first_is_unharmed
     assert f"busy: another mjhand run (PID {first.pid})" in second.stderr
     _, err = first.communicate(timeout=300)
     assert first.returncode == 0, err
-    assert _same(lone, out)
+    assert same_search_outputs(pads_search_dir, out)
 
 
 def test_the_runner_stops_its_workers_at_once_when_interrupted():

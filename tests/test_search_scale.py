@@ -1,7 +1,6 @@
 """The search at scale: local workers and Dask give the same outputs, a killed search
 resumes without losing or repeating work, the optimiser is deterministic."""
 
-import filecmp
 import os
 import signal
 import sqlite3
@@ -17,29 +16,15 @@ from mjhand.journal import FILE as JOURNAL
 from mjhand.runner import Runner
 from mjhand.search import parse_space, run_search, write_search
 
-from conftest import run_cli
+from conftest import run_cli, same_search_outputs
 
 PADS_ARGS = ["--target", "index_tip", "--target", "middle_tip", "--tol", "2", "--eps", "2"]
-OUTPUTS = ("candidates.csv", "best.json")
 
 
 @pytest.fixture(scope="module")
-def space_file(tmp_path_factory):
-    path = tmp_path_factory.mktemp("space") / "small.toml"
-    path.write_text(SMALL_SPACE)
-    return path
-
-
-@pytest.fixture(scope="module")
-def reference(pads_search, tmp_path_factory):
+def reference(pads_search, pads_search_dir):
     """One worker, in this process, no journal: the uninterrupted reference run."""
-    out = tmp_path_factory.mktemp("reference")
-    write_search(pads_search, out)
-    return out, pads_search
-
-
-def _same(a, b) -> bool:
-    return all(filecmp.cmp(a / f, b / f, shallow=False) for f in OUTPUTS)
+    return pads_search_dir, pads_search
 
 
 # Dask's LocalCluster is compared with the reference by the worker-kill test below.
@@ -48,7 +33,7 @@ def test_workers_and_dask_give_the_same_outputs(spec, tmp_path, reference, worke
     with Runner(workers, scheduler) as runner:
         result = run_search(spec, parse_space(SMALL_SPACE), runner=runner, **PADS)
     write_search(result, tmp_path)
-    assert _same(reference[0], tmp_path)
+    assert same_search_outputs(reference[0], tmp_path)
 
 
 def test_a_killed_search_resumes_with_nothing_lost_or_repeated(tmp_path, space_file, reference):
@@ -76,7 +61,7 @@ def test_a_killed_search_resumes_with_nothing_lost_or_repeated(tmp_path, space_f
     assert not (out / "best.json").exists()
     done = subprocess.run(argv, env=env, capture_output=True, text=True, timeout=300)
     assert done.returncode == 0, done.stderr
-    assert _same(reference[0], out)
+    assert same_search_outputs(reference[0], out)
     with sqlite3.connect(journal) as db:
         computed = db.execute("SELECT COUNT(*) FROM computed").fetchone()[0]
         distinct = db.execute("SELECT COUNT(DISTINCT k) FROM computed").fetchone()[0]
@@ -105,7 +90,7 @@ def test_the_optimiser_is_deterministic_and_writes_the_same_format(tmp_path, spa
         assert main(argv) == 0
         capsys.readouterr()
         outputs.append(out)
-    assert _same(*outputs)
+    assert same_search_outputs(*outputs)
     header = (outputs[0] / "candidates.csv").read_text().splitlines()[0]
     assert header.startswith("x_mm,y_mm,z_mm,theta_deg,status,reached,passed,toi,rsd_percent,kept")
 
@@ -178,4 +163,4 @@ def test_a_dask_worker_killed_mid_search_loses_and_repeats_nothing(spec, tmp_pat
     assert sorted(taken) == sorted(set(taken)) == verified
     assert {submitted[key] for key in in_flight if key in submitted} <= set(taken)
     write_search(result, tmp_path)
-    assert _same(reference[0], tmp_path)
+    assert same_search_outputs(reference[0], tmp_path)
