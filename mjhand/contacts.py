@@ -9,6 +9,7 @@ negative values are penetration depths [m].
 
 from __future__ import annotations
 
+import copy
 from typing import NamedTuple
 
 import mujoco
@@ -69,3 +70,38 @@ def min_pair_distance(model: mujoco.MjModel, data: mujoco.MjData, distmax: float
     if not pairs:
         return distmax
     return float(pair_distances(model, data, pairs, distmax).min())
+
+
+class DistanceProbe:
+    """The smallest signed distance over all collision pairs, at MuJoCo's own speed.
+
+    ``mj_collision`` on a private copy of the model whose collision geoms carry a margin of
+    ``distmax``: every pair closer than that yields contacts whose ``dist`` is the pair's
+    signed distance, the same value :func:`pair_distances` gets from ``mj_geomDistance``
+    pair by pair from Python (a test holds them equal), without the Python loop. The shared
+    model is not touched.
+    """
+
+    def __init__(self, model: mujoco.MjModel, distmax: float):
+        self.distmax = distmax
+        self.model = copy.deepcopy(model)
+        colliding = (self.model.geom_contype != 0) | (self.model.geom_conaffinity != 0)
+        self.model.geom_margin[colliding] = distmax
+        self.model.geom_gap[:] = 0.0
+        self.data = mujoco.MjData(self.model)
+
+    def measure(self, qpos: np.ndarray) -> tuple[float, int, int]:
+        """(smallest distance capped at ``distmax`` [m], geom1, geom2) at ``qpos``; the geoms
+        are -1 when no pair is within ``distmax``."""
+        self.data.qpos[:] = qpos
+        mujoco.mj_kinematics(self.model, self.data)
+        mujoco.mj_collision(self.model, self.data)
+        n = self.data.ncon
+        if n == 0:
+            return self.distmax, -1, -1
+        dist = self.data.contact.dist[:n]
+        k = int(np.argmin(dist))
+        if dist[k] >= self.distmax:
+            return self.distmax, -1, -1
+        geom = self.data.contact.geom[k]
+        return float(dist[k]), int(min(geom)), int(max(geom))

@@ -3,15 +3,15 @@
 Both chains move at once, as in the paper's two-chain solver (design-method.md section 5a):
 the task is the position of ``thumb_pulp`` relative to the target site, so its Jacobian is
 J_pulp - J_target and the thumb and the opposed finger share the motion. Other fingers are
-frozen where they stand. The model's couplings are hard constraints, joint limits and a cap
-on the joint step per iteration are limits, and a collision-avoidance limit keeps every
+frozen where they stand. The model's couplings are hard constraints (:class:`CouplingTask`),
+joint limits and a cap on the joint step per iteration are limits, and a collision-avoidance limit keeps every
 thumb geom at least ``-eps`` from every finger and palm geom (``eps`` is the accepted
 overlap of soft finger surfaces). Each solution is then re-checked by
 :func:`verify_contact` in a fresh ``MjData`` with MuJoCo's own collision detection.
 
-mink 1.3.0 never calls ``mj_tendon`` in ``Configuration.update``, so tendon equality rows
-are wrong inside mink; :class:`TendonConfiguration` adds the call (a test holds its coupling
-Jacobian equal to ``mj_forward``'s and to finite differences).
+Each target starts from the sampled poses nearest it (:mod:`mjhand.seeds`), a few mm away;
+the step cap grows with the distance left, so a near start closes in a few steps. Only
+when no seed converges does the solver walk from the given start and random ones.
 """
 
 from __future__ import annotations
@@ -23,8 +23,9 @@ import mink
 import mujoco
 import numpy as np
 
-from mjhand.contacts import GeomPair, collision_pairs, pair_distances
+from mjhand.contacts import DistanceProbe, GeomPair, collision_pairs, pair_distances
 from mjhand.errors import ModelError
+from mjhand.seeds import SeedTable
 from mjhand.targets import TargetPoint, target_point
 
 FINGERS = ("index", "middle", "ring", "little")
@@ -61,6 +62,22 @@ class IKSettings:
     stall_progress: float = 1e-5
     """A start ends when the error has not dropped by this [m] in ``stall_iterations``."""
     random_starts: int = 4
+    accept: float = 0.5e-3
+    """A reached answer this close ends the search over starts [m]; the given and random
+    starts alone (``seeded=False``) used ``converge``. A crease cannot be touched closer
+    than about 0.3 mm without exceeding ``eps`` (a convex pulp in a concave corner), so
+    every start there would otherwise be tried."""
+    seeded: bool = True
+    """Start from the sampled poses nearest the target (:mod:`mjhand.seeds`) before the
+    given and random starts; False: the given and random starts only (the reference)."""
+    seed_starts: int = 3
+    """How many clear seeds are walked before falling back to the given and random starts."""
+    seed_stall_iterations: int = 2
+    """A seeded start ends after this many iterations without progress: it starts a few
+    mm from the answer and converges in a few steps, or is blocked."""
+    step_lever: float = 10e-3
+    """The step cap adapts to the distance left: at least ``error / step_lever`` [rad], a
+    lever shorter than any of the thumb's, so a near start closes in a few steps [m]."""
 
 
 class IKSolution(NamedTuple):
@@ -114,17 +131,34 @@ class ContactTask(mink.Task):
         return jac - self.target.jacobian(self.model, data)
 
 
-class TendonConfiguration(mink.Configuration):
-    """A mink ``Configuration`` whose ``update`` also computes tendons (mink 1.3.0 bug)."""
+class CouplingTask(mink.Task):
+    """The model's couplings as hard rows: q_follower - ratio * q_leader = 0.
 
-    def update(self, q: np.ndarray | None = None) -> None:
-        if q is not None:
-            self.data.qpos = q
-        mujoco.mj_kinematics(self.model, self.data)
-        mujoco.mj_comPos(self.model, self.data)
-        mujoco.mj_tendon(self.model, self.data)
-        if self.model.neq > 0:
-            mujoco.mj_makeConstraint(self.model, self.data)
+    The rows come from the model's own joint equalities and fixed-tendon equalities
+    (:func:`_couplings`); they are linear, so the Jacobian is constant. A test holds them
+    equal, row for row up to sign, to the equality rows ``mj_forward`` puts in ``efc_J``.
+    mink's ``EqualityConstraintTask`` would build the same rows from ``efc_J`` at every
+    step (and, in mink 1.3.0, gets the tendon row wrong: ``Configuration.update`` never
+    calls ``mj_tendon``).
+    """
+
+    def __init__(self, model: mujoco.MjModel, couplings: list[tuple[int, int, float]]):
+        super().__init__(cost=np.ones(len(couplings)), gain=1.0)
+        dof = {int(model.jnt_qposadr[j]): int(model.jnt_dofadr[j]) for j in range(model.njnt)}
+        self._follower = np.array([f for f, _, _ in couplings], dtype=int)
+        self._leader = np.array([ld for _, ld, _ in couplings], dtype=int)
+        self._ratio = np.array([r for _, _, r in couplings])
+        self._jacobian = np.zeros((len(couplings), model.nv))
+        for row, (f, ld, r) in enumerate(couplings):
+            self._jacobian[row, dof[f]] += 1.0
+            self._jacobian[row, dof[ld]] -= r
+
+    def compute_error(self, configuration: mink.Configuration) -> np.ndarray:
+        q = configuration.q
+        return q[self._follower] - self._ratio * q[self._leader]
+
+    def compute_jacobian(self, configuration: mink.Configuration) -> np.ndarray:
+        return self._jacobian
 
 
 def _couplings(model: mujoco.MjModel) -> list[tuple[int, int, float]]:
@@ -178,8 +212,15 @@ class ContactIK:
         self.pairs: list[GeomPair] = collision_pairs(model)
         """Every geom pair MuJoCo's collision detection considers: the verdict checks all."""
         self._config_limit = mink.ConfigurationLimit(model, gain=0.95)
-        self._equality = mink.EqualityConstraintTask(model, cost=1.0)
+        self._coupling = CouplingTask(model, self.couplings)
         self._targets: dict[str, TargetPoint] = {}
+        self._seeds: SeedTable | None = None
+        self._probe = DistanceProbe(model, self.settings.detection_distance)
+        self._configuration = mink.Configuration(model)
+        self._verify_data = mujoco.MjData(model)
+        self.scratch = mujoco.MjData(model)
+        """A ``MjData`` callers may use for their own kinematics (nothing here reads it)."""
+        self._limits: dict[str | None, mink.CollisionAvoidanceLimit] = {}
 
     # -- checks --------------------------------------------------------------------------
 
@@ -198,7 +239,9 @@ class ContactIK:
 
     def check(self, q: np.ndarray, site: str, target: str) -> ContactCheck:
         """Re-check a pose in a fresh ``MjData`` with ``mj_forward``."""
-        return verify_contact(self.model, q, site, self.target(target), self.pairs, self.couplings)
+        return verify_contact(
+            self.model, q, site, self.target(target), self.pairs, self.couplings, self._verify_data
+        )
 
     # -- solving -------------------------------------------------------------------------
 
@@ -229,8 +272,10 @@ class ContactIK:
         s = self.settings
         best: tuple[IKSolution, ContactCheck] | None = None
         total = 0
-        for name, q0 in self._starts(q_start, moving, target, rng, thumb_site):
-            q, iterations = self._solve_from(q0, point, moving, finger, thumb_site)
+        for name, q0 in self._starts(q_start, moving, finger, target, rng, thumb_site):
+            q, iterations = self._solve_from(
+                q0, point, moving, finger, thumb_site, near=name.startswith("seed")
+            )
             total += iterations
             check = self.check(q, thumb_site, target)
             ok = check.reached(s.tol, s.eps)
@@ -239,18 +284,22 @@ class ContactIK:
                 -best[1].error,
             ):
                 best = (IKSolution(q, total, name), check)
-            if ok and check.error <= s.converge:
+            if ok and check.error <= (s.accept if s.seeded else s.converge):
                 break
         assert best is not None
         return best[0]._replace(iterations=total), best[1]
 
-    def _starts(self, q_start, moving, target, rng, thumb_site):
-        """The given start, then seeded random ones (moving joints uniform in range)."""
+    def _starts(self, q_start, moving, finger, target, rng, thumb_site):
+        """Seeds nearest the target (if ``settings.seeded``), then the given start, then
+        seeded random ones (moving joints uniform in range). Lazy: a start is made only
+        when the ones before it did not converge, and the random stream is drawn in the
+        same order either way."""
         given = self.couple(q_start)
-        starts = []
+        if self.settings.seeded:
+            yield from self._seeded(given, finger, target, thumb_site)
         if self.check(given, thumb_site, target).min_distance >= -self.settings.eps:
             # The collision limit only forbids going deeper: a penetrating start is stuck.
-            starts.append(("given", given))
+            yield "given", given
         leaders = [self.model.joint(j).id for j in moving]
         leaders = [
             j for j in leaders if all(self.model.jnt_qposadr[j] != f for f, _, _ in self.couplings)
@@ -263,11 +312,42 @@ class ContactIK:
                 q = self.couple(q)
                 if self.check(q, thumb_site, target).min_distance >= -self.settings.eps:
                     break
-            starts.append((f"random{k}", q))
-        return starts
+            yield f"random{k}", q
+
+    def _seeded(self, given, finger, target, thumb_site):
+        """The clear candidates of :class:`SeedTable`, nearest first."""
+        model = self.model
+        data = self._probe.data
+        data.qpos[:] = given
+        mujoco.mj_kinematics(model, data)
+        if self._seeds is None:
+            thumb = [model.joint(j).id for j in CHAIN_JOINTS["thumb"]]
+            self._seeds = SeedTable(model, thumb, self.couplings)
+        fjoints = [model.joint(j).id for j in CHAIN_JOINTS[finger]] if finger else None
+        site = model.site(thumb_site).id
+        thumb_adr = [int(model.jnt_qposadr[model.joint(j).id]) for j in CHAIN_JOINTS["thumb"]]
+        walked = 0
+        for k, (q_thumb, q_finger, _) in enumerate(
+            self._seeds.candidates(site, self.target(target), fjoints, data)
+        ):
+            q = given.copy()
+            q[thumb_adr] = q_thumb
+            for adr, value in q_finger:
+                q[adr] = value
+            if self._min_distance_at(q) < -self.settings.eps:
+                continue
+            yield f"seed{k}", q
+            walked += 1
+            if walked >= self.settings.seed_starts:
+                return
 
     def _collision_limit(self, finger: str | None) -> mink.CollisionAvoidanceLimit:
         """Thumb against the rest of the hand, and the moving finger against the others."""
+        if finger not in self._limits:
+            self._limits[finger] = self._make_collision_limit(finger)
+        return self._limits[finger]
+
+    def _make_collision_limit(self, finger: str | None) -> mink.CollisionAvoidanceLimit:
         s, model = self.settings, self.model
         names = {k: [model.geom(g).name for g in gs] for k, gs in self._geoms.items()}
         pairs = [(names["thumb"], [g for k, gs in names.items() if k != "thumb" for g in gs])]
@@ -289,9 +369,14 @@ class ContactIK:
         moving: list[str],
         finger: str | None,
         thumb_site: str,
+        near: bool,
     ) -> tuple[np.ndarray, int]:
+        """Walk from ``q0``. A ``near`` start (a seed) adapts its step cap to the distance
+        left and ends after ``seed_stall_iterations`` without progress; any other start
+        walks as the unseeded solver does, so that the fallback finds what it found."""
         s, model = self.settings, self.model
-        configuration = TendonConfiguration(model, q0)
+        configuration = self._configuration
+        configuration.update(q0)
         task = ContactTask(model, thumb_site, target)
         frozen = [
             int(model.jnt_dofadr[model.joint(j).id])
@@ -299,14 +384,12 @@ class ContactIK:
             for j in chain
             if j not in moving
         ]
-        constraints = [self._equality]
+        constraints = [self._coupling]
         if frozen:
             constraints.append(mink.DofFreezingTask(model, dof_indices=frozen))
-        limits = [
-            self._config_limit,
-            mink.VelocityLimit(model, {j: s.max_step for j in moving}),
-            self._collision_limit(finger),
-        ]
+        collision = self._collision_limit(finger)
+        step = StepLimit(model, [int(model.jnt_dofadr[model.joint(j).id]) for j in moving])
+        stall = s.seed_stall_iterations if near else s.stall_iterations
         best, best_iteration = np.inf, 0
         iteration = 0
         for iteration in range(s.max_iterations):
@@ -315,8 +398,10 @@ class ContactIK:
                 break
             if error < best - s.stall_progress:
                 best, best_iteration = error, iteration
-            elif iteration - best_iteration > s.stall_iterations:
+            elif iteration - best_iteration > stall:
                 break
+            step.cap = max(s.max_step, error / s.step_lever) if near else s.max_step
+            limits = [self._config_limit, step, collision]
             velocity = mink.solve_ik(
                 configuration,
                 [task],
@@ -331,7 +416,7 @@ class ContactIK:
             q_previous = configuration.q.copy()
             for _ in range(4):
                 configuration.integrate_inplace(velocity, 1.0)
-                if self._min_distance(configuration.data) >= -(s.eps - 0.05e-3):
+                if self._min_distance_at(configuration.q) >= -(s.eps - 0.05e-3):
                     break
                 configuration.update(q_previous)
                 velocity = 0.5 * velocity
@@ -339,10 +424,25 @@ class ContactIK:
                 break
         return self.couple(configuration.q), iteration
 
-    def _min_distance(self, data: mujoco.MjData) -> float:
-        return float(
-            pair_distances(self.model, data, self.pairs, self.settings.detection_distance).min()
-        )
+    def _min_distance_at(self, q: np.ndarray) -> float:
+        """The smallest distance over all collision pairs at pose ``q`` [m]."""
+        return self._probe.measure(q)[0]
+
+
+class StepLimit(mink.Limit):
+    """At most ``cap`` [rad] of change per iteration on each of the given DoFs.
+
+    mink's ``VelocityLimit`` with a cap that can change between iterations (the contact IK
+    adapts it to the distance left) without being rebuilt.
+    """
+
+    def __init__(self, model: mujoco.MjModel, dofs: list[int], cap: float = 0.0):
+        self.cap = cap
+        projection = np.eye(model.nv)[dofs]
+        self._G = np.vstack([projection, -projection])
+
+    def compute_qp_inequalities(self, configuration, dt: float) -> mink.Constraint:
+        return mink.Constraint(G=self._G, h=np.full(len(self._G), dt * self.cap))
 
 
 def verify_contact(
@@ -352,8 +452,12 @@ def verify_contact(
     target: TargetPoint | str,
     pairs: list[GeomPair] | None = None,
     couplings: list[tuple[int, int, float]] | None = None,
+    data: mujoco.MjData | None = None,
 ) -> ContactCheck:
     """Measure a pose in a fresh ``MjData`` after ``mj_forward``.
+
+    ``data``, if given, is reset first (``mj_resetData``): nothing of a previous use
+    carries over, as in a new one.
 
     Distance between the site and the target point (a site, or a crease computed at this
     pose), the smallest signed distance of ``pairs`` (default: every pair MuJoCo's collision
@@ -362,7 +466,10 @@ def verify_contact(
     if isinstance(target, str):
         target = target_point(model, target)
     pairs = collision_pairs(model) if pairs is None else pairs
-    data = mujoco.MjData(model)
+    if data is None:
+        data = mujoco.MjData(model)
+    else:
+        mujoco.mj_resetData(model, data)
     data.qpos[:] = q
     mujoco.mj_forward(model, data)
     error = float(np.linalg.norm(data.site(site).xpos - target.position(model, data)))

@@ -230,6 +230,7 @@ def run_kapandji(
     clinical: bool = True,
     order: list[str] | None = None,
     stop_on_failure: bool = False,
+    seeded: bool = True,
 ) -> KapandjiResult:
     """Run the 16-target test (and the clinical score) on a compiled hand model.
 
@@ -246,6 +247,8 @@ def run_kapandji(
             result does not depend on the order).
         stop_on_failure: stop at the first target not reached; the result then holds only
             the targets tried (the test is failed either way).
+        seeded: start each target from the nearest sampled pose (:mod:`mjhand.seeds`);
+            False runs the given and random starts only, the reference solver.
     """
     all_targets = [f"{f}_{p}" for f in FINGERS for p in POSITIONS]
     for name in targets or []:
@@ -253,7 +256,7 @@ def run_kapandji(
             raise MjhandError(f"target {name!r} does not exist; accepted: {', '.join(all_targets)}")
     wanted = set(targets or all_targets)
     clinical = clinical and targets is None
-    settings = IKSettings(tol=tol_mm * 1e-3, eps=eps_mm * 1e-3)
+    settings = IKSettings(tol=tol_mm * 1e-3, eps=eps_mm * 1e-3, seeded=seeded)
     ik = ContactIK(model, settings)
 
     # Each target draws its random starts from its own stream (seed, target number), so a
@@ -363,7 +366,7 @@ def _solve(
 
     paper = None
     if position in POSITIONS:
-        paper = _paper_criterion(model, q, finger, position, check.error, ik.settings)
+        paper = _paper_criterion(ik, model, q, finger, position, check.error)
     return TargetResult(
         finger=finger or "palm",
         position=position,
@@ -381,15 +384,15 @@ def _solve(
 
 
 def _paper_criterion(
+    ik: ContactIK,
     model: mujoco.MjModel,
     q: np.ndarray,
     finger: str,
     position: str,
     error: float,
-    settings: IKSettings,
 ) -> PaperCriterion:
     """The paper's sphere check at pose ``q`` (see :class:`PaperCriterion`)."""
-    data = mujoco.MjData(model)
+    data = ik.scratch
     data.qpos[:] = q
     mujoco.mj_kinematics(model, data)
     thumb_center, r_t = _cap_sphere(model, data, "thumb_distal")
@@ -403,8 +406,8 @@ def _paper_criterion(
         # At the MCP the parent is the palm (a box): the joint's width is the proximal link's.
         r_f = max(r for r in radii if r is not None)
     distance = float(np.linalg.norm(thumb_center - center))
-    required = r_t + r_f - settings.eps
-    passed = error <= settings.tol and distance >= required
+    required = r_t + r_f - ik.settings.eps
+    passed = error <= ik.settings.tol and distance >= required
     return PaperCriterion(passed, float(mm_from_m(distance)), float(mm_from_m(required)))
 
 

@@ -24,6 +24,7 @@ derivative, which the contact IK adds to its Jacobian. Nothing here touches an
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -52,6 +53,8 @@ def crease_offset(q: np.ndarray, r_proximal: float, r_distal: float) -> np.ndarr
     Returns:
         array of shape ``q.shape + (2,)``.
     """
+    if np.ndim(q) == 0:
+        return np.array(_offset_scalar(float(q), r_proximal, r_distal))
     q = np.asarray(q, dtype=float)
     if r_proximal >= r_distal:
         t = _exit(q, r_proximal, r_distal)
@@ -76,10 +79,31 @@ def _exit(q: np.ndarray, r_thick: float, r_thin: float) -> np.ndarray:
     return np.where(use_line, line, cap)
 
 
+def _offset_scalar(q: float, r_proximal: float, r_distal: float) -> tuple[float, float]:
+    """:func:`crease_offset` for one angle, without array overhead (the IK's inner loop)."""
+    if r_proximal >= r_distal:
+        return _exit_scalar(q, r_proximal, r_distal), r_distal
+    t = _exit_scalar(q, r_distal, r_proximal)
+    c, n = math.cos(q), math.sin(q)
+    return -t * c + r_proximal * n, t * n + r_proximal * c
+
+
+def _exit_scalar(q: float, r_thick: float, r_thin: float) -> float:
+    s, c = math.sin(q), math.cos(q)
+    if s > 1e-9:
+        line = (r_thick - r_thin * c) / s
+        if line * c - r_thin * s <= 0.0:
+            return line
+    return math.sqrt(max(r_thick**2 - r_thin**2, 0.0))
+
+
 def crease_point(
     q: np.ndarray, r_proximal: float, r_distal: float, palmar: np.ndarray
 ) -> np.ndarray:
     """The crease in the distal-side link's body frame, shape ``q.shape + (3,)`` [m]."""
+    if np.ndim(q) == 0:
+        along, normal = _offset_scalar(float(q), r_proximal, r_distal)
+        return along * _X + normal * palmar
     along, normal = np.moveaxis(crease_offset(q, r_proximal, r_distal), -1, 0)
     return along[..., None] * _X + normal[..., None] * palmar
 
@@ -89,8 +113,8 @@ def crease_derivative(
 ) -> np.ndarray:
     """d crease_point / dq in the body frame [m/rad], by a central difference."""
     q = max(float(q), _H)
-    pts = crease_point(np.array([q - _H, q + _H]), r_proximal, r_distal, palmar)
-    return (pts[1] - pts[0]) / (2 * _H)
+    lo = crease_point(q - _H, r_proximal, r_distal, palmar)
+    return (crease_point(q + _H, r_proximal, r_distal, palmar) - lo) / (2 * _H)
 
 
 @dataclass(frozen=True)

@@ -142,11 +142,10 @@ def assert_no_drift(committed, fresh, what: str) -> None:
 def assert_jacobian_matches_finite_differences(model, task, q, atol: float = 1e-7) -> None:
     """A mink task's Jacobian at ``q`` against central differences of its error, each taken
     along one tangent direction with ``mj_integratePos``."""
+    import mink
     import numpy as np
 
-    from mjhand.ik import TendonConfiguration
-
-    jacobian = task.compute_jacobian(TendonConfiguration(model, q))
+    jacobian = task.compute_jacobian(mink.Configuration(model, q))
     h = 1e-6
     for k in range(model.nv):
         dv = np.zeros(model.nv)
@@ -155,7 +154,7 @@ def assert_jacobian_matches_finite_differences(model, task, q, atol: float = 1e-
         mujoco.mj_integratePos(model, plus, dv, 1.0)
         mujoco.mj_integratePos(model, minus, -dv, 1.0)
         fd = (
-            task.compute_error(TendonConfiguration(model, plus))
-            - task.compute_error(TendonConfiguration(model, minus))
+            task.compute_error(mink.Configuration(model, plus))
+            - task.compute_error(mink.Configuration(model, minus))
         ) / (2 * h)
         np.testing.assert_allclose(jacobian[:, k], fd, atol=atol)

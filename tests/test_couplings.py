@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from mjhand.build import step_check
-from mjhand.ik import ContactIK, TendonConfiguration, _couplings
+from mjhand.ik import ContactIK, CouplingTask, _couplings
 from mjhand.kapandji import run_kapandji
 from mjhand.kinematics import sample_configurations, site_positions
 from mjhand.model import build_model
@@ -127,8 +127,8 @@ def test_the_simulated_hand_moves_its_followers_at_their_ratios(coupled):
 
 def test_the_ik_couples_with_each_ratio_and_its_jacobian(coupled):
     """``_couplings`` lists (follower, leader, ratio) for all nine; ``couple`` applies them;
-    mink's coupling rows (with the tendon fix) are (+1 follower, -ratio MCP) for the joint
-    equalities and (+1.2 thumb_mcp, -1 thumb_ip) for the tendon, as mj_forward has them.
+    the IK's coupling rows are (+1 follower, -ratio leader): -0.8 and -0.6 on the finger
+    MCPs, -1.2 on thumb_mcp for the tendon.
 
     Mutation checked: ``_couplings`` reading the tendon's ratio from the follower's coef
     (``key=lambda jc: jc[1] > 0``) fails this test.
@@ -149,8 +149,8 @@ def test_the_ik_couples_with_each_ratio_and_its_jacobian(coupled):
     assert np.degrees(coupled_q[_qadr(m, "ring_pip")]) == pytest.approx(40.0)
     assert np.degrees(coupled_q[_qadr(m, "ring_dip")]) == pytest.approx(30.0)
     assert np.degrees(coupled_q[_qadr(m, "thumb_ip")]) == pytest.approx(48.0)
-    task = mink.EqualityConstraintTask(m, cost=1.0)
-    jacobian = task.compute_jacobian(TendonConfiguration(m, coupled_q))
+    task = CouplingTask(m, _couplings(m))
+    jacobian = task.compute_jacobian(mink.Configuration(m, coupled_q))
     assert jacobian.shape == (9, m.nv)
     rows = {}
     for row in jacobian:
@@ -162,8 +162,8 @@ def test_the_ik_couples_with_each_ratio_and_its_jacobian(coupled):
             row = rows[frozenset((follower, leader))]
             assert row[follower] == pytest.approx(1.0) and row[leader] == pytest.approx(-ratio)
     row = rows[frozenset((_dof(m, "thumb_mcp"), _dof(m, "thumb_ip")))]
-    assert row[_dof(m, "thumb_mcp")] == pytest.approx(IP)
-    assert row[_dof(m, "thumb_ip")] == pytest.approx(-1.0)
+    assert row[_dof(m, "thumb_ip")] == pytest.approx(1.0)
+    assert row[_dof(m, "thumb_mcp")] == pytest.approx(-IP)
 
 
 def test_a_kapandji_replay_on_the_coupled_hand(coupled):

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from mjhand.errors import ModelError
-from mjhand.ik import ContactIK, TendonConfiguration, verify_contact
+from mjhand.ik import ContactIK, CouplingTask, _couplings, verify_contact
 from mjhand.kinematics import sample_configurations
 
 from conftest import assert_jacobian_matches_finite_differences
@@ -20,22 +20,32 @@ def _efc_equality(model, q):
     return data.efc_J.reshape(data.nefc, model.nv)[rows], data.efc_pos[rows]
 
 
-def test_tendon_configuration_fixes_the_coupling_jacobian(hand, scene_model):
-    """With mj_tendon in update, mink's coupling rows equal mj_forward's and finite differences."""
+def test_coupling_rows_are_the_models_equality_rows(hand, scene_model):
+    """The IK's coupling rows equal the equality rows mj_forward builds (joint equalities
+    and the thumb's tendon), row for row up to sign, in Jacobian and error, and match
+    finite differences.
+
+    Mutation checked: ``CouplingTask`` writing ``+ratio`` on the leader fails this test.
+    """
     model = scene_model
-    task = mink.EqualityConstraintTask(model, cost=1.0)
+    task = CouplingTask(model, _couplings(model))
     rng = np.random.default_rng(0)
     lo, hi = model.jnt_range.T
     for q in rng.uniform(lo, hi, size=(10, model.nq)):
-        config = TendonConfiguration(model, q)
+        config = mink.Configuration(model, q)
         jacobian, error = task.compute_jacobian(config), task.compute_error(config)
         expected_jacobian, expected_error = _efc_equality(model, q)
-        np.testing.assert_allclose(jacobian, expected_jacobian, atol=1e-12)
-        np.testing.assert_allclose(error, expected_error, atol=1e-12)
-        # The thumb tendon row is (+ratio, -1) on (thumb_mcp, thumb_ip).
-        row = jacobian[-1]
-        assert row[model.joint("thumb_mcp").dofadr[0]] == pytest.approx(1.0)
-        assert row[model.joint("thumb_ip").dofadr[0]] == pytest.approx(-1.0)
+        assert len(jacobian) == len(expected_jacobian) == model.neq
+        for row, e in zip(expected_jacobian, expected_error, strict=True):
+            # The same constraint may be written with either sign.
+            matches = [
+                k
+                for k in range(len(jacobian))
+                for sign in (1.0, -1.0)
+                if np.allclose(sign * jacobian[k], row, atol=1e-12)
+                and np.isclose(sign * error[k], e, atol=1e-12)
+            ]
+            assert len(matches) == 1, (row, e)
         assert_jacobian_matches_finite_differences(model, task, q)
 
 

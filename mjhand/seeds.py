@@ -1,0 +1,198 @@
+"""Start points for the contact IK: the sampled pose nearest a target.
+
+A far start costs the contact IK hundreds of small steps. Here the thumb's reachable set is
+sampled once per model on a regular grid of its DoFs (its site positions, by a vectorised
+forward kinematics read from the compiled ``MjModel``), and so is each finger's target over
+its flexion. For a target, the pairs (thumb sample, finger sample) whose site and target lie
+closest are the candidate starts, nearest first: a few millimetres from the answer, on the
+grid's resolution. :class:`~mjhand.ik.ContactIK` checks each candidate with MuJoCo's collision
+detection and walks from the first clear one.
+
+Everything here is read from the model (body and joint frames, couplings, sites), so it
+works for any hand whose chains are hinge joints; a test holds the positions equal to
+``mj_kinematics``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+from scipy.spatial import cKDTree
+
+from mjhand.kinematics import _skew, _times
+from mjhand.targets import TargetPoint, crease_point
+
+THUMB_STEP_DEG = 5.0
+"""Grid step of the thumb's DoFs [deg]: the nearest sample is a few mm from any pose."""
+FINGER_STEP_DEG = 2.0
+"""Grid step of the opposed finger's flexion [deg]."""
+CANDIDATES = 24
+"""How many nearest (thumb, finger) pairs are offered as starts, nearest first."""
+
+
+@dataclass(frozen=True)
+class ChainGrid:
+    """A chain's joints sampled on a grid of its leading DoFs, couplings exact.
+
+    ``q`` holds the chain's joint angles (N, joints) [rad], ``frames`` each chain body's
+    pose in the frame of the chain's root parent body: rotations (N, 3, 3), origins (N, 3).
+    """
+
+    joints: tuple[int, ...]
+    """Joint ids, chain order."""
+    bodies: tuple[int, ...]
+    q: np.ndarray
+    frames: dict[int, tuple[np.ndarray, np.ndarray]]
+
+    @classmethod
+    def of(
+        cls,
+        model: mujoco.MjModel,
+        joints: list[int],
+        couplings: list[tuple[int, int, float]],
+        step: float,
+    ) -> ChainGrid:
+        """Sample the chain of hinge ``joints`` (root first) every ``step`` [rad].
+
+        ``couplings`` are (follower qpos address, leader qpos address, ratio); a joint
+        whose follower address is listed follows its leader, the others are gridded.
+        """
+        adr = [int(model.jnt_qposadr[j]) for j in joints]
+        follows = {f: (ld, r) for f, ld, r in couplings if f in adr}
+        leaders = [k for k, a in enumerate(adr) if a not in follows]
+        axes = []
+        for k in leaders:
+            lo, hi = model.jnt_range[joints[k]]
+            axes.append(np.linspace(lo, hi, int(np.ceil((hi - lo) / step - 1e-9)) + 1))
+        mesh = np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, len(leaders))
+        q = np.zeros((len(mesh), len(joints)))
+        q[:, leaders] = mesh
+        for k, a in enumerate(adr):
+            if a in follows:
+                leader, ratio = follows[a]
+                q[:, k] = ratio * q[:, adr.index(leader)]
+        bodies = list(dict.fromkeys(int(model.jnt_bodyid[j]) for j in joints))
+        frames = _body_frames(model, bodies, joints, q)
+        return cls(tuple(joints), tuple(bodies), q, frames)
+
+    def points(self, body: int, local: np.ndarray) -> np.ndarray:
+        """A point fixed on ``body`` (3,), or moving on it (N, 3) [m], for every sample."""
+        rot, pos = self.frames[body]
+        if local.ndim == 1:
+            return pos + rot @ local
+        return pos + np.einsum("nij,nj->ni", rot, local)
+
+
+def _body_frames(model, bodies, joints, q):
+    """Each body's pose in its chain's root parent frame, for each row of ``q``."""
+    n = len(q)
+    frames = {}
+    parent_frame = (np.broadcast_to(np.eye(3), (n, 3, 3)), np.zeros((n, 3)))
+    for body in bodies:
+        prot, ppos = frames.get(int(model.body_parentid[body]), parent_frame)
+        local = np.zeros(9)
+        mujoco.mju_quat2Mat(local, model.body_quat[body])
+        rot = _times(prot, local.reshape(3, 3))
+        pos = ppos + _times(prot, model.body_pos[body])
+        for k, joint in enumerate(joints):
+            if model.jnt_bodyid[joint] != body:
+                continue
+            # A hinge through ``anchor`` (body frame): x -> anchor + R(a, q) (x - anchor),
+            # with R_body R(a, q) = R_body + sin q (R_body K) + (1 - cos q) (R_body K^2).
+            anchor = model.jnt_pos[joint]
+            before = _times(rot, anchor)
+            skew = _skew(model.jnt_axis[joint])
+            angle = q[:, k][:, None, None]
+            rot = (
+                rot
+                + np.sin(angle) * _times(rot, skew)
+                + (1.0 - np.cos(angle)) * _times(rot, skew @ skew)
+            )
+            pos = pos + before - _times(rot, anchor)
+        frames[body] = (rot, pos)
+    return frames
+
+
+class SeedTable:
+    """The thumb's sampled site cloud, and candidate starts for any target.
+
+    Args:
+        model: the compiled hand.
+        thumb: the thumb's joint ids, root first.
+        couplings: as :func:`mjhand.ik._couplings`.
+    """
+
+    def __init__(self, model: mujoco.MjModel, thumb: list[int], couplings):
+        self.model, self.couplings = model, couplings
+        self.thumb = ChainGrid.of(model, thumb, couplings, np.radians(THUMB_STEP_DEG))
+        self._clouds: dict[int, cKDTree] = {}
+        self._fingers: dict[tuple[int, ...], ChainGrid] = {}
+
+    def cloud(self, site: int) -> cKDTree:
+        """The thumb site's positions over the thumb grid (thumb root parent's frame)."""
+        if site not in self._clouds:
+            body = int(self.model.site_bodyid[site])
+            self._clouds[site] = cKDTree(self.thumb.points(body, self.model.site_pos[site]))
+        return self._clouds[site]
+
+    def candidates(
+        self,
+        site: int,
+        target: TargetPoint,
+        finger: list[int] | None,
+        data: mujoco.MjData,
+    ) -> list[tuple[np.ndarray, list[tuple[int, float]], float]]:
+        """Candidate starts for bringing thumb ``site`` onto ``target``, nearest first.
+
+        Args:
+            site: the thumb site's id.
+            target: the target point (on a finger chain or a fixed body).
+            finger: the moving finger's joint ids, root first, or None (target fixed).
+            data: the start pose after ``mj_kinematics``; it places the chains' root
+                parents (which the chains' joints do not move) and a fixed target.
+
+        Returns:
+            (thumb joint angles, [(finger qpos address, angle)], site-to-target distance
+            [m]) for up to :data:`CANDIDATES` pairs.
+        """
+        tree = self.cloud(site)
+        if finger is None:
+            rot = data.xmat[target.body].reshape(3, 3)
+            where = (data.xpos[target.body] + rot @ target.local(self.model, data))[None]
+            grid_q = np.zeros((1, 0))
+            fadr: list[int] = []
+        else:
+            key = tuple(finger)
+            if key not in self._fingers:
+                self._fingers[key] = ChainGrid.of(
+                    self.model, finger, self.couplings, np.radians(FINGER_STEP_DEG)
+                )
+            grid = self._fingers[key]
+            if target.offset is not None:
+                local = target.offset
+            else:
+                local = crease_point(
+                    grid.q[:, grid.joints.index(target.joint)], *target.radii, target.palmar
+                )
+            where = _to_world(self.model, data, grid, grid.points(target.body, local))
+            grid_q = grid.q
+            fadr = [int(self.model.jnt_qposadr[j]) for j in finger]
+        # Into the thumb's root parent frame, where the cloud is.
+        parent = int(self.model.body_parentid[self.thumb.bodies[0]])
+        where = (where - data.xpos[parent]) @ data.xmat[parent].reshape(3, 3)
+        k = min(CANDIDATES, tree.n)
+        distance, index = tree.query(where, k=k)
+        distance, index = distance.reshape(len(where), k), index.reshape(len(where), k)
+        out = []
+        for flat in np.argsort(distance, axis=None, kind="stable")[:CANDIDATES]:
+            row, col = divmod(int(flat), k)
+            finger_q = list(zip(fadr, map(float, grid_q[row]), strict=True))
+            out.append((self.thumb.q[index[row, col]], finger_q, float(distance[row, col])))
+        return out
+
+
+def _to_world(model, data, grid: ChainGrid, points: np.ndarray) -> np.ndarray:
+    parent = int(model.body_parentid[grid.bodies[0]])
+    return points @ data.xmat[parent].reshape(3, 3).T + data.xpos[parent]
