@@ -1,10 +1,15 @@
-"""Real-time factor of one grasp check, on one core, against a contact-free baseline.
+"""Real-time factor of the grasp checks against a bare stepping loop, and the torque
+bisections' wall time.
 
-The check: the full can scenario at the stated force limits (approach, close, lift, hold,
-shake: 10.6 s simulated). The baseline: the same scene and protocol with the object left
-out, so the hand moves through the same trajectory with no hand-object contacts (the
-check only reports the missing object at the end; the fingers close on nothing).
-Best of several runs, in one process.
+For the can and the phone: one check at the stated force limits (approach, close, lift,
+hold, shake: about 10.6 s simulated) against a bare loop of the same scene: the same steps
+with the same open-loop inputs (the check's actuator targets, mocap wrist and fixture
+release), replayed by ``mujoco.rollout`` with no Python work between the steps, so the
+ratio is what the check's own Python work costs. Best of several runs taken in turn, in
+one process, on one core. Then ``run_grasps`` as ``mjhand design`` calls it (each scenario
+with its torque bisections): its wall time and the simulations each bisection needed.
+``mjhand design`` runs the two scenarios on two worker processes, so its grasps stage takes
+about the longer of the two, plus the renders.
 
     python benchmarks/grasp.py
 """
@@ -17,36 +22,108 @@ import time
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
-from mjhand.grasp import build_scene, load_scenario, simulate
+import mujoco
+import numpy as np
+from mujoco import rollout
+
+from mjhand.grasp import (
+    FORCE_SCALE_RESOLUTION,
+    _controls,
+    build_scene,
+    load_scenario,
+    phases,
+    run_grasps,
+    scenario_names,
+    simulate,
+)
 from mjhand.model import build_model
 from mjhand.spec import default_spec
 
-REPEATS = 3
+REPEATS = 5
+INPUTS = (
+    mujoco.mjtState.mjSTATE_CTRL | mujoco.mjtState.mjSTATE_EQ_ACTIVE
+) | mujoco.mjtState.mjSTATE_MOCAP_POS
+FULL = mujoco.mjtState.mjSTATE_FULLPHYSICS
 
 
-def _best(scene) -> tuple[float, float]:
-    """(wall time [s], simulated time [s]) of the fastest of REPEATS runs."""
-    best = None
+def _best(*runs) -> list[float]:
+    """Wall time [s] of the fastest of REPEATS calls of each of ``runs``, taken in turn (so
+    that a load on the machine weighs on each alike)."""
+    best = [float("inf")] * len(runs)
     for _ in range(REPEATS):
-        start = time.perf_counter()
-        result = simulate(scene)
-        wall = time.perf_counter() - start
-        if best is None or wall < best[0]:
-            best = (wall, result.duration_s)
+        for i, run in enumerate(runs):
+            start = time.perf_counter()
+            run()
+            best[i] = min(best[i], time.perf_counter() - start)
     return best
 
 
+def _replay(scene) -> tuple[np.ndarray, np.ndarray]:
+    """The check's open-loop inputs, one row per step (its controls, the fixture's
+    release), and its initial state, for ``mujoco.rollout``."""
+    model = scene.model
+    dt = model.opt.timestep
+    timeline = {p.name: p for p in phases(scene.scenario)}
+    steps = round(max(p.end for p in timeline.values()) / dt)
+    ctrl, wrist = _controls(scene, np.arange(steps) * dt)
+    eq = np.tile(model.eq_active0.astype(float), (steps, 1))
+    if scene.fixture is not None:
+        eq[round(timeline["settle"].start / dt) :, scene.fixture] = 0.0
+    data = mujoco.MjData(model)
+    data.qpos[:] = scene.qpos_start
+    state = np.empty(mujoco.mj_stateSize(model, FULL))
+    mujoco.mj_getState(model, data, state, FULL)
+    return np.hstack([ctrl, eq, wrist])[None], state  # in mjtState's bit order
+
+
 def main() -> None:
-    hand = build_model(default_spec())
-    scenario = load_scenario("can")
-    check = build_scene(hand, scenario)
-    empty = build_scene(hand, scenario, with_object=False)
-    wall, sim = _best(check)
-    wall0, sim0 = _best(empty)
-    rtf, rtf0 = sim / wall, sim0 / wall0
-    print(f"can check: {sim:.2f} s simulated in {wall:.2f} s wall: {rtf:.1f}x real time")
-    print(f"no object: {sim0:.2f} s simulated in {wall0:.2f} s wall: {rtf0:.1f}x real time")
-    print(f"contacts cost: the check runs {rtf0 / rtf:.2f}x slower per simulated second")
+    spec = default_spec()
+    hand = build_model(spec)
+    for name in scenario_names():
+        scene = build_scene(hand, load_scenario(name))
+        model = scene.model
+        final = []
+
+        def keep(data: mujoco.MjData, phase: str, final: list = final) -> None:
+            final[:] = [data.qpos.copy()]
+
+        # One frame at the start and one at the end: the end state.
+        end = max(p.end for p in phases(scene.scenario))
+        simulated = simulate(scene, on_frame=keep, fps=1.0 / end).duration_s
+        control, state = _replay(scene)
+        data = mujoco.MjData(model)
+
+        def replay(model=model, data=data, state=state, control=control) -> np.ndarray:
+            return rollout.rollout(model, data, state, control, control_spec=INPUTS)[0]
+
+        wall, bare = _best(lambda scene=scene: simulate(scene), replay)
+        # The replay is the check's own trajectory: the same state at the end.
+        states = replay()
+        qpos = states[0, -1, 1 : 1 + model.nq]
+        print(
+            f"{name} check: {simulated:.2f} s simulated in {wall:.3f} s: "
+            f"{simulated / wall:.1f}x real time; bare loop ({control.shape[1]} steps, "
+            f"mujoco.rollout) {bare:.3f} s, {simulated / bare:.1f}x; the check takes "
+            f"{wall / bare:.2f}x the bare loop (final qpos within "
+            f"{np.abs(qpos - final[0]).max():.1e} of the check's)"
+        )
+    total = 0.0
+    for name in scenario_names():
+        start = time.perf_counter()
+        (result,) = run_grasps(spec, [name])
+        wall = time.perf_counter() - start
+        total += wall
+        runs = dict(result.simulations)
+        common = runs.pop("min_force_scale")
+        print(
+            f"run_grasps {name}: {wall:.1f} s, {1 + common + sum(runs.values())} simulations: "
+            f"full force 1, common scale {common} (static estimate {result.static_force_scale}, "
+            f"found {result.min_force_scale}), per actuator {sum(runs.values())} {runs}"
+        )
+    print(
+        f"run_grasps, both scenarios in turn: {total:.1f} s, bisections to "
+        f"{FORCE_SCALE_RESOLUTION} of the force limits"
+    )
 
 
 if __name__ == "__main__":

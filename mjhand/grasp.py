@@ -16,10 +16,11 @@ world that is released once the hand has closed (``support = "fixture"``) holds 
 3. lift 100 mm in 1 s (minimum-jerk), hold 2 s, then shake +-20 mm at 2 Hz for 2 s along
    world x, y and z in turn.
 
-The object's pose in the palm frame is measured at every step from the moment the hand
-carries it (the start of the lift on a table, the release of a fixture). The check passes
-when that pose never moves by 5 mm or turns by 5 deg, the object never touches the table
-or the floor after lift-off, and MuJoCo raises no warning. It stops at the first failure.
+The object's pose in the palm frame is measured at 50 Hz (:data:`CHECK_PERIOD`) from the
+moment the hand carries it (the start of the lift on a table, the release of a fixture).
+The check passes when that pose never moves by 5 mm or turns by 5 deg, the object never
+touches the table or the floor after lift-off, and MuJoCo raises no warning. It stops at
+the first failure.
 
 At the end of the hold (or at the failure, if it comes first) the result reports the normal
 force the object takes from each chain (the four fingers, the thumb, the palm), the thumb's
@@ -28,9 +29,11 @@ the object (:func:`contact_side`): ``palmar`` is a thumb that opposes the finger
 pad or the palmar surface of its phalanges.
 
 :func:`run_grasps` adds the torque margin: the smallest common scale on the actuators' force
-limits at which the check still passes, found by bisection, then each actuator's own limit
-bisected down from there in turn (:func:`min_torques`), in [N m]: the designer's motor
-requirement, a set that holds all together.
+limits at which the check still passes, found by bisection from a static estimate
+(:func:`static_force_scale`: weight and shake over friction), then each actuator's own
+limit bisected down from there in turn (:func:`min_torques`), in [N m], to
+:data:`FORCE_SCALE_RESOLUTION` of the limits: the designer's motor requirement, a set that
+holds all together.
 """
 
 from __future__ import annotations
@@ -97,8 +100,31 @@ physics); at 100 the creep is gone (below 0.1 mm/s) and the step costs little mo
 
 SUPPORT_HEIGHT = 0.10
 """Height of the object's lowest point at the start: the pedestal's top [m]."""
-FORCE_SCALE_TOLERANCE = 0.01
-"""Bisection stops when the bracket on the force scale is narrower than this."""
+FORCE_SCALE_RESOLUTION = 0.02
+"""The torque bisections stop when the bracket on a force scale is no wider than this (a
+fraction of the full force limit: 0.01 N m on a 0.5 N m limit). The reported minimum holds;
+one resolution step below it may or may not."""
+
+CHECK_PERIOD = 0.02
+"""Slip, support contacts and MuJoCo warnings are checked every 20 ms (50 Hz), not every
+step; in between, the only Python work of a step is setting its actuator targets and mocap
+wrist from precomputed arrays (a few us against the step's 100 us).
+
+The controls stay per step: held for 10 ms chunks, they turn a phone grasp on the edge
+(the per-actuator minima the per-step check found) from 4.94 deg of slip to 5.0 to 5.4 deg,
+a verdict changed, and sampling them 1 ms late gives 5.08 deg. The trajectory is the one
+the per-step check simulated, step for step.
+
+What the 50 Hz slip gives against a per-step one: a sample of the same trajectory, so its
+maximum is a lower bound of the per-step maximum, short of it by at most the slip's change
+within 10 ms of a sample. The slip follows the 2 Hz shake (25 samples a period: a sampled
+sine peak is short by 1 - cos(pi / 25) = 0.8 %) and the object's creep, slow next to
+10 ms. Measured on the default hand against the per-step slip of the same run: the can's
+peaks (1.659 mm, 1.124 deg) and the phone's 0.785 mm are the same, its 2.157 deg 0.006 deg
+short; on the edge (the phone at its per-actuator minima) 4.910 deg against 4.942.
+A failure is seen at the first check past it, up to 20 ms late, so a failed run's time,
+contacts and forces are those of that check. Warnings are counted by MuJoCo at every step
+(``data.warning``) and are all seen at the next check."""
 
 CHAINS = ("index", "middle", "ring", "little", "thumb", "palm")
 """Per-finger force report: the hand's bodies grouped by the chain they belong to."""
@@ -588,25 +614,35 @@ def phases(s: Scenario) -> list[Phase]:
     return out
 
 
-def _min_jerk(x: float) -> float:
-    x = min(max(x, 0.0), 1.0)
-    return x**3 * (10.0 - 15.0 * x + 6.0 * x**2)
+def _min_jerk(x: np.ndarray) -> np.ndarray:
+    """The minimum-jerk profile at each ``x`` in [0, 1] (clipped), one at a time: numpy's
+    powers differ from Python's in the last bit, and a grasp is chaotic enough to show it
+    (the can's slip peak 1.686 mm instead of 1.659)."""
+    out = []
+    for v in np.asarray(x, dtype=float).tolist():
+        v = min(max(v, 0.0), 1.0)
+        out.append(v**3 * (10.0 - 15.0 * v + 6.0 * v**2))
+    return np.array(out)
 
 
-def _wrist_target(s: Scenario, timeline: dict[str, Phase], t: float) -> np.ndarray:
-    """Mocap wrist position at time ``t``, relative to the grasp pose, world frame [m]."""
-    start = s.R_world_hand @ s.start_offset
-    approach = timeline["approach"]
-    if t < approach.end:
-        return start * (1.0 - _min_jerk((t - approach.start) / max(approach.end, 1e-9)))
+def _wrist_target(s: Scenario, timeline: dict[str, Phase], t: np.ndarray) -> np.ndarray:
+    """Mocap wrist position at the times ``t`` [s], relative to the grasp pose, world frame
+    [m], one row per time."""
+    t = np.asarray(t, dtype=float)
+    offset = np.zeros((len(t), 3))
     lift = timeline["lift"]
-    offset = np.array([0.0, 0.0, LIFT_HEIGHT * _min_jerk((t - lift.start) / LIFT_TIME)])
+    offset[:, 2] = LIFT_HEIGHT * _min_jerk((t - lift.start) / LIFT_TIME)
     for k, axis in enumerate(SHAKE_AXES):
         shake = timeline[f"shake_{axis}"]
-        if shake.start <= t < shake.end:
-            offset[k] += SHAKE_AMPLITUDE * math.sin(
-                2 * math.pi * SHAKE_FREQUENCY * (t - shake.start)
-            )
+        inside = (shake.start <= t) & (t < shake.end)
+        offset[inside, k] += SHAKE_AMPLITUDE * np.sin(
+            2 * math.pi * SHAKE_FREQUENCY * (t[inside] - shake.start)
+        )
+    approach = timeline["approach"]
+    before = t < approach.end
+    start = s.R_world_hand @ s.start_offset
+    x = (t[before] - approach.start) / max(approach.end, 1e-9)
+    offset[before] = np.outer(1.0 - _min_jerk(x), start)
     return offset
 
 
@@ -635,6 +671,11 @@ class GraspResult:
     thumb_contacts: list[dict] = field(default_factory=list)
     """Each thumb-object contact, same moment: ``link`` (the thumb body), ``side``
     (``palmar``, ``dorsal`` or ``lateral``, :func:`contact_side`) and ``normal_force_n``."""
+    static_force_scale: float | None = None
+    """The static lower estimate the common bisection started from
+    (:func:`static_force_scale`)."""
+    simulations: dict[str, int] = field(default_factory=dict)
+    """Simulations each torque bisection ran: ``min_force_scale``, then one per actuator."""
 
     @property
     def thumb_force_share(self) -> float:
@@ -663,6 +704,9 @@ class GraspResult:
             ],
             "min_force_scale": self.min_force_scale,
             "min_torque_nm": self.min_torque_nm,
+            "force_scale_resolution": FORCE_SCALE_RESOLUTION,
+            "static_force_scale": self.static_force_scale,
+            "bisection_simulations": dict(self.simulations),
             "warnings": dict(self.warnings),
             "failure": self.failure,
         }
@@ -753,6 +797,17 @@ def _warnings(data: mujoco.MjData) -> dict[str, int]:
     }
 
 
+def _controls(scene: Scene, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Actuator targets [rad] and mocap wrist positions [m] at ``times`` [s], one row each."""
+    s = scene.scenario
+    preshape = np.array([s.preshape[a] for a in ACTUATOR_NAMES])
+    close = np.array([s.close[a] for a in ACTUATOR_NAMES])
+    timeline = {p.name: p for p in phases(s)}
+    ramp = np.clip((times - timeline["close"].start) / s.close_time, 0.0, 1.0)
+    ctrl = preshape + np.outer(ramp, close - preshape)
+    return ctrl, scene.p_world_grasp + _wrist_target(s, timeline, times)
+
+
 def simulate(
     scene: Scene,
     force_scale: float | np.ndarray = 1.0,
@@ -760,6 +815,10 @@ def simulate(
     fps: float = VIDEO_FPS,
 ) -> GraspResult:
     """Run the protocol once on ``scene``; stop at the first failure.
+
+    The checks run every :data:`CHECK_PERIOD` (see there for what that means for the slip
+    figures), at the start of the carry and at the end of the hold; the controls, computed
+    for every step beforehand, are set at every step.
 
     Args:
         scene: from :func:`build_scene`.
@@ -771,17 +830,15 @@ def simulate(
     model.actuator_forcerange[:] = np.outer(scene.force_limits * force_scale, [-1.0, 1.0])
     data = mujoco.MjData(model)
     data.qpos[:] = scene.qpos_start
-    preshape = np.array([s.preshape[a] for a in ACTUATOR_NAMES])
-    close = np.array([s.close[a] for a in ACTUATOR_NAMES])
-    data.ctrl[:] = preshape
-    mujoco.mj_forward(model, data)
     timeline = {p.name: p for p in phases(s)}
-    end = max(p.end for p in timeline.values())
     dt = model.opt.timestep
-    steps = round(end / dt)
+    steps = round(max(p.end for p in timeline.values()) / dt)
+    check = max(1, round(CHECK_PERIOD / dt))
+    ctrl, wrist = _controls(scene, np.arange(steps) * dt)
+    mujoco.mj_forward(model, data)
     carry_phase = "settle" if s.support == "fixture" else "lift"
     carry_start = round(timeline[carry_phase].start / dt)
-    close_start = timeline["close"].start
+    hold_end = round(timeline["hold"].end / dt)
     has_object = scene.object_body >= 0
 
     reference = None
@@ -790,24 +847,22 @@ def simulate(
     lifted_off = False
     failure = None
     contacts, per_chain, thumb = 0, dict.fromkeys(CHAINS, 0.0), []
-    hold_end = round(timeline["hold"].end / dt)
     next_frame = 0.0
     phase_names = list(timeline)
     phase = phase_names[0]
-    for step in range(steps + 1):
+    step = 0
+    while True:
         t = step * dt
         while t >= timeline[phase].end and phase != phase_names[-1]:
             phase = phase_names[phase_names.index(phase) + 1]
-        data.mocap_pos[0] = scene.p_world_grasp + _wrist_target(s, timeline, t)
-        ramp = min(max((t - close_start) / s.close_time, 0.0), 1.0)
-        data.ctrl[:] = preshape + ramp * (close - preshape)
         if step == carry_start:
             if scene.fixture is not None:
                 data.eq_active[scene.fixture] = 0
             if has_object:
                 reference = _pose_in_palm(data, scene)
                 z_reference = data.xpos[scene.object_body][2]
-        if reference is not None:
+        checked = step % check == 0 or step in (carry_start, hold_end, steps)
+        if reference is not None and checked:
             p, R = _pose_in_palm(data, scene)
             slip = float(np.linalg.norm(p - reference[0]))
             angle = _angle_deg(reference[1].T @ R)
@@ -823,17 +878,32 @@ def simulate(
                 failure = f"slip {mm:.1f} mm >= {limit:g} mm at t = {t:.2f} s ({phase})"
             elif angle >= MAX_SLIP_DEG:
                 failure = f"slip {angle:.1f} deg >= {MAX_SLIP_DEG:g} deg at t = {t:.2f} s ({phase})"
-        unstable = unstable_reason(data)
-        if unstable is not None and failure is None:
-            failure = f"{unstable} at t = {t:.2f} s ({phase})"
+        # The cheap test first: unstable_reason lists the warnings in 0.4 ms.
+        if (
+            checked
+            and failure is None
+            and (data.warning.number.any() or not np.isfinite(data.qacc).all())
+        ):
+            failure = f"{unstable_reason(data)} at t = {t:.2f} s ({phase})"
         if has_object and (step == hold_end or (failure is not None and step < hold_end)):
             contacts, per_chain, thumb = _hand_forces(data, scene)
         if on_frame is not None and t >= next_frame - 1e-9:
             on_frame(data, phase)
             next_frame += 1.0 / fps
-        if failure is not None:
+        if failure is not None or step == steps:
             break
-        mujoco.mj_step(model, data)
+        # Step to the next check, event or frame, whichever comes first.
+        stop = min((step // check + 1) * check, steps)
+        for event in (carry_start, hold_end):
+            if step < event < stop:
+                stop = event
+        if on_frame is not None:
+            stop = min(stop, max(step + 1, math.ceil((next_frame - 1e-9) / dt)))
+        for i in range(step, stop):
+            data.ctrl[:] = ctrl[i]
+            data.mocap_pos[0] = wrist[i]
+            mujoco.mj_step(model, data)
+        step = stop
     if failure is None and not has_object:
         # The whole protocol still runs (the benchmark's contact-free baseline).
         failure = (
@@ -882,47 +952,133 @@ def _check_inputs(names: list[str] | None, force_scale: float, friction: float |
     return list(names)
 
 
-def min_force_scale(scene: Scene, hi: float = 1.0, holds_at_hi: bool | None = None) -> float | None:
-    """Smallest common scale on the force limits at which the check passes, by bisection.
+def static_force_scale(
+    scene: Scene, full: GraspResult, scales: np.ndarray | None = None, k: int | None = None
+) -> float:
+    """A static lower estimate of the force scale the grasp needs, from a full-force run.
 
-    ``None`` when the check fails at ``hi``. Assumes a grasp that holds at some scale holds at
-    every larger one; the bracket shrinks to :data:`FORCE_SCALE_TOLERANCE`. ``holds_at_hi``
-    is the verdict at ``hi`` when the caller already simulated it (simulations are
-    deterministic, so it is not run again).
+    The grip must carry the object's weight and the protocol's peak acceleration by
+    friction: ``mu N >= m (g + a)``, ``a`` the shake's ``A (2 pi f)^2`` (3.2 m/s^2; the
+    lift's peak is 0.6 m/s^2), ``mu`` the largest sliding friction of a hand or object geom
+    (MuJoCo takes the larger of a pair). A chain pressing with torque ``tau`` over its lever
+    arm ``r`` (joint to contact [m]) gives ``N = tau / r``; the full-force run measures
+    ``sum tau / r`` per chain at the end of its hold (``per_finger_force_n``; the lever arms
+    are where the contacts settled), so at a scale ``s`` a chain presses ``s`` times that.
+
+    Args:
+        scene: the grasp.
+        full: a passing run at a common scale (normally 1).
+        scales: with ``k``, the current per-actuator scales.
+        k: an actuator index: the estimate of its own scale with the others kept at
+            ``scales`` (a chain at the smallest scale of its actuators); 0 when they carry
+            the load without it.
+
+    Returns:
+        The force scale, a fraction of the full force limits.
     """
-    if not (simulate(scene, hi).passed if holds_at_hi is None else holds_at_hi):
-        return None
-    lo = 0.0
-    while hi - lo > FORCE_SCALE_TOLERANCE:
+    model = scene.model
+    geoms = [*scene.chain_of_geom, *scene.object_geoms]
+    mu = float(model.geom_friction[geoms, 0].max())
+    acceleration = SHAKE_AMPLITUDE * (2 * math.pi * SHAKE_FREQUENCY) ** 2
+    needed = float(model.body_mass[scene.object_body]) * (
+        float(np.linalg.norm(model.opt.gravity)) + acceleration
+    )
+    chain_of = [a if a in CHAINS else "thumb" for a in ACTUATOR_NAMES]
+    per_scale = {c: full.per_finger_force_n[c] / full.force_scale for c in CHAINS if c != "palm"}
+    if k is None:
+        return needed / mu / max(sum(per_scale.values()), 1e-9)
+    others = sum(
+        per_scale[c] * min(scales[j] for j, cj in enumerate(chain_of) if cj == c)
+        for c in per_scale
+        if c != chain_of[k]
+    )
+    own = per_scale[chain_of[k]]
+    if own <= 0:
+        return 0.0
+    return float(np.clip((needed / mu - others) / own, 0.0, scales[k]))
+
+
+def _smallest_scale(
+    passes: Callable[[float], bool], estimate: float, hi: float
+) -> tuple[float, int]:
+    """Smallest scale in [0, ``hi``] that passes, to :data:`FORCE_SCALE_RESOLUTION`, given
+    that ``hi`` passes; ``estimate``, a lower estimate of it, is tried first. When the
+    estimate fails, the bracket grows from it by doubling until a scale passes (the answer
+    is usually within twice the estimate); when it passes it is the upper end, 0 the lower.
+    Assumes a scale that holds holds at every larger one. The smallest scale tried (and
+    reported) is the resolution: [0, resolution] is bracket enough, and a motor of no torque
+    at all is no requirement. Returns (scale, simulations).
+    """
+    grow = estimate > FORCE_SCALE_RESOLUTION  # doubling from the resolution is blind
+    estimate = max(estimate, FORCE_SCALE_RESOLUTION)
+    runs = int(estimate < hi)
+    if estimate >= hi or passes(estimate):
+        lo, hi = 0.0, min(estimate, hi)
+    else:
+        lo = estimate
+        while grow and 2 * lo < hi - FORCE_SCALE_RESOLUTION:
+            runs += 1
+            if passes(2 * lo):
+                hi = 2 * lo
+                break
+            lo = 2 * lo
+    while hi - lo > FORCE_SCALE_RESOLUTION + 1e-12:
         mid = (lo + hi) / 2.0
-        if simulate(scene, mid).passed:
+        runs += 1
+        if passes(mid):
             hi = mid
         else:
             lo = mid
-    return round(hi, 4)
+    return hi, runs
 
 
-def min_torques(scene: Scene, common_scale: float) -> np.ndarray:
+def min_force_scale(
+    scene: Scene, full: GraspResult | None = None
+) -> tuple[float | None, float | None, int]:
+    """Smallest common scale on the force limits at which the check passes.
+
+    Bisected from :func:`static_force_scale` (a few simulations) to
+    :data:`FORCE_SCALE_RESOLUTION`. ``full`` is the run at the full force limits when the
+    caller already simulated it (simulations are deterministic, so it is not run again).
+
+    Returns:
+        (the scale, or ``None`` when the check fails at full force; the static estimate;
+        the simulations the bisection ran, the full-force one not counted).
+    """
+    if full is None or full.force_scale != 1.0:
+        full = simulate(scene, 1.0)
+    if not full.passed:
+        return None, None, 0
+    estimate = min(static_force_scale(scene, full), 1.0)
+    scale, runs = _smallest_scale(lambda x: simulate(scene, x).passed, estimate, 1.0)
+    return round(scale, 4), round(estimate, 4), runs
+
+
+def min_torques(
+    scene: Scene, common_scale: float, full: GraspResult
+) -> tuple[np.ndarray, list[int]]:
     """Per-actuator force limits [N m] that still hold, starting from the common minimum.
 
-    Each actuator in turn is bisected down from ``common_scale`` times its limit, with the
-    ones already lowered kept at their new values and the rest at ``common_scale``: the
-    returned set passes the check all together (the last bisection step of each proves it).
+    Each actuator in turn is bisected down from ``common_scale`` times its limit, from its
+    own static estimate (:func:`static_force_scale` with ``k``), with the ones already
+    lowered kept at their new values and the rest at ``common_scale``: the returned set
+    passes the check all together (the bisection's upper end always held). ``full`` is the
+    full-force run the estimates use. Returns the limits and each bisection's simulations.
     """
     scales = np.full(len(scene.force_limits), common_scale)
+    runs = []
     for k in range(len(scales)):
-        lo, hi = 0.0, scales[k]
-        while hi - lo > FORCE_SCALE_TOLERANCE:
-            mid = (lo + hi) / 2.0
+
+        def passes(x: float, k: int = k) -> bool:
             trial = scales.copy()
-            trial[k] = mid
-            if simulate(scene, trial).passed:
-                hi = mid
-            else:
-                lo = mid
-        scales[k] = hi
+            trial[k] = x
+            return simulate(scene, trial).passed
+
+        estimate = static_force_scale(scene, full, scales, k)
+        scales[k], n = _smallest_scale(passes, estimate, scales[k])
+        runs.append(n)
     # Rounded up to 0.1 mN m, so that the reported set is no weaker than the one that held.
-    return np.ceil(scales * scene.force_limits * 1e4 - 1e-9) / 1e4
+    return np.ceil(scales * scene.force_limits * 1e4 - 1e-9) / 1e4, runs
 
 
 def check_grasp(
@@ -943,14 +1099,18 @@ def check_grasp(
     else:
         result = simulate(scene, force_scale)
     if torque_margin and with_object:
-        # The full-force run above is the bisection's upper end: reuse its verdict.
-        scale = min_force_scale(scene, 1.0, result.passed if force_scale == 1.0 else None)
+        # The full-force run above is the bisection's upper end and gives its static
+        # estimate: reuse it.
+        full = result if force_scale == 1.0 else simulate(scene, 1.0)
+        scale, result.static_force_scale, runs = min_force_scale(scene, full)
         result.min_force_scale = scale
+        result.simulations = {"min_force_scale": runs}
         if scale is not None:
-            torques = min_torques(scene, scale)
+            torques, runs = min_torques(scene, scale, full)
             result.min_torque_nm = {
                 a: float(t) for a, t in zip(ACTUATOR_NAMES, torques, strict=True)
             }
+            result.simulations.update(zip(ACTUATOR_NAMES, runs, strict=True))
     return result
 
 
@@ -971,8 +1131,9 @@ def run_grasps(
             ``actuators.force_limit_nm``).
         friction: if given, the sliding friction of every hand and object geom.
         video: an MP4 of the check; with several scenarios, ``<stem>_<name>.mp4`` beside it.
-        torque_margin: also find the smallest force scale that passes (a bisection, about
-            eight more checks per scenario) and the per-actuator torques it means [N m].
+        torque_margin: also find the smallest force scale that passes (a bisection from a
+            static estimate, a few more checks) and the per-actuator torques it means [N m],
+            to :data:`FORCE_SCALE_RESOLUTION` of the force limits.
 
     Raises:
         GraspError: unknown scenario, force scale not finite and > 0, friction not > 0.

@@ -14,6 +14,7 @@ from mjhand.errors import MjhandError
 from mjhand.geometry import rot_z
 from mjhand.grasp import (
     CHAINS,
+    FORCE_SCALE_RESOLUTION,
     THUMB_SIDES,
     GraspError,
     build_scene,
@@ -24,6 +25,7 @@ from mjhand.grasp import (
     run_grasps,
     scenario_names,
     simulate,
+    static_force_scale,
 )
 from mjhand.spec import ACTUATOR_NAMES
 
@@ -42,6 +44,9 @@ KEYS = {
     "thumb_contacts",
     "min_force_scale",
     "min_torque_nm",
+    "force_scale_resolution",
+    "static_force_scale",
+    "bisection_simulations",
     "warnings",
     "failure",
 }
@@ -49,7 +54,7 @@ KEYS = {
 
 @pytest.fixture(scope="module")
 def results(spec):
-    """Both scenarios at the stated limits, with the torque-margin bisections (about 2.5 min)."""
+    """Both scenarios at the stated limits, with the torque-margin bisections (about 1 min)."""
     return {r.object: r for r in run_grasps(spec)}
 
 
@@ -247,15 +252,34 @@ def test_scene_is_composed_with_scoped_names_and_pads(can_scene):
     assert m.nmocap == 1
 
 
-def test_the_reported_minimum_scale_is_a_true_bracket(results, can_scene):
-    """The can holds at the reported common force scale and slips one bisection step below
-    it, so the figure is the threshold to within FORCE_SCALE_TOLERANCE. Mutation checked:
-    returning ``lo`` instead of ``hi`` from the bisection reports a scale that slips."""
-    from mjhand.grasp import FORCE_SCALE_TOLERANCE
+@pytest.mark.parametrize("name", ["can", "phone"])
+def test_the_reported_minimum_scale_is_a_true_bracket(results, hand, name):
+    """The grasp holds at the reported common force scale and slips one resolution step
+    below it, so the figure is the threshold to within FORCE_SCALE_RESOLUTION. Mutations
+    checked: returning ``lo`` instead of ``hi`` from the bisection reports a scale that
+    slips; stopping the bisection at twice the resolution leaves a scale one step below
+    which still holds."""
+    r = results[name]
+    scene = build_scene(hand, load_scenario(name))
+    assert r.as_dict()["force_scale_resolution"] == FORCE_SCALE_RESOLUTION
+    assert simulate(scene, r.min_force_scale).passed
+    assert not simulate(scene, r.min_force_scale - FORCE_SCALE_RESOLUTION).passed
 
-    scale = results["can"].min_force_scale
-    assert simulate(can_scene, scale).passed
-    assert not simulate(can_scene, scale - FORCE_SCALE_TOLERANCE).passed
+
+@pytest.mark.parametrize("name", ["can", "phone"])
+def test_the_static_estimate_is_below_the_minimum(results, hand, name):
+    """The bisection starts from a static estimate (weight and shake over friction and the
+    full-force grip) that is below the minimum it finds, and needs a few simulations from
+    there. Mutations checked: the shake amplitude taken in mm (20 instead of 0.020 m), and
+    the grip's N = tau / r with the lever arms r in mm (the per-chain forces 1000x too
+    small), each put the estimate far above the minimum."""
+    r = results[name]
+    scene = build_scene(hand, load_scenario(name))
+    estimate = static_force_scale(scene, simulate(scene))
+    assert 0 < estimate < r.min_force_scale
+    assert r.static_force_scale == pytest.approx(estimate, abs=1e-4)
+    assert r.simulations["min_force_scale"] <= 7
+    assert set(r.simulations) == {"min_force_scale", *ACTUATOR_NAMES}
 
 
 def test_committed_grasp_render_matches_a_fresh_one(can_scene):
