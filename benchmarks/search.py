@@ -1,6 +1,6 @@
 """Thumb-base search speed: fast against exact, workers, the full default space, the optimiser.
 
-Run: python benchmarks/search.py [exact|medium|workers|full|optimiser ...] (default: all).
+Run: python benchmarks/search.py [exact|medium|workers|full|sample|optimiser ...] (default: all).
 
 - exact: one small space through the exact path and the fast path in this process (the
   exact path is the baseline): wall times, candidates per second, the ratio, and whether
@@ -8,9 +8,11 @@ Run: python benchmarks/search.py [exact|medium|workers|full|optimiser ...] (defa
   (a test some bases pass, so that the fast path has a best to stop at).
 - medium: the same on 576 bases of the default space, on the pads test.
 - workers: the exact path's verifications on 1 and on 2 local worker processes.
-- full: the default space (40,131 bases) on the fast path, 16 targets, with a budget of
-  verifications; prints the screen and TOI times and the verification rate, and how many
-  verifications a complete answer needs.
+- full: the default space (40,131 bases) on the fast path, 16 targets, 2 worker processes:
+  wall time per stage, statuses, the best base.
+- sample: 300 bases spread over the default space, exact against fast on 2 workers (same
+  best, top 10 and statuses?), then the full space on the fast path against the exact
+  path scaled by the sample's per-base rate.
 - optimiser: the evaluations differential evolution needs to reach a TOI within 1 % of the
   grid's best (median over 5 seeds), against the grid's candidate count, on the pads test.
 """
@@ -20,6 +22,7 @@ from __future__ import annotations
 import statistics
 import sys
 import time
+from typing import ClassVar
 
 import mjhand  # noqa: F401  (GL back end before mujoco)
 from mjhand.optimiser import evaluations_to_reach, run_optimiser
@@ -97,23 +100,86 @@ def workers(spec) -> None:
     )
 
 
-def full(spec, budget: int = 60) -> None:
+class _Stages:
+    """A progress hook that records each stage's wall time."""
+
+    times: ClassVar[dict[str, float]] = {}
+
+    def __init__(self, stage: str, total: int):
+        self.stage = stage
+
+    def __enter__(self):
+        self.began = time.perf_counter()
+        return self
+
+    def __exit__(self, *_):
+        _Stages.times[self.stage] = time.perf_counter() - self.began
+
+    def advance(self, n: int = 1) -> None:
+        pass
+
+
+def full(spec) -> tuple[float, object]:
+    """The default space (40,131 bases), fast path, 16 targets, 2 worker processes."""
     space = default_space(spec)
-    result, seconds = _timed(lambda: run_search(spec, space, budget=budget))
-    counts = result.counts()
-    verified = counts["fail"] + counts["pass"]
-    # The verification stage's time: the whole minus a run that verifies nothing.
-    _, screen_and_toi = _timed(lambda: run_search(spec, space, budget=0))
-    rate = (seconds - screen_and_toi) / max(verified, 1)
-    needed = verified + counts["unverified"]
+    _Stages.times = {}
+    with Runner(2) as runner:
+        result, seconds = _timed(lambda: run_search(spec, space, runner=runner, progress=_Stages))
+    stages = dict(_Stages.times)
+    screen = seconds - sum(stages.values())
+    notes = {}
+    for row in result.rows:
+        if row.status in ("pass", "fail"):
+            key = f"{row.status}{' (' + row.note + ')' if row.note else ''}"
+            notes[key] = notes.get(key, 0) + 1
     print(
-        f"[full] {space.size} candidates, 16 targets: screen and TOI {screen_and_toi:.1f} s; "
-        f"{verified} verifications in {seconds - screen_and_toi:.1f} s ({rate:.2f} s each); "
-        f"statuses {counts}"
+        f"[full] {space.size} candidates, fast path, 2 workers: {seconds:.1f} s wall "
+        f"(screen {screen:.1f} s, TOI {stages.get('opposability', 0):.1f} s, Kapandji "
+        f"{stages.get('kapandji', 0):.1f} s); statuses {result.counts()}; verified {notes}"
     )
+    print(f"[full] best {result.best.base}, TOI {result.best.toi:.4f}")
+    return seconds, result
+
+
+SAMPLE = """
+x_mm = { min = 0.0, max = 20.0, step = 5.0 }
+y_mm = { min = -6.0, max = 14.0, step = 5.0 }
+z_mm = { min = -12.0, max = 0.0, step = 6.0 }
+theta_deg = { min = 30.0, max = 60.0, step = 10.0 }
+"""
+"""300 bases spread over the default space: every fifth x and y, z at its floor, middle
+and top, theta every 10 deg."""
+
+
+def sample(spec) -> None:
+    """Exact against fast on the 300-base sample (same answers?), and the fast path on the
+    whole space against the exact one scaled from the sample's per-base rate."""
+    space = parse_space(SAMPLE)
+    with Runner(2) as runner:
+        exact, t_exact = _timed(lambda: run_search(spec, space, exact=True, runner=runner))
+        fast, t_fast = _timed(lambda: run_search(spec, space, runner=runner))
+    same_top = [r.base for r in exact.ranking] == [r.base for r in fast.ranking]
+    same_best = (exact.best and exact.best.base) == (fast.best and fast.best.base)
+    # Statuses: every base the fast path verified has the exact path's verdict; every base
+    # it rejected fails the exact path.
+    disagree = [
+        f.base
+        for e, f in zip(exact.rows, fast.rows, strict=True)
+        if (f.status in ("pass", "fail") and f.status != e.status)
+        or (f.status == "rejected" and e.status != "fail")
+    ]
     print(
-        f"[full] a complete answer needs {needed} verifications (no base passed so far): "
-        f"about {needed * rate / 60:.0f} min on one core at that rate"
+        f"[sample] {space.size} bases, 2 workers: exact {t_exact:.1f} s, fast {t_fast:.1f} s "
+        f"({t_exact / t_fast:.1f}x); same best: {same_best}, same top {fast.top_count}: "
+        f"{same_top}; statuses that disagree: {len(disagree)} {disagree[:5]}"
+    )
+    print(f"[sample] exact statuses {exact.counts()}; fast statuses {fast.counts()}")
+    whole = default_space(spec)
+    t_full, _ = full(spec)
+    scaled = t_exact / space.size * whole.size
+    print(
+        f"[sample] the exact path on the whole space, at the sample's rate: {scaled / 3600:.1f} h;"
+        f" the fast path {t_full:.1f} s: {scaled / t_full:.0f}x"
     )
 
 
@@ -158,6 +224,7 @@ def main(parts: list[str]) -> None:
         "medium": medium,
         "workers": workers,
         "full": full,
+        "sample": sample,
         "optimiser": optimiser,
     }
     for part in parts or list(table):

@@ -82,10 +82,24 @@ class DistanceProbe:
     model is not touched.
     """
 
-    def __init__(self, model: mujoco.MjModel, distmax: float):
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        distmax: float,
+        between: tuple[list[int], list[int]] | None = None,
+    ):
+        """``between``: two disjoint lists of colliding geoms; only pairs with one geom in
+        each are measured (default: every pair MuJoCo considers)."""
         self.distmax = distmax
         self.model = copy.deepcopy(model)
         colliding = (self.model.geom_contype != 0) | (self.model.geom_conaffinity != 0)
+        if between is not None:
+            # Bits that make a geom of one list collide with the other list only.
+            self.model.geom_contype[:] = 0
+            self.model.geom_conaffinity[:] = 0
+            for geoms, contype, conaffinity in ((between[0], 1, 2), (between[1], 2, 1)):
+                self.model.geom_contype[geoms] = contype
+                self.model.geom_conaffinity[geoms] = conaffinity
         self.model.geom_margin[colliding] = distmax
         self.model.geom_gap[:] = 0.0
         self.data = mujoco.MjData(self.model)

@@ -4,9 +4,9 @@ Both chains move at once, as in the paper's two-chain solver (design-method.md s
 the task is the position of ``thumb_pulp`` relative to the target site, so its Jacobian is
 J_pulp - J_target and the thumb and the opposed finger share the motion. Other fingers are
 frozen where they stand. The model's couplings are hard constraints (:class:`CouplingTask`),
-joint limits and a cap on the joint step per iteration are limits, and a collision-avoidance limit keeps every
-thumb geom at least ``-eps`` from every finger and palm geom (``eps`` is the accepted
-overlap of soft finger surfaces). Each solution is then re-checked by
+joint limits and a cap on the joint step per iteration are limits, and a collision-avoidance
+limit keeps every thumb geom at least ``-eps`` from every finger and palm geom (``eps`` is
+the accepted overlap of soft finger surfaces). Each solution is then re-checked by
 :func:`verify_contact` in a fresh ``MjData`` with MuJoCo's own collision detection.
 
 Each target starts from the sampled poses nearest it (:mod:`mjhand.seeds`), a few mm away;
@@ -62,15 +62,14 @@ class IKSettings:
     stall_progress: float = 1e-5
     """A start ends when the error has not dropped by this [m] in ``stall_iterations``."""
     random_starts: int = 4
-    accept: float = 0.5e-3
-    """A reached answer this close ends the search over starts [m]; the given and random
-    starts alone (``seeded=False``) used ``converge``. A crease cannot be touched closer
-    than about 0.3 mm without exceeding ``eps`` (a convex pulp in a concave corner), so
-    every start there would otherwise be tried."""
     seeded: bool = True
     """Start from the sampled poses nearest the target (:mod:`mjhand.seeds`) before the
-    given and random starts; False: the given and random starts only (the reference)."""
-    seed_starts: int = 3
+    given and random starts, and end at the first start whose answer is reached. False:
+    the given and random starts only, until one converges (the reference solver). Later
+    starts can only lower the error of a reached answer, never change the verdict; a
+    crease, where a convex pulp meets a concave corner, often cannot get within
+    ``converge`` without exceeding ``eps``, and would run every start."""
+    seed_starts: int = 6
     """How many clear seeds are walked before falling back to the given and random starts."""
     seed_stall_iterations: int = 2
     """A seeded start ends after this many iterations without progress: it starts a few
@@ -264,7 +263,8 @@ class ContactIK:
 
         Returns:
             The best solution (reached first, then the smallest error) and its check. Starts
-            are tried until one reaches the target within ``settings.converge``.
+            are tried until one reaches the target (``settings.seeded``), or reaches it
+            within ``settings.converge``.
         """
         _require(self.model, mujoco.mjtObj.mjOBJ_SITE, [thumb_site])
         point = self.target(target)
@@ -284,7 +284,7 @@ class ContactIK:
                 -best[1].error,
             ):
                 best = (IKSolution(q, total, name), check)
-            if ok and check.error <= (s.accept if s.seeded else s.converge):
+            if ok and (s.seeded or check.error <= s.converge):
                 break
         assert best is not None
         return best[0]._replace(iterations=total), best[1]

@@ -158,3 +158,42 @@ def chain_grid(
         q[:, names.index(name)] = c.ratio * q[:, names.index(c.leader)]
         per_joint[name] = per_joint[c.leader]
     return q, np.array([per_joint[n] for n in names])
+
+
+def grid_points(
+    geometry: HandGeometry, chain: Chain, step: float, link: int, point: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """A point fixed on one link, over :func:`chain_grid` of the chain, in the same order.
+
+    The grid is a product: the first link's DoFs times the others'. The first link's frames
+    over its own DoFs and the point's positions in that frame over the others' are
+    computed apart and combined, N1 + N2 evaluations instead of N1 x N2 (the thumb's
+    1-degree grid: 91^2 + 91 instead of 91^3).
+
+    Returns:
+        the positions (N, 3) [m] and, per joint, the samples of its DoF (as chain_grid).
+    """
+    q, samples = chain_grid(geometry, chain, step)
+    first = len(chain.links[0].joints)
+    names = [j.name for j in chain.joints]
+    followers = {c.follower: c.leader for c in geometry.couplings if c.follower in names}
+    crosses = any(
+        (names.index(f) < first) != (names.index(ld) < first) for f, ld in followers.items()
+    )
+    if link == 0 or crosses or first == len(names):
+        rot, pos = link_frames(chain, q)[link]
+        return pos + _times(rot, point), samples
+    leaders = [k for k, name in enumerate(names) if name not in followers]
+    outer = int(np.prod([samples[k] for k in leaders if k >= first]))
+    # The grid runs the first link's DoFs slowest: rows a * outer + b.
+    head = q[::outer]
+    tail = q[:outer]
+    only_first = np.concatenate([head[:, :first], np.zeros((len(head), len(names) - first))], 1)
+    rot0, pos0 = link_frames(chain, only_first)[0]
+    zero = np.concatenate([np.zeros((outer, first)), tail[:, first:]], axis=1)
+    frames = link_frames(chain, zero)
+    base_rot, base_pos = frames[0][0][0], frames[0][1][0]
+    rot, pos = frames[link]
+    local = (pos + _times(rot, point) - base_pos) @ base_rot  # in the first link's frame
+    points = pos0[:, None, :] + np.einsum("aij,bj->abi", rot0, local)
+    return points.reshape(-1, 3), samples

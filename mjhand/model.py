@@ -20,7 +20,7 @@ import mujoco
 import numpy as np
 from dm_control import mjcf
 
-from mjhand.contacts import collision_pairs, pair_distances
+from mjhand.contacts import DistanceProbe, collision_pairs, pair_distances
 from mjhand.errors import ModelError
 from mjhand.geometry import MOUNT_POS, MOUNT_ROT, Chain, HandGeometry, hand_geometry
 from mjhand.kinematics import (
@@ -74,13 +74,21 @@ class HandModel:
         return mujoco.MjModel.from_xml_string(xml, assets)
 
 
-def build_model(spec: HandSpec) -> HandModel:
-    """Generate the MJCF hand and scene of ``spec``."""
+def build_model(spec: HandSpec, home: bool = True) -> HandModel:
+    """Generate the MJCF hand and scene of ``spec``.
+
+    ``home=False`` skips the home pose search (the keyframe is the zero pose): for a model
+    whose thumb :func:`move_thumb_base` will move and give its home.
+    """
     geometry = hand_geometry(spec)
     root = _hand_root(geometry)
     hand_xml = _xml_text(root)
     # The home pose is found on the compiled model: it must be free of contacts there.
-    home = _home_configuration(geometry, hand_xml)
+    home = (
+        home_configuration(geometry, mujoco.MjModel.from_xml_string(hand_xml))
+        if home
+        else np.array([a.range[0] for a in geometry.actuators])
+    )
     root.keyframe.add(
         "key",
         name="home",
@@ -366,8 +374,10 @@ _HOME_OFFSET_MM = 5.0
 """How far beside the index's radial surface the home pose aims the pulp [mm]."""
 
 
-def _home_configuration(geometry: HandGeometry, hand_xml: str) -> np.ndarray:
-    """Actuated joint angles of the ``home`` pose [rad].
+def home_configuration(
+    geometry: HandGeometry, model: mujoco.MjModel, probe: DistanceProbe | None = None
+) -> np.ndarray:
+    """Actuated joint angles of the ``home`` pose [rad], on the compiled hand (or scene).
 
     Fingers extended (0 deg). The thumb as near as it can be to resting beside the index,
     its pad toward the index's radial side, while at least 1 mm from every other geom both
@@ -378,45 +388,38 @@ def _home_configuration(geometry: HandGeometry, hand_xml: str) -> np.ndarray:
     away from that point, and the best one MuJoCo finds clear is kept. A thumb base where no
     configuration clears the fist has no home pose (:class:`ModelError`): that hand cannot
     close its fingers whatever its thumb does, and the thumb-base search fails the base.
+    Only the hand's geoms count (a scene's floor does not). ``probe``: a
+    :func:`thumb_probe` of this model, kept to save making one.
     """
-    model = mujoco.MjModel.from_xml_string(hand_xml)
     data = mujoco.MjData(model)
-    pairs = collision_pairs(model)
     thumb = geometry.chain("thumb")
-    thumb_bodies = {model.body(link.body).id for link in thumb.links}
-    thumb_pairs = [
-        p
-        for p in pairs
-        if (model.geom_bodyid[p.geom1] in thumb_bodies)
-        != (model.geom_bodyid[p.geom2] in thumb_bodies)
-    ]
+    pairs, in_thumb = _hand_pairs(geometry, model)
+    probe = probe or thumb_probe(geometry, model)
     names = [a.name for a in geometry.actuators]
     thumb_dofs = [names.index(n) for n in ("thumb_abd", "thumb_flex", "thumb_curl")]
     fingers = [names.index(f.name) for f in geometry.spec.fingers]
-    margin = m_from_mm(HOME_CLEARANCE_MM)
+    margin = probe.distmax
     home = np.array([a.range[0] for a in geometry.actuators])
     fist = home.copy()
     fist[fingers] = [geometry.actuators[i].range[1] for i in fingers]
     # The pairs without the thumb do not depend on it: check them once, at home.
     data.qpos[:] = expand_actuated(geometry, home)[0]
-    mujoco.mj_forward(model, data)
-    others = [p for p in pairs if p not in set(thumb_pairs)]
+    mujoco.mj_kinematics(model, data)
+    others = [p for p in pairs if in_thumb[p.geom1] == in_thumb[p.geom2]]
     fingers_clear = not others or pair_distances(model, data, others, margin).min() >= margin
     q_thumb, _ = chain_grid(geometry, thumb, rad_from_deg(HOME_STEP_DEG))
     joints = [j.name for j in thumb.joints]
     leaders = [joints.index(joint) for joint in _actuated_joints(geometry)]
+    order = np.argsort(_home_cost(geometry, q_thumb), kind="stable") if fingers_clear else []
+    poses = {}
+    for name, u in (("fist", fist), ("home", home)):
+        batch = np.repeat(u[None], len(order), axis=0)
+        batch[:, thumb_dofs] = q_thumb[order][:, leaders]
+        poses[name] = (batch, expand_actuated(geometry, batch))
     # The fist rules out most configurations: check it first.
-    for k in np.argsort(_home_cost(geometry, q_thumb), kind="stable") if fingers_clear else []:
-        clear = True
-        for u in (fist, home):
-            u[thumb_dofs] = q_thumb[k, leaders]
-            data.qpos[:] = expand_actuated(geometry, u)[0]
-            mujoco.mj_forward(model, data)
-            if pair_distances(model, data, thumb_pairs, margin).min() < margin:
-                clear = False
-                break
-        if clear:
-            return home.copy()
+    for k in range(len(order)):
+        if all(probe.measure(poses[n][1][k])[0] >= margin for n in ("fist", "home")):
+            return poses["home"][0][k].copy()
     base = ", ".join(f"{v:g}" for v in geometry.spec.thumb.base_mm)
     raise ModelError(
         f"hand {geometry.spec.name!r}: no home pose with the thumb base ({base}) mm, "
@@ -424,6 +427,52 @@ def _home_configuration(geometry: HandGeometry, hand_xml: str) -> np.ndarray:
         f"{HOME_STEP_DEG:g} deg grid) the thumb comes within 1 mm of the palm or a finger, or "
         "the fingers of each other"
     )
+
+
+def _hand_pairs(geometry: HandGeometry, model: mujoco.MjModel):
+    """The collision pairs of the hand's own geoms, and per geom whether it is the thumb's."""
+    thumb_bodies = {model.body(link.body).id for link in geometry.chain("thumb").links}
+    hand = {g for g in range(model.ngeom) if model.geom_bodyid[g] != 0}
+    pairs = [p for p in collision_pairs(model) if p.geom1 in hand and p.geom2 in hand]
+    return pairs, [bool(model.geom_bodyid[g] in thumb_bodies) for g in range(model.ngeom)]
+
+
+def thumb_probe(geometry: HandGeometry, model: mujoco.MjModel) -> DistanceProbe:
+    """Distances between the thumb's geoms and the rest of the hand, within the home
+    clearance (:data:`HOME_CLEARANCE_MM`)."""
+    pairs, in_thumb = _hand_pairs(geometry, model)
+    colliding = sorted({g for p in pairs for g in p})
+    return DistanceProbe(
+        model,
+        m_from_mm(HOME_CLEARANCE_MM),
+        between=([g for g in colliding if in_thumb[g]], [g for g in colliding if not in_thumb[g]]),
+    )
+
+
+def move_thumb_base(
+    model: mujoco.MjModel, geometry: HandGeometry, probe: DistanceProbe | None = None
+) -> None:
+    """Put a compiled hand's (or scene's) thumb on ``geometry``'s base, and its home pose.
+
+    Sets the thumb root body's position and orientation and the ``home`` keyframe, as
+    :func:`build_model` of that spec would compile them (a test compares the two); nothing
+    else of the model depends on the thumb base except quantities MuJoCo derives at compile
+    time for dynamics (``dof_invweight0``, ``actuator_acc0``...), which kinematics, contacts
+    and the contact IK do not read. Raises :class:`ModelError` (no home pose) like
+    :func:`build_model`, with the model's thumb already moved. ``probe``: a
+    :func:`thumb_probe` of this model, moved with it.
+    """
+    link = geometry.chain("thumb").links[0]
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, link.rot.flatten())
+    for m in (model,) if probe is None else (model, probe.model):
+        body = m.body(link.body)
+        body.pos[:] = link.pos
+        body.quat[:] = quat
+    home = home_configuration(geometry, model, probe)
+    key = model.key("home")
+    key.qpos[:] = expand_actuated(geometry, home)[0]
+    key.ctrl[:] = home
 
 
 def _actuated_joints(geometry: HandGeometry) -> list[str]:

@@ -164,6 +164,12 @@ class Opposability:
         self._radius_cells = radius / self._cell
         self._pad = int(np.ceil(self._radius_cells)) + 1
         self._finger_cells = cells
+        self._group_names = [(f, p) for f, cs in cells.items() for p in cs]
+        self._cells = np.concatenate([cells[f][p] for f, p in self._group_names])
+        self._box = (self._cells.min(axis=0), self._cells.max(axis=0))
+        sizes = [len(cells[f][p]) for f, p in self._group_names]
+        self._groups = np.repeat(np.arange(len(sizes)), sizes)
+        self._starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
         self._swept_cache: OrderedDict = OrderedDict()
         self.thumb_length_mm = float(mm_from_m(sum(link.length for link in thumb.links)))
 
@@ -171,7 +177,8 @@ class Opposability:
 
     def _swept(self, theta_deg: float, fraction: tuple[float, float, float]):
         """The thumb tip's swept cells for a base turned ``theta_deg`` and shifted by
-        ``fraction`` of a cell: (origin, boolean grid) in cells.
+        ``fraction`` of a cell: (origin, boolean grid with a border of empty cells) in
+        cells; the origin is the index of the first cell inside the border.
 
         A base's shift splits into whole cells, which move the grid exactly, and a fraction;
         bases sharing theta and the fraction share this grid (a grid space has a handful).
@@ -185,36 +192,60 @@ class Opposability:
         index = np.floor(scaled).astype(np.int64)
         origin = index.min(axis=0) - self._pad
         shape = index.max(axis=0) - origin + self._pad + 1
-        entry = (origin, _dilate(index - origin, shape, self._radius_cells))
+        # One layer of empty cells around the grid: cells outside it are clipped onto it.
+        entry = (origin, np.pad(_dilate(index - origin, shape, self._radius_cells), 1))
         self._swept_cache[key] = entry
         if len(self._swept_cache) > self._CACHE:
             self._swept_cache.popitem(last=False)
         return entry
 
     def measure(self, x_mm: float, y_mm: float, z_mm: float, theta_deg: float):
-        """The TOI with the thumb base at (x, y, z) [mm], turned theta [deg] about hand z.
+        """The TOI with the thumb base at (x, y, z) [mm], turned theta [deg] about hand z."""
+        return self.measure_many(np.array([[x_mm, y_mm, z_mm, theta_deg]], dtype=float))[0]
+
+    def measure_many(self, bases: np.ndarray, chunk: int = 16) -> list[OpposabilityResult]:
+        """The TOI of each base (N, 4): x, y, z [mm], theta [deg].
 
         A cell is the thumb tip's when its centre lies within the tip radius of the cell
         of a sampled ball centre: cell index floor((R(theta) p + t) / cell), computed as
-        floor(R(theta) p / cell + frac(t / cell)) + whole(t / cell).
+        floor(R(theta) p / cell + frac(t / cell)) + whole(t / cell). Bases sharing theta
+        and the fraction share one swept grid and are counted together.
         """
-        shift = np.array([x_mm, y_mm, z_mm], dtype=float) / self.cell_mm
+        bases = np.atleast_2d(np.asarray(bases, dtype=float))
+        shift = bases[:, :3] / self.cell_mm
         whole = np.floor(shift)
-        origin, swept = self._swept(float(theta_deg), tuple(float(v) for v in shift - whole))
-        offset = whole.astype(np.int64) + origin
-        shape = np.array(swept.shape)
+        keys = [(float(b[3]), *map(float, f)) for b, f in zip(bases, shift - whole, strict=True)]
+        counts = np.zeros((len(bases), len(self._group_names)), dtype=np.int64)
+        for key in dict.fromkeys(keys):
+            rows = np.array([i for i, k in enumerate(keys) if k == key])
+            origin, swept = self._swept(key[0], key[1:])
+            corners = whole[rows].astype(np.int64) + origin - 1  # each base's border cell
+            # A finger cell c of a base with corner k falls on swept cell c - k. Lay the
+            # swept grid (zero outside) over the box of every such difference, so that the
+            # lookup is one subtraction of linear indices per cell.
+            lo = self._box[0] - corners.max(axis=0)
+            hi = self._box[1] - corners.min(axis=0)
+            box = np.zeros(hi - lo + 1, dtype=bool)
+            a = np.maximum(lo, 0)
+            b = np.minimum(hi + 1, swept.shape)
+            if np.all(b > a):
+                box[tuple(slice(i - j, k - j) for i, j, k in zip(a, lo, b, strict=True))] = swept[
+                    tuple(slice(i, k) for i, k in zip(a, b, strict=True))
+                ]
+            strides = np.array([box.shape[1] * box.shape[2], box.shape[2], 1])
+            cell_index = (self._cells - lo) @ strides
+            base_index = corners @ strides
+            flat_box = box.ravel()
+            for start in range(0, len(rows), chunk):
+                hits = flat_box[cell_index[None] - base_index[start : start + chunk, None]]
+                counts[rows[start : start + chunk]] = np.add.reduceat(hits, self._starts, axis=1)
+        return [self._result(row) for row in counts]
 
-        def shared(cells: np.ndarray) -> int:
-            local = cells - offset
-            inside = np.all((local >= 0) & (local < shape), axis=1)
-            local = local[inside]
-            return int(swept[local[:, 0], local[:, 1], local[:, 2]].sum())
-
+    def _result(self, counts: np.ndarray) -> OpposabilityResult:
         cell_volume = self.cell_mm**3
-        volumes = {
-            f: {p: shared(c) * cell_volume for p, c in cs.items()}
-            for f, cs in self._finger_cells.items()
-        }
+        volumes = {f: {} for f in self._finger_cells}
+        for (f, p), n in zip(self._group_names, counts, strict=True):
+            volumes[f][p] = int(n) * cell_volume
         weighted = sum(self._weights[f][p] * v for f, vs in volumes.items() for p, v in vs.items())
         per_finger = np.array([sum(v.values()) for v in volumes.values()])
         mean = per_finger.mean()

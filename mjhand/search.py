@@ -42,16 +42,18 @@ from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+import mujoco
 import numpy as np
 from scipy import ndimage
 
+from mjhand.contacts import DistanceProbe
 from mjhand.errors import MjhandError, ModelError
 from mjhand.geometry import HandGeometry, hand_geometry
 from mjhand.io import atomic_path
 from mjhand.journal import Journal
 from mjhand.kapandji import POSITIONS, run_kapandji
-from mjhand.kinematics import chain_grid, link_frames
-from mjhand.model import build_model
+from mjhand.kinematics import chain_grid, grid_points, link_frames
+from mjhand.model import build_model, move_thumb_base, thumb_probe
 from mjhand.opposability import FINGERS, Opposability
 from mjhand.placement import hand_length_mm
 from mjhand.runner import Done, Runner
@@ -253,9 +255,9 @@ class ReachScreen:
         thumb = geometry.chain("thumb")
         in_base = thumb.in_base_frame()
         pulp_link, pulp = thumb.site("thumb_pulp")
-        q, samples = chain_grid(geometry, in_base, rad_from_deg(thumb_step_deg))
-        rot, pos = link_frames(in_base, q)[pulp_link]
-        cloud = pos + rot @ pulp
+        cloud, samples = grid_points(
+            geometry, in_base, rad_from_deg(thumb_step_deg), pulp_link, pulp
+        )
         thumb_slack = _step_bound(
             geometry, thumb, _levers(thumb, pulp_link, pulp), _grid_steps(thumb, samples)
         )
@@ -289,28 +291,33 @@ class ReachScreen:
             distance, origin.astype(np.float64) * voxel, voxel, np.array(targets), np.array(slack)
         )
 
-    def bounds(self, bases: np.ndarray, chunk: int = 1024) -> np.ndarray:
-        """(N, 16) lower bounds on the error [mm] for bases (N, 4): x, y, z [mm], theta [deg]."""
+    def bounds(self, bases: np.ndarray, chunk: int = 512) -> np.ndarray:
+        """(N, 16) lower bounds on the error [mm] for bases (N, 4): x, y, z [mm], theta [deg].
+
+        In each base's frame a target is R(theta)^T (p - t): the rotated targets are shared
+        by the bases of one theta, and a base only shifts them by R(theta)^T t. Voxel
+        coordinates in float32 (a voxel's 1e-7 relative error is far inside the slack).
+        """
         out = np.empty((len(bases), len(self.targets)))
         shape = np.array(self.field.shape)
-        lo = self.origin + 0.5 * self.voxel
-        hi = self.origin + (shape - 0.5) * self.voxel
-        for start in range(0, len(bases), chunk):
-            b = bases[start : start + chunk]
-            theta = rad_from_deg(b[:, 3])
-            c, s = np.cos(theta), np.sin(theta)
-            shift = self.targets[None] - m_from_mm(b[:, None, None, :3])  # (B, 16, S, 3)
-            # Into each base's frame: R(theta)^T (p - t).
-            x = c[:, None, None] * shift[..., 0] + s[:, None, None] * shift[..., 1]
-            y = -s[:, None, None] * shift[..., 0] + c[:, None, None] * shift[..., 1]
-            p = np.stack([x, y, shift[..., 2]], axis=-1)
-            clipped = np.clip(p, lo, hi)
-            outside = np.linalg.norm(p - clipped, axis=-1)
-            index = np.floor((clipped - self.origin) / self.voxel).astype(np.int64)
-            index = np.minimum(index, shape - 1)
-            inside = self.field[index[..., 0], index[..., 1], index[..., 2]] - outside
-            distance = np.maximum(outside, inside).min(axis=-1)  # over the flexion samples
-            out[start : start + chunk] = mm_from_m(distance - self.slack)
+        top = (shape - 1).astype(np.float32)
+        for theta in np.unique(bases[:, 3]):
+            rows = np.flatnonzero(bases[:, 3] == theta)
+            c, s = math.cos(rad_from_deg(theta)), math.sin(rad_from_deg(theta))
+            rt = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])  # R(theta)^T
+            # Voxel coordinates, continuous: a voxel's index is the floor.
+            targets = ((self.targets @ rt.T - self.origin) / self.voxel).astype(np.float32)
+            shifts = (m_from_mm(bases[rows, :3]) @ rt.T / self.voxel).astype(np.float32)
+            for start in range(0, len(rows), chunk):
+                part = rows[start : start + chunk]
+                p = targets[None] - shifts[start : start + chunk, None, None, :]
+                # Outside the field's box of voxel centres: the distance to the box adds.
+                clipped = np.clip(p, 0.5, top + 0.5)
+                outside = np.linalg.norm(p - clipped, axis=-1) * self.voxel
+                index = np.minimum(clipped.astype(np.int32), shape - 1)
+                inside = self.field[index[..., 0], index[..., 1], index[..., 2]] - outside
+                distance = np.maximum(outside, inside).min(axis=-1)  # over the flexion samples
+                out[part] = mm_from_m(distance - self.slack)
         return out
 
 
@@ -513,17 +520,17 @@ def run_search(
             rows[k].record(result)
             yield k, result
 
-    def opposes(k: int) -> None:
-        row = rows[k]
-        o = measure.measure(*row.base)
-        row.toi, row.rsd_percent, row.volumes_mm3 = o.toi, o.rsd_percent, o.volumes_mm3
+    def opposes(ks: list[int]) -> None:
+        for k, o in zip(ks, measure.measure_many(bases[ks]), strict=True):
+            row = rows[k]
+            row.toi, row.rsd_percent, row.volumes_mm3 = o.toi, o.rsd_percent, o.volumes_mm3
 
     try:
         if exact:
             with progress("search (exact)", len(rows)) as bar:
                 for k, _ in verified(list(range(len(rows))), stop=False):
                     if rows[k].passed:
-                        opposes(k)
+                        opposes([k])
                         rows[k].kept = rows[k].rsd_percent < threshold
                     bar.advance()
         else:
@@ -532,9 +539,10 @@ def run_search(
                 if row.screen_mm > tol_mm:
                     row.status, row.passed = "rejected", False
             with progress("opposability", len(screened)) as bar:
-                for k in screened:
-                    opposes(k)
-                    bar.advance()
+                for start in range(0, len(screened), 1024):
+                    part = screened[start : start + 1024]
+                    opposes(part)
+                    bar.advance(len(part))
             order = sorted(
                 (k for k in screened if rows[k].rsd_percent < threshold),
                 key=lambda k: -rows[k].toi,
@@ -588,9 +596,26 @@ class _Check:
     """Hardest first, stopping at the first failure; None: all targets, in their order."""
 
 
+_WORKER_MODELS: dict[str, tuple[mujoco.MjModel, DistanceProbe]] = {}
+"""Per process: one compiled scene per hand (by spec), whose thumb each check moves."""
+
+
+def _model_on(spec: HandSpec, base: tuple[float, float, float, float]) -> mujoco.MjModel:
+    """The compiled scene of ``spec`` with its thumb on ``base``: compiled once per process
+    and hand, then moved (:func:`~mjhand.model.move_thumb_base`), not recompiled."""
+    key = hashlib.sha256(repr(spec.with_thumb_base(0.0, 0.0, 0.0, 0.0)).encode()).hexdigest()
+    if key not in _WORKER_MODELS:
+        model = build_model(spec, home=False).compile(scene=True)
+        _WORKER_MODELS.clear()
+        _WORKER_MODELS[key] = (model, thumb_probe(hand_geometry(spec), model))
+    model, probe = _WORKER_MODELS[key]
+    move_thumb_base(model, hand_geometry(spec.with_thumb_base(*base)), probe)
+    return model
+
+
 def _verify(check: _Check) -> tuple[int, dict]:
     try:
-        model = build_model(check.spec.with_thumb_base(*check.base)).compile(scene=True)
+        model = _model_on(check.spec, check.base)
     except ModelError:
         # No home pose: the thumb on this base collides with the hand at rest; the test
         # cannot start, so the base fails it.

@@ -28,7 +28,7 @@ THUMB_STEP_DEG = 5.0
 """Grid step of the thumb's DoFs [deg]: the nearest sample is a few mm from any pose."""
 FINGER_STEP_DEG = 2.0
 """Grid step of the opposed finger's flexion [deg]."""
-CANDIDATES = 24
+CANDIDATES = 48
 """How many nearest (thumb, finger) pairs are offered as starts, nearest first."""
 
 
@@ -74,7 +74,7 @@ class ChainGrid:
                 leader, ratio = follows[a]
                 q[:, k] = ratio * q[:, adr.index(leader)]
         bodies = list(dict.fromkeys(int(model.jnt_bodyid[j]) for j in joints))
-        frames = _body_frames(model, bodies, joints, q)
+        frames = body_frames(model, bodies, joints, q)
         return cls(tuple(joints), tuple(bodies), q, frames)
 
     def points(self, body: int, local: np.ndarray) -> np.ndarray:
@@ -85,8 +85,12 @@ class ChainGrid:
         return pos + np.einsum("nij,nj->ni", rot, local)
 
 
-def _body_frames(model, bodies, joints, q):
-    """Each body's pose in its chain's root parent frame, for each row of ``q``."""
+def body_frames(
+    model: mujoco.MjModel, bodies: list[int], joints: list[int], q: np.ndarray
+) -> dict[int, tuple[np.ndarray, np.ndarray]]:
+    """Each body of a chain (root first) in its root parent's frame, for each row of ``q``
+    (the chain's hinge ``joints``' angles, (N, joints) [rad]): rotations (N, 3, 3) and
+    origins (N, 3) [m]."""
     n = len(q)
     frames = {}
     parent_frame = (np.broadcast_to(np.eye(3), (n, 3, 3)), np.zeros((n, 3)))

@@ -312,8 +312,10 @@ def _busy(process: subprocess.Popen, out: Path, results: int = 2) -> None:
                     return
         except sqlite3.Error:
             pass
-        time.sleep(0.1)
-    raise AssertionError("the search ended, or never got busy, before the signal")
+        time.sleep(0.02)
+    if process.poll() is not None:
+        raise AssertionError(f"the search ended before the signal: {process.stderr.read()!r}")
+    raise AssertionError("the search never got busy")
 
 
 def _group(pgid: int) -> list[int]:

@@ -171,3 +171,33 @@ def test_one_shared_volume_computed_independently(spec, hand):
     measured = library.measure(*spec.thumb.base_mm, spec.thumb.theta_z_deg)
     assert brute > 1000.0
     assert measured.volumes_mm3["index"]["tip"] == pytest.approx(brute, rel=0.01)
+
+
+def test_bases_measured_together_equal_each_counted_by_sets(spec):
+    """``measure_many`` (one swept grid for the bases sharing theta and the cell fraction,
+    a linear-index lookup) gives for every base the counts of a plain set intersection of
+    the thumb's swept cells, moved by the base, with each finger position's cells.
+
+    Mutation checked: the linear index built with the strides of the swept grid instead of
+    the box laid over it fails this test.
+    """
+    from mjhand.geometry import rot_z
+
+    measure = Opposability(hand_geometry(spec), thumb_samples=12, finger_samples=46)
+    bases = np.array(
+        [[12, 2, -5, 45], [13, 2, -5, 45], [15, -1, -12, 55], [0, 14, 0, 30], [200, 0, 0, 45]],
+        dtype=float,
+    )
+    together = measure.measure_many(bases)
+    cell = measure.cell_mm
+    for base, result in zip(bases, together, strict=True):
+        centres = measure._thumb_centres_mm @ rot_z(np.radians(base[3])).T + base[:3]
+        thumb = {
+            tuple(c)
+            for c in swept_cells(centres / 1e3, measure._radius_cells * cell / 1e3, cell / 1e3)
+        }
+        for finger, positions in measure._finger_cells.items():
+            for position, cells in positions.items():
+                shared = len(thumb & {tuple(c) for c in cells})
+                assert result.volumes_mm3[finger][position] == shared * cell**3, (base, finger)
+    assert together[-1].toi == 0.0 and together[0].toi > 0.1
