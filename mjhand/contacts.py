@@ -23,35 +23,27 @@ class GeomPair(NamedTuple):
 
 def collision_pairs(model: mujoco.MjModel) -> list[GeomPair]:
     """Geom pairs that MuJoCo's collision detection considers, in index order."""
+    g1, g2 = np.triu_indices(model.ngeom, k=1)
+    contype, conaffinity = model.geom_contype, model.geom_conaffinity
+    keep = ((contype[g1] & conaffinity[g2]) | (contype[g2] & conaffinity[g1])) != 0
+    b1, b2 = model.geom_bodyid[g1], model.geom_bodyid[g2]
+    keep &= b1 != b2
+    signature = (np.minimum(b1, b2).astype(np.int64) << 16) | np.maximum(b1, b2)
     excluded = {
-        tuple(sorted(pair))
-        for pair in zip(
+        (min(a, b) << 16) | max(a, b)
+        for a, b in zip(
             model.exclude_signature >> 16, model.exclude_signature & 0xFFFF, strict=True
         )
     }
-    filter_parent = not (model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_FILTERPARENT)
-    pairs = []
-    for g1 in range(model.ngeom):
-        for g2 in range(g1 + 1, model.ngeom):
-            if not (
-                model.geom_contype[g1] & model.geom_conaffinity[g2]
-                or model.geom_contype[g2] & model.geom_conaffinity[g1]
-            ):
-                continue
-            b1, b2 = int(model.geom_bodyid[g1]), int(model.geom_bodyid[g2])
-            if b1 == b2 or tuple(sorted((b1, b2))) in excluded:
-                continue
-            w1, w2 = int(model.body_weldid[b1]), int(model.body_weldid[b2])
-            if w1 == w2:
-                continue
-            # MuJoCo skips parent-child pairs only when neither body is welded to the world.
-            if filter_parent and w1 != 0 and w2 != 0:
-                p1 = int(model.body_weldid[model.body_parentid[w1]])
-                p2 = int(model.body_weldid[model.body_parentid[w2]])
-                if w2 == p1 or w1 == p2:
-                    continue
-            pairs.append(GeomPair(g1, g2))
-    return pairs
+    keep &= ~np.isin(signature, list(excluded))
+    weld = model.body_weldid
+    w1, w2 = weld[b1], weld[b2]
+    keep &= w1 != w2
+    if not model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_FILTERPARENT:
+        # MuJoCo skips parent-child pairs only when neither body is welded to the world.
+        p1, p2 = weld[model.body_parentid[w1]], weld[model.body_parentid[w2]]
+        keep &= ~((w1 != 0) & (w2 != 0) & ((w2 == p1) | (w1 == p2)))
+    return [GeomPair(int(a), int(b)) for a, b in zip(g1[keep], g2[keep], strict=True)]
 
 
 def pair_distances(

@@ -30,6 +30,9 @@ FINGER_STEP_DEG = 2.0
 """Grid step of the opposed finger's flexion [deg]."""
 CANDIDATES = 48
 """How many nearest (thumb, finger) pairs are offered as starts, nearest first."""
+NEIGHBOURS = 12
+"""Thumb samples looked up per finger sample; the candidates are the nearest pairs among
+them."""
 
 
 @dataclass(frozen=True)
@@ -186,15 +189,17 @@ class SeedTable:
         # Into the thumb's root parent frame, where the cloud is.
         parent = int(self.model.body_parentid[self.thumb.bodies[0]])
         where = (where - data.xpos[parent]) @ data.xmat[parent].reshape(3, 3)
-        k = min(CANDIDATES, tree.n)
+        k = min(NEIGHBOURS, tree.n)
         distance, index = tree.query(where, k=k)
         distance, index = distance.reshape(len(where), k), index.reshape(len(where), k)
-        out = []
-        for flat in np.argsort(distance, axis=None, kind="stable")[:CANDIDATES]:
-            row, col = divmod(int(flat), k)
-            finger_q = list(zip(fadr, map(float, grid_q[row]), strict=True))
-            out.append((self.thumb.q[index[row, col]], finger_q, float(distance[row, col])))
-        return out
+        best = np.argsort(distance, axis=None, kind="stable")[:CANDIDATES]
+        rows, cols = np.divmod(best, k)
+        thumb_q = self.thumb.q[index[rows, cols]]
+        near = distance[rows, cols].tolist()
+        return [
+            (thumb_q[i], list(zip(fadr, grid_q[row].tolist(), strict=True)), near[i])
+            for i, row in enumerate(rows.tolist())
+        ]
 
 
 def _to_world(model, data, grid: ChainGrid, points: np.ndarray) -> np.ndarray:
