@@ -8,8 +8,9 @@ release), replayed by ``mujoco.rollout`` with no Python work between the steps, 
 ratio is what the check's own Python work costs. Best of several runs taken in turn, in
 one process, on one core. Then ``run_grasps`` as ``mjhand design`` calls it (each scenario
 with its torque bisections): its wall time and the simulations each bisection needed.
-``mjhand design`` runs the two scenarios on two worker processes, so its grasps stage takes
-about the longer of the two, plus the renders.
+Then the whole repertoire: its real-time factor (simulated over wall time, one check per
+scenario in turn), and its wall time with the bisections on two worker processes (one
+scenario each at a time, as ``mjhand design`` runs them), the simulations and the epsilon.
 
     python benchmarks/grasp.py
 """
@@ -18,6 +19,7 @@ from __future__ import annotations
 
 import os
 import time
+from concurrent.futures import ProcessPoolExecutor
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
@@ -30,9 +32,9 @@ from mjhand.grasp import (
     FORCE_SCALE_RESOLUTION,
     _controls,
     build_scene,
+    check_grasp,
     load_scenario,
     phases,
-    run_grasps,
     scenario_names,
     simulate,
 )
@@ -76,9 +78,14 @@ def _replay(scene) -> tuple[np.ndarray, np.ndarray]:
     return np.hstack([ctrl, eq, wrist])[None], state  # in mjtState's bit order
 
 
+def _check(name: str):
+    return check_grasp(default_spec(), name)
+
+
 def main() -> None:
     spec = default_spec()
     hand = build_model(spec)
+    simulated_total = wall_total = 0.0
     for name in scenario_names():
         scene = build_scene(hand, load_scenario(name))
         model = scene.model
@@ -97,6 +104,8 @@ def main() -> None:
             return rollout.rollout(model, data, state, control, control_spec=INPUTS)[0]
 
         wall, bare = _best(lambda scene=scene: simulate(scene), replay)
+        simulated_total += simulated
+        wall_total += wall
         # The replay is the check's own trajectory: the same state at the end.
         states = replay()
         qpos = states[0, -1, 1 : 1 + model.nq]
@@ -107,22 +116,31 @@ def main() -> None:
             f"{wall / bare:.2f}x the bare loop (final qpos within "
             f"{np.abs(qpos - final[0]).max():.1e} of the check's)"
         )
-    total = 0.0
-    for name in scenario_names():
-        start = time.perf_counter()
-        (result,) = run_grasps(spec, [name])
-        wall = time.perf_counter() - start
-        total += wall
+    names = scenario_names()
+    print(
+        f"repertoire ({len(names)} scenarios), one check each: {simulated_total:.1f} s simulated "
+        f"in {wall_total:.2f} s: {simulated_total / wall_total:.1f}x real time"
+    )
+    start = time.perf_counter()
+    with ProcessPoolExecutor(2) as pool:
+        results = list(pool.map(_check, names))
+    wall = time.perf_counter() - start
+    total = 0
+    for result in results:
         runs = dict(result.simulations)
-        common = runs.pop("min_force_scale")
+        common = runs.pop("min_force_scale", 0)
+        total += 1 + common + sum(runs.values())
+        q = result.quality
         print(
-            f"run_grasps {name}: {wall:.1f} s, {1 + common + sum(runs.values())} simulations: "
-            f"full force 1, common scale {common} (static estimate {result.static_force_scale}, "
-            f"found {result.min_force_scale}), per actuator {sum(runs.values())} {runs}"
+            f"check_grasp {result.object}: {'held' if result.passed else result.failure}, "
+            f"{1 + common + sum(runs.values())} simulations: full force 1, common scale "
+            f"{common} (static estimate {result.static_force_scale}, found "
+            f"{result.min_force_scale}), per actuator {sum(runs.values())} {runs}; "
+            f"epsilon L1 {q.epsilon_l1:.3f}, Linf {q.epsilon_linf}, volume {q.volume:.3g}"
         )
     print(
-        f"run_grasps, both scenarios in turn: {total:.1f} s, bisections to "
-        f"{FORCE_SCALE_RESOLUTION} of the force limits"
+        f"the repertoire with its bisections on 2 workers: {wall:.1f} s wall, {total} "
+        f"simulations, to {FORCE_SCALE_RESOLUTION} of the force limits"
     )
 
 

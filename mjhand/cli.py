@@ -209,13 +209,23 @@ def _parser() -> argparse.ArgumentParser:
 
     grasp = commands.add_parser(
         "grasp",
-        help="simulate grasps of a full can and a phone",
+        help="simulate the grasp repertoire (can, phone, balls, card, ...)",
         description="Close the hand on the object, lift 100 mm, hold 2 s, shake; exit status 1 "
-        "when a scenario fails. Reports slip, forces and the smallest torques that still hold.",
+        "when a scenario fails (or is held by other chains than it names). Reports slip, "
+        "contacts and forces per chain, epsilon and volume, and the smallest torques that "
+        "still hold.",
     )
-    grasp.add_argument("names", nargs="*", metavar="SCENARIO", help="can, phone (default: all)")
+    grasp.add_argument("names", nargs="*", metavar="SCENARIO", help="scenario names (default: all)")
     grasp.add_argument("--all", action="store_true", help="every scenario")
     grasp.add_argument("--spec", type=Path, help="hand spec TOML (default: the child hand)")
+    grasp.add_argument(
+        "--thumb-base",
+        type=float,
+        nargs=4,
+        metavar=("X", "Y", "Z", "THETA"),
+        help="thumb base position [mm] and orientation about z [deg], overriding the spec "
+        "(to compare two bases on the repertoire)",
+    )
     grasp.add_argument(
         "--force-scale", type=float, default=1.0, help="multiply every actuator's force limit"
     )
@@ -521,6 +531,12 @@ def _grasp(args: argparse.Namespace) -> int:
     from mjhand.grasp import run_grasps, write_grasp_renders
 
     spec = _load_spec(args.spec)
+    if args.thumb_base is not None:
+        try:
+            spec = spec.with_thumb_base(*args.thumb_base)
+        except MjhandError as exc:
+            values = " ".join(f"{v:g}" for v in args.thumb_base)
+            raise MjhandError(f"--thumb-base {values}: {exc}") from None
     if args.renders is not None:
         paths = write_grasp_renders(spec, args.renders)
         print(f"wrote {len(paths)} files to {args.renders}")
@@ -540,9 +556,12 @@ def _grasp(args: argparse.Namespace) -> int:
                 if d["min_force_scale"] is not None
                 else ""
             )
+            q = d["quality"]
+            quality = "" if q is None else f", epsilon L1 {q['epsilon_l1']:.3f}"
             print(
                 f"{d['object']}: slip {d['max_slip_mm']:.2f} mm / {d['max_slip_deg']:.2f} deg, "
-                f"{d['contacts']} contacts, {d['normal_force_n']:.1f} N{torque}: {verdict}"
+                f"{d['contacts']} contacts, {d['normal_force_n']:.1f} N{quality}{torque}: "
+                f"{verdict}"
             )
     return EXIT_OK if all(r.passed for r in results) else EXIT_FAILED
 

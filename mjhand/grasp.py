@@ -50,6 +50,7 @@ import mujoco
 import numpy as np
 from dm_control import mjcf
 
+from mjhand import quality
 from mjhand.errors import MjhandError
 from mjhand.kinematics import expand_actuated
 from mjhand.model import HandModel, build_model
@@ -128,6 +129,10 @@ contacts and forces are those of that check. Warnings are counted by MuJoCo at e
 
 CHAINS = ("index", "middle", "ring", "little", "thumb", "palm")
 """Per-finger force report: the hand's bodies grouped by the chain they belong to."""
+TOUCH_FORCE = 0.05
+"""A chain touches the object when it presses on it with more than this [N] (for the
+scenario's ``[contacts]``): a graze of a few mN carries nothing; the lightest object, the
+2.7 g table-tennis ball, weighs 0.026 N."""
 
 SIDE_CONE_DEG = 60.0
 """Half-angle of the palmar and dorsal sectors of a link, seen along its axis."""
@@ -172,6 +177,8 @@ class Scenario:
         squeeze_time: time the close command is held before the lift [s].
         view: direction from the object toward the ``closeup`` camera, hand frame (unit);
             ``None``: from the palmar side, behind the fingertips, a little above.
+        required: chains (:data:`CHAINS`) that must touch the object, ``[contacts]``.
+        forbidden: chains that must not touch it (a precision grasp held by the palm fails).
     """
 
     name: str
@@ -188,6 +195,8 @@ class Scenario:
     close_time: float
     squeeze_time: float
     view: np.ndarray | None = None
+    required: tuple[str, ...] = ()
+    forbidden: tuple[str, ...] = ()
 
 
 def scenario_names() -> list[str]:
@@ -249,8 +258,16 @@ def parse_scenario(data: dict, name: str) -> Scenario:
         t = table(value, path, ACTUATOR_NAMES + extra)
         return {a: rad_from_deg(number(t[a], f"{path}.{a}", -180.0, 180.0)) for a in ACTUATOR_NAMES}
 
+    def chains(value: Any, path: str) -> tuple[str, ...]:
+        if not isinstance(value, list) or not all(isinstance(c, str) for c in value):
+            raise GraspError(f"{where}: {path} = {value!r}: expected a list of chain names")
+        for chain in value:
+            if chain not in CHAINS:
+                raise GraspError(f"{where}: {path}: {chain!r}: accepted: {', '.join(CHAINS)}")
+        return tuple(value)
+
     keys = ("name", "description", "object", "support", "hand", "object_pose", "approach")
-    optional = ("view",)
+    optional = ("view", "contacts")
     table(
         {k: v for k, v in data.items() if k not in optional},
         "scenario",
@@ -261,6 +278,24 @@ def parse_scenario(data: dict, name: str) -> Scenario:
         view = vector(
             table(data["view"], "view", ("direction",))["direction"], "view.direction", 1e3, True
         )
+    required: tuple[str, ...] = ()
+    forbidden: tuple[str, ...] = ()
+    if "contacts" in data:
+        contacts = data["contacts"]
+        if not isinstance(contacts, dict):
+            raise GraspError(f"{where}: contacts = {contacts!r}: expected a table")
+        for key in contacts:
+            if key not in ("required", "forbidden"):
+                raise GraspError(
+                    f"{where}: contacts.{key}: unknown key; accepted: required, forbidden"
+                )
+        required = chains(contacts.get("required", []), "contacts.required")
+        forbidden = chains(contacts.get("forbidden", []), "contacts.forbidden")
+        if both := set(required) & set(forbidden):
+            raise GraspError(
+                f"{where}: contacts: {', '.join(sorted(both))} both required and forbidden; "
+                "accepted: disjoint lists"
+            )
     if data["name"] != name:
         raise GraspError(f"{where}: name = {data['name']!r}: accepted: {name!r} (the file name)")
     objects = object_names()
@@ -301,6 +336,8 @@ def parse_scenario(data: dict, name: str) -> Scenario:
         close_time=number(close["duration_s"], "close.duration_s", 0.01, 10.0),
         squeeze_time=number(close["squeeze_s"], "close.squeeze_s", 0.0, 10.0),
         view=view,
+        required=required,
+        forbidden=forbidden,
     )
 
 
@@ -676,6 +713,17 @@ class GraspResult:
     (:func:`static_force_scale`)."""
     simulations: dict[str, int] = field(default_factory=dict)
     """Simulations each torque bisection ran: ``min_force_scale``, then one per actuator."""
+    held: bool = False
+    """The lift, hold and shake passed (slip, support, warnings), whichever chains held it;
+    ``passed`` also needs the scenario's ``[contacts]``."""
+    per_chain_contacts: dict[str, int] = field(default_factory=dict)
+    """Hand-object contacts per chain, at the moment of ``per_finger_force_n``."""
+    quality: quality.GraspQuality | None = None
+    """Epsilon and volume of the hand's contacts (:func:`mjhand.quality.from_mujoco`, each
+    contact's friction as MuJoCo uses it) at the held pose: the start of the lift, after the
+    squeeze (and, with a fixture, after its release and the settle: the hand alone holds the
+    object), the contacts of the last step; a table still under the object is left out.
+    ``None`` when not computed (the bisections' runs)."""
 
     @property
     def thumb_force_share(self) -> float:
@@ -687,12 +735,15 @@ class GraspResult:
         return {
             "object": self.object,
             "passed": self.passed,
+            "held": self.held,
             "max_slip_mm": round(self.max_slip_mm, 3),
             "max_slip_deg": round(self.max_slip_deg, 3),
             "final_slip_mm": round(self.final_slip_mm, 3),
             "contacts": self.contacts,
             "normal_force_n": round(self.normal_force_n, 3),
             "per_finger_force_n": {k: round(v, 3) for k, v in self.per_finger_force_n.items()},
+            "contacts_per_chain": dict(self.per_chain_contacts),
+            "quality": None if self.quality is None else self.quality.as_dict(),
             "thumb_force_share": round(self.thumb_force_share, 3),
             "thumb_contacts": [
                 {
@@ -754,12 +805,12 @@ def contact_side(normal: np.ndarray, R_world_link: np.ndarray, palmar: np.ndarra
 
 def _hand_forces(
     data: mujoco.MjData, scene: Scene
-) -> tuple[int, dict[str, float], list[dict[str, Any]]]:
-    """Hand-object contact count, normal force per chain [N] and the thumb's contacts."""
+) -> tuple[dict[str, int], dict[str, float], list[dict[str, Any]]]:
+    """Hand-object contacts and normal force [N] per chain, and the thumb's contacts."""
     force = np.zeros(6)
     per_chain = dict.fromkeys(CHAINS, 0.0)
+    count = dict.fromkeys(CHAINS, 0)
     thumb = []
-    count = 0
     for i in range(data.ncon):
         contact = data.contact[i]
         g1, g2 = int(contact.geom1), int(contact.geom2)
@@ -773,12 +824,31 @@ def _hand_forces(
             continue
         mujoco.mj_contactForce(scene.model, data, i, force)
         per_chain[scene.chain_of_geom[g1]] += float(force[0])
-        count += 1
+        count[scene.chain_of_geom[g1]] += 1
         if g1 in scene.thumb_link_of_geom:
             body, link, palmar = scene.thumb_link_of_geom[g1]
             side = contact_side(normal, data.xmat[body].reshape(3, 3), palmar)
             thumb.append({"link": link, "side": side, "normal_force_n": float(force[0])})
     return count, per_chain, thumb
+
+
+def chain_failure(s: Scenario, per_chain: dict[str, float]) -> str | None:
+    """Why the chains touching the object are not the scenario's ``[contacts]``, or ``None``.
+
+    A chain touches when it presses with more than :data:`TOUCH_FORCE`."""
+    for chain in s.required:
+        if per_chain[chain] <= TOUCH_FORCE:
+            return (
+                f"the {chain} does not touch the object ({per_chain[chain]:.2f} N); "
+                f"required: {', '.join(s.required)}"
+            )
+    for chain in s.forbidden:
+        if per_chain[chain] > TOUCH_FORCE:
+            return (
+                f"the {chain} touches the object ({per_chain[chain]:.2f} N); "
+                f"forbidden in this grasp: {', '.join(s.forbidden)}"
+            )
+    return None
 
 
 def _touches_support(data: mujoco.MjData, scene: Scene) -> bool:
@@ -813,8 +883,12 @@ def simulate(
     force_scale: float | np.ndarray = 1.0,
     on_frame: Callable[[mujoco.MjData, str], None] | None = None,
     fps: float = VIDEO_FPS,
+    with_quality: bool = False,
 ) -> GraspResult:
-    """Run the protocol once on ``scene``; stop at the first failure.
+    """Run the protocol once on ``scene``; stop at the first failure of the lift, hold and
+    shake. Chains touching the object against the scenario's ``[contacts]``
+    (:func:`chain_failure`, at the end of the hold) fail it too, but the protocol runs on,
+    so that ``held`` still says whether it held.
 
     The checks run every :data:`CHECK_PERIOD` (see there for what that means for the slip
     figures), at the start of the carry and at the end of the hold; the controls, computed
@@ -824,6 +898,8 @@ def simulate(
         scene: from :func:`build_scene`.
         force_scale: multiplies every actuator's force limit (one scale, or one per actuator).
         on_frame: called with the data and the phase name ``fps`` times per simulated second.
+        with_quality: compute :attr:`GraspResult.quality` (up to a second or so: the
+            L-infinity hull of three contacts).
     """
     s = scene.scenario
     model = scene.model
@@ -838,6 +914,7 @@ def simulate(
     mujoco.mj_forward(model, data)
     carry_phase = "settle" if s.support == "fixture" else "lift"
     carry_start = round(timeline[carry_phase].start / dt)
+    lift_start = round(timeline["lift"].start / dt)
     hold_end = round(timeline["hold"].end / dt)
     has_object = scene.object_body >= 0
 
@@ -846,7 +923,9 @@ def simulate(
     max_slip = max_deg = slip = 0.0
     lifted_off = False
     failure = None
-    contacts, per_chain, thumb = 0, dict.fromkeys(CHAINS, 0.0), []
+    contacts, per_chain, thumb = dict.fromkeys(CHAINS, 0), dict.fromkeys(CHAINS, 0.0), []
+    wrong_chains = None
+    grasp_quality = None
     next_frame = 0.0
     phase_names = list(timeline)
     phase = phase_names[0]
@@ -855,6 +934,11 @@ def simulate(
         t = step * dt
         while t >= timeline[phase].end and phase != phase_names[-1]:
             phase = phase_names[phase_names.index(phase) + 1]
+        if step == lift_start and with_quality and has_object:
+            # The contacts of the last step, with the hand alone (not the table).
+            grasp_quality = quality.from_mujoco(
+                model, data, scene.object_body, touching=scene.chain_of_geom
+            )
         if step == carry_start:
             if scene.fixture is not None:
                 data.eq_active[scene.fixture] = 0
@@ -887,6 +971,7 @@ def simulate(
             failure = f"{unstable_reason(data)} at t = {t:.2f} s ({phase})"
         if has_object and (step == hold_end or (failure is not None and step < hold_end)):
             contacts, per_chain, thumb = _hand_forces(data, scene)
+            wrong_chains = chain_failure(s, per_chain)
         if on_frame is not None and t >= next_frame - 1e-9:
             on_frame(data, phase)
             next_frame += 1.0 / fps
@@ -909,13 +994,19 @@ def simulate(
         failure = (
             f"no object in the hand when the lift began (t = {timeline[carry_phase].start:.2f} s)"
         )
+    held = failure is None
+    if wrong_chains is not None:
+        failure = wrong_chains if held else f"{failure}; {wrong_chains}"
     return GraspResult(
         object=s.name,
         passed=failure is None,
+        held=held,
         max_slip_mm=max_slip * 1000.0,
         max_slip_deg=max_deg,
         final_slip_mm=slip * 1000.0,
-        contacts=contacts,
+        contacts=sum(contacts.values()),
+        per_chain_contacts=contacts,
+        quality=grasp_quality,
         normal_force_n=sum(per_chain.values()),
         per_finger_force_n=per_chain,
         warnings=_warnings(data),
@@ -1097,7 +1188,7 @@ def check_grasp(
     if video is not None:
         result = _with_video(scene, force_scale, Path(video))
     else:
-        result = simulate(scene, force_scale)
+        result = simulate(scene, force_scale, with_quality=True)
     if torque_margin and with_object:
         # The full-force run above is the bisection's upper end and gives its static
         # estimate: reuse it.
@@ -1178,6 +1269,7 @@ def _with_video(scene: Scene, force_scale: float, path: Path) -> GraspResult:
             result = simulate(
                 scene,
                 force_scale,
+                with_quality=True,
                 on_frame=lambda data, phase: writer.append_data(renderer.render(data, "overview")),
             )
         finally:

@@ -45,6 +45,7 @@ but here "no force closure" reads the same on every metric (a held grasp has the
 
 from __future__ import annotations
 
+from collections.abc import Collection
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -318,14 +319,19 @@ def from_mujoco(
     body: int,
     friction: float | None = None,
     length: float | None = None,
+    touching: Collection[int] | None = None,
 ) -> GraspQuality:
     """Grasp quality of the contacts on ``body`` in ``data`` (see :func:`object_contacts`).
 
     The torque reference is the body's centre of mass ``data.xipos[body]``, the torque
     scale its :func:`radius_of_gyration` unless ``length`` [m] is given, and the friction
-    each contact's own unless ``friction`` is given.
+    each contact's own unless ``friction`` is given. ``touching``: only the contacts with
+    these geom ids (the hand's, leaving out a table the object still stands on).
     """
     contacts = object_contacts(model, data, body)
+    if touching is not None:
+        keep = np.isin(contacts.geoms, np.fromiter(touching, dtype=int))
+        contacts = Contacts(*(a[keep] for a in contacts))
     if len(contacts.positions) == 0:
         return GraspQuality(0.0, 0.0, 0.0, 0)
     mu = contacts.friction if friction is None else friction

@@ -921,11 +921,15 @@ def _grasps(p: _Page) -> str:
             [
                 p.v(*g, "object"),
                 p.v(*g, "passed"),
+                p.v(*g, "held"),
                 p.v(*g, "max_slip_mm"),
                 p.v(*g, "max_slip_deg"),
                 p.v(*g, "final_slip_mm"),
                 p.v(*g, "contacts"),
                 p.v(*g, "normal_force_n"),
+                p.v(*g, "quality", "epsilon_l1"),
+                p.v(*g, "quality", "epsilon_linf"),
+                p.v(*g, "quality", "volume"),
                 p.v(*g, "min_force_scale"),
                 _grasp_failure(p, g),
             ]
@@ -935,18 +939,26 @@ def _grasps(p: _Page) -> str:
             [
                 "object",
                 "passed",
+                "held",
                 "max slip [mm]",
                 "max turn [deg]",
                 "final slip [mm]",
                 "contacts",
                 "normal force [N]",
+                "epsilon, sum norm",
+                "epsilon, max norm",
+                "wrench space volume",
                 "min force scale",
                 "failure",
             ],
             rows,
         ),
         "<p>Slip: the object's motion in the palm frame from the moment the hand carries it; "
-        "contacts and force at the end of the hold. Min force scale: the smallest common scale "
+        "contacts and force at the end of the hold. Passed: held (lift, hold and shake) by the "
+        "chains the scenario names. Epsilon (Ferrari-Canny, the normal forces bounded in sum "
+        "or each; the max norm is not computed beyond three contacts) and the wrench space "
+        "volume, of the hand's contacts at the start of the lift, per newton of normal force: "
+        "zero without force closure. Min force scale: the smallest common scale "
         "on the actuators' force limits at which the grasp still holds (n/a: not measured, or "
         "the grasp fails at full force).</p>",
     ]
@@ -966,9 +978,13 @@ def _grasps(p: _Page) -> str:
         if forces:
             parts.append(
                 _table(
-                    ["chain", "normal force [N]"],
+                    ["chain", "contacts", "normal force [N]"],
                     [
-                        [p.name(*g, "per_finger_force_n", c), p.v(*g, "per_finger_force_n", c)]
+                        [
+                            p.name(*g, "per_finger_force_n", c),
+                            p.v(*g, "contacts_per_chain", c),
+                            p.v(*g, "per_finger_force_n", c),
+                        ]
                         for c, _ in forces
                     ],
                 )

@@ -22,6 +22,7 @@ from mjhand.grasp import (
     contact_side,
     load_scenario,
     object_xml,
+    parse_scenario,
     run_grasps,
     scenario_names,
     simulate,
@@ -49,7 +50,12 @@ KEYS = {
     "bisection_simulations",
     "warnings",
     "failure",
+    "held",
+    "contacts_per_chain",
+    "quality",
 }
+NEW = ["table_tennis_ball", "tennis_ball"]
+"""The repertoire beyond the can and the phone (their verdicts without the bisections)."""
 
 
 @pytest.fixture(scope="module")
@@ -64,7 +70,7 @@ def can_scene(hand):
 
 
 def test_scenarios_and_objects_ship_as_data():
-    assert scenario_names() == ["can", "phone"]
+    assert scenario_names() == ["can", "phone", "table_tennis_ball", "tennis_ball"]
     for name in scenario_names():
         text = resources.files("mjhand.grasps").joinpath(f"{name}.toml").read_text("utf-8")
         assert tomllib.loads(text)["name"] == name
@@ -190,7 +196,7 @@ def test_same_inputs_same_json(can_scene):
 @pytest.mark.parametrize(
     "kwargs, match",
     [
-        ({"names": ["cup"]}, "'cup' does not exist; available: can, phone"),
+        ({"names": ["cup"]}, "'cup' does not exist; available: can, phone, table_tennis_ball"),
         ({"force_scale": 0.0}, "force scale 0.0"),
         ({"force_scale": float("nan")}, "force scale nan"),
         ({"force_scale": -1.0}, "force scale -1.0"),
@@ -290,3 +296,191 @@ def test_committed_grasp_render_matches_a_fresh_one(can_scene):
     assert_no_drift(
         committed, held_image(can_scene), "renders/grasps drifted: mjhand grasp --renders"
     )
+
+
+# --------------------------------------------------------------------------------------
+# The repertoire: more objects, the chains each grasp names, epsilon and volume.
+
+
+@pytest.fixture(scope="module")
+def repertoire(hand):
+    """The new scenarios at the stated limits, without the bisections (a few seconds)."""
+    return {name: check_grasp(hand, name, torque_margin=False) for name in NEW}
+
+
+@pytest.mark.parametrize("name", NEW)
+def test_the_repertoire_is_held_by_the_chains_it_names(repertoire, name):
+    """Each new grasp holds through lift, hold and shake, every chain its scenario requires
+    presses on the object and none it forbids does. Mutation checked: ``_hand_forces``
+    counting every contact on the thumb fails the per-chain counts."""
+    r = repertoire[name]
+    s = load_scenario(name)
+    d = r.as_dict()
+    assert r.passed and r.held, r.failure
+    assert set(d) == KEYS
+    assert s.required and "thumb" in s.required
+    for chain in s.required:
+        assert d["per_finger_force_n"][chain] > 0.05 and d["contacts_per_chain"][chain] >= 1
+    for chain in s.forbidden:
+        assert d["per_finger_force_n"][chain] <= 0.05, chain
+    assert sum(d["contacts_per_chain"].values()) == d["contacts"]
+    assert d["warnings"] == {}
+
+
+def test_the_thumb_pinches_the_table_tennis_ball_with_its_pad(repertoire):
+    """Pad opposition: the thumb's distal pad (palmar side) and the index, nothing else.
+    Mutation checked: thumb_curl closed to 50 deg (the distal phalanx's back on the ball)."""
+    d = repertoire["table_tennis_ball"].as_dict()
+    assert [c["link"] for c in d["thumb_contacts"]] == ["thumb_distal"]
+    assert all(c["thumb_contact_side"] == "palmar" for c in d["thumb_contacts"])
+    assert {c for c, n in d["contacts_per_chain"].items() if n} == {"thumb", "index"}
+
+
+def test_epsilon_and_volume_of_the_held_grasps(results, repertoire):
+    """Every held grasp with three or more contacts is in force closure (epsilon L1 and
+    volume > 0); the two-pad pinch of the table-tennis ball is not, and cannot be: two point
+    contacts with friction resist no torque about the line through them (MuJoCo's
+    torsional friction, condim 4, holds it; the metric has no such term). epsilon_linf is
+    reported up to three contacts, ``None`` beyond. Mutation checked: the quality computed
+    with ``touching`` set to the object's own geoms (no contact kept) gives 0 for all."""
+    for name, r in {**results, **repertoire}.items():
+        q = r.as_dict()["quality"]
+        assert r.held, name
+        if name == "table_tennis_ball":
+            assert q["contacts"] == 2 and q["epsilon_l1"] == 0 and q["volume"] == 0
+            continue
+        assert q["contacts"] >= 3 and q["force_closure"], (name, q)
+        assert q["epsilon_l1"] > 0 and q["volume"] > 0, (name, q)
+        if q["contacts"] > 3:
+            assert q["epsilon_linf"] is None
+        else:
+            assert q["epsilon_linf"] >= q["epsilon_l1"]
+
+
+def test_the_ball_touched_by_the_index_alone(hand):
+    """Negative control: the tennis ball with the thumb left flat and only the index closing
+    has no force closure (epsilon and volume 0) and fails, the failure naming the thumb.
+    Mutation checked: ``chain_failure`` skipping the required chains leaves a failure that
+    names only the slip."""
+    s = load_scenario("tennis_ball")
+    close = {a: (s.close["index"] if a == "index" else 0.0) for a in s.close}
+    preshape = {a: 0.0 for a in s.preshape}
+    r = simulate(build_scene(hand, replace(s, preshape=preshape, close=close)), with_quality=True)
+    assert r.quality.epsilon_l1 == 0 and r.quality.volume == 0
+    assert 0 < r.quality.contacts, "the index touches the ball"
+    assert not r.passed and "the thumb does not touch the object" in r.failure
+
+
+def test_a_grasp_held_by_a_forbidden_chain_fails(hand):
+    """The pinch held all the same, but with the index forbidden (as a palm is in a precision
+    grasp) the check fails, naming it, and still says it held. Mutation checked: ``passed``
+    taken from the protocol alone (``held``) passes it."""
+    s = load_scenario("table_tennis_ball")
+    r = simulate(build_scene(hand, replace(s, required=("thumb",), forbidden=("index",))))
+    assert r.held and not r.passed
+    assert r.failure.startswith("the index touches the object")
+
+
+def test_min_torques_of_the_tennis_ball(hand, spec):
+    """The torque bisection on one new scenario (the others share its code): the per-actuator
+    minima lie below the limits and hold all together. Mutation checked: the bisection
+    returning the bracket's lower end (``lo``) reports a set that slips."""
+    r = check_grasp(hand, "tennis_ball")
+    assert r.passed and 0 < r.min_force_scale < 1
+    scene = build_scene(hand, load_scenario("tennis_ball"))
+    scales = np.array([r.min_torque_nm[a] for a in ACTUATOR_NAMES]) / scene.force_limits
+    assert all(0 < t < spec.actuators.force_limit_nm[a] for a, t in r.min_torque_nm.items())
+    assert simulate(scene, scales).passed
+
+
+@pytest.mark.parametrize(
+    "contacts, match",
+    [
+        ({"required": ["thumb", "pinky"]}, r"contacts.required: 'pinky': accepted: index, "),
+        ({"required": "thumb"}, r"contacts.required = 'thumb': expected a list"),
+        ({"requird": ["thumb"]}, r"contacts.requird: unknown key; accepted: required, forbidden"),
+        ({"required": ["palm"], "forbidden": ["palm"]}, r"contacts: palm both required"),
+        ("thumb", r"contacts = 'thumb': expected a table"),
+    ],
+)
+def test_bad_contacts_table_is_one_line_naming_the_field(contacts, match):
+    """Mutation checked: the chain names left unchecked lets 'pinky' through."""
+    text = resources.files("mjhand.grasps").joinpath("phone.toml").read_text("utf-8")
+    data = tomllib.loads(text)
+    data["contacts"] = contacts
+    with pytest.raises(GraspError, match=match) as info:
+        parse_scenario(data, "phone")
+    assert "\n" not in str(info.value)
+
+
+@pytest.mark.parametrize(
+    "base, match",
+    [
+        (["0", "0", "0", "200"], "--thumb-base 0 0 0 200: thumb base theta_z = 200.0: accepted"),
+        (["nan", "2", "-5", "45"], "--thumb-base nan 2 -5 45: thumb base x = nan: expected a"),
+    ],
+)
+def test_bad_thumb_base_flag(capsys, base, match):
+    """One line naming the flag, the value and what is accepted; exit 2. Mutation checked:
+    the SpecError passed through unwrapped does not name the flag."""
+    from conftest import run_cli
+
+    status, err = run_cli(["grasp", "--all", "--no-margin", "--thumb-base", *base], capsys)
+    assert status == 2
+    assert match in err and err.count("\n") == 1
+
+
+def test_the_repertoire_on_another_thumb_base(spec):
+    """``--thumb-base`` runs the scenarios on another base: the phone's pad lands elsewhere
+    and its forces change. Mutation checked: ``run_grasps`` building the default hand
+    whatever the spec gives the same forces."""
+    (a,) = run_grasps(spec, ["phone"], torque_margin=False)
+    (b,) = run_grasps(spec.with_thumb_base(10.0, 2.0, -5.0, 50.0), ["phone"], torque_margin=False)
+    assert a.per_finger_force_n != b.per_finger_force_n
+
+
+def _shell(m, outer, inner):
+    return 0.4 * m * (outer**5 - inner**5) / (outer**3 - inner**3)
+
+
+@pytest.mark.parametrize(
+    "name, mass, inertia, size",
+    [
+        ("tennis_ball", 0.058, [_shell(0.058, 0.0335, 0.030)] * 3, [0.0335]),
+        ("table_tennis_ball", 0.0027, [_shell(0.0027, 0.020, 0.0196)] * 3, [0.020]),
+        (
+            "marker",
+            0.015,
+            [0.015 * (3 * 0.006**2 + 0.13**2) / 12] * 2 + [0.015 * 0.006**2 / 2],
+            [0.006, 0.065],
+        ),
+        (
+            "card",
+            0.005,
+            0.005
+            / 12
+            * np.array([0.054**2 + 0.00076**2, 0.0856**2 + 0.00076**2, 0.0856**2 + 0.054**2]),
+            [0.0428, 0.02699, 0.00038],
+        ),
+    ],
+)
+def test_new_objects_have_their_stated_size_and_mass(name, mass, inertia, size):
+    """Each object's file states its real size and mass; the inertia is recomputed here.
+    Mutation checked: the tennis ball's inertia as a solid sphere (2/5 m R^2)."""
+    m, ipos, got = _inertia_of(name)
+    assert m == pytest.approx(mass)
+    np.testing.assert_allclose(ipos, 0, atol=1e-9)
+    np.testing.assert_allclose(got, inertia, rtol=2e-3)
+    model = mujoco.MjModel.from_xml_string(object_xml(name))
+    np.testing.assert_allclose(model.geom("collision").size[: len(size)], size, atol=1e-9)
+
+
+@pytest.mark.parametrize("name", NEW)
+def test_committed_repertoire_renders_match_fresh_ones(hand, name):
+    """renders/grasps/<name>.png is what this code draws (end of the hold): the same guard
+    as the can's (a changed scene, pose or camera drifts)."""
+    from mjhand.grasp import held_image
+
+    committed = iio.imread(REPO / "renders" / "grasps" / f"{name}.png")
+    scene = build_scene(hand, load_scenario(name))
+    assert_no_drift(committed, held_image(scene), "renders/grasps drifted: mjhand grasp --renders")

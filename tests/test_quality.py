@@ -340,3 +340,13 @@ def test_from_mujoco_leaves_out_contacts_within_the_margin():
     assert data.ncon == 4 and int(np.sum(data.contact.dist[:4] > 0)) == 3
     assert len(object_contacts(model, data, body).positions) == 1
     assert from_mujoco(model, data, body) == GraspQuality(0.0, 0.0, 0.0, 1)
+
+
+def test_from_mujoco_keeps_only_the_contacts_with_the_geoms_it_is_given():
+    """``touching`` leaves out the other contacts (in a grasp scene: the table under the
+    object). Mutation checked: the mask inverted keeps the others instead."""
+    model, data, body = _forward(touching=4)
+    fingers = [mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"finger{k}") for k in (0, 1)]
+    assert from_mujoco(model, data, body, touching=fingers).contacts == 2
+    assert from_mujoco(model, data, body, touching=[]) == GraspQuality(0.0, 0.0, 0.0, 0)
+    assert from_mujoco(model, data, body, touching=range(model.ngeom)).contacts == 4

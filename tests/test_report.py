@@ -17,6 +17,7 @@ from mjhand.gestures import GestureSolver, load_library
 from mjhand.grasp import GraspResult
 from mjhand.kapandji import run_kapandji, thumb_base_of
 from mjhand.opposability import thumb_opposability
+from mjhand.quality import GraspQuality
 from mjhand.spec import ACTUATOR_NAMES
 from mjhand.units import mm_from_m
 
@@ -64,6 +65,9 @@ def _grasps() -> list[dict]:
         failure=None,
         min_force_scale=0.3125,
         min_torque_nm=dict(zip(ACTUATOR_NAMES, np.linspace(0.05, 0.4, 7).tolist(), strict=True)),
+        held=True,
+        per_chain_contacts={"index": 1, "middle": 1, "ring": 1, "little": 1, "thumb": 3},
+        quality=GraspQuality(0.2508, None, 2.3795, 7),
     )
     dropped = GraspResult(
         object="phone",
@@ -275,6 +279,11 @@ def test_the_report_shows_every_section_link_and_number(summary, tmp_path):
         "toi.rsd_percent",
         "toi.per_finger_mm3.little",
         "grasps.0.max_slip_mm",
+        "grasps.0.held",
+        "grasps.0.quality.epsilon_l1",
+        "grasps.0.quality.epsilon_linf",
+        "grasps.0.quality.volume",
+        "grasps.0.contacts_per_chain.thumb",
         "grasps.0.min_torque_nm.thumb_curl",
         "grasps.1.failure",
         "gestures.1.dynamic.settle_s",
