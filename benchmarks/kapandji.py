@@ -111,14 +111,18 @@ def reference(bases: int) -> None:
     t_se = sum(r["seconds", True] for r in with_home)
     print(f"reference set: the paper's base and {bases} bases (seed {REFERENCE_SEED})")
     print(f"bases with a home pose: {len(with_home)} of {len(results)}")
-    print(f"targets: {16 * len(with_home)}; reached unseeded "
-          f"{sum(r['reached'][False] for r in with_home)}, seeded "
-          f"{sum(r['reached'][True] for r in with_home)}")
+    print(
+        f"targets: {16 * len(with_home)}; reached unseeded "
+        f"{sum(r['reached'][False] for r in with_home)}, seeded "
+        f"{sum(r['reached'][True] for r in with_home)}"
+    )
     print(f"reached by the unseeded solver, lost by the seeded one: {lost}")
     print(f"reached only by the seeded one: {gained}, of which pass the replay: {replayed}")
     print(f"paper's base: {results[0].get('reached')}")
-    print(f"solver time over these bases: unseeded {t_un:.1f} s, seeded {t_se:.1f} s "
-          f"({t_un / max(t_se, 1e-9):.1f}x); wall {time.perf_counter() - began:.0f} s")
+    print(
+        f"solver time over these bases: unseeded {t_un:.1f} s, seeded {t_se:.1f} s "
+        f"({t_un / max(t_se, 1e-9):.1f}x); wall {time.perf_counter() - began:.0f} s"
+    )
     for r in with_home:
         if r["lost"]:
             print(f"  LOST at base {r['base']}: {', '.join(r['lost'])}")

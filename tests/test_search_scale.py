@@ -164,3 +164,32 @@ def test_a_dask_worker_killed_mid_search_loses_and_repeats_nothing(spec, tmp_pat
     assert {submitted[key] for key in in_flight if key in submitted} <= set(taken)
     write_search(result, tmp_path)
     assert same_search_outputs(reference[0], tmp_path)
+
+
+def test_the_optimisers_best_is_within_1_percent_of_the_grids(spec, reference):
+    """Differential evolution over the small space's box, on the pads test, finds a base
+    whose TOI is at least 99 % of the grid's best (it may beat it: the box is continuous)
+    and that passes the test; and it optimises: its last generation's passing bases have a
+    higher mean TOI than its first's (random) ones.
+
+    Mutation checked: the optimiser minimising +TOI for feasible bases (the sign of its
+    objective flipped) fails the second assertion; the first alone it passes (the grid of
+    the small space is coarse, and a random population already comes within 1 %).
+    """
+    from mjhand.optimiser import run_optimiser
+
+    grid = reference[1].best
+    population = 5
+    result = run_optimiser(
+        spec, parse_space(SMALL_SPACE), seed=0, generations=6, population=population, **PADS
+    )
+    assert result.best is not None and result.best.passed
+    assert result.best.toi >= 0.99 * grid.toi, (result.best.base, result.best.toi, grid.toi)
+    size = population * 4  # individuals per generation (4 dimensions)
+
+    def mean_toi(rows):
+        passing = [r.toi for r in rows if r.passed]
+        assert passing, "a generation without a passing base"
+        return sum(passing) / len(passing)
+
+    assert mean_toi(result.rows[-size:]) > mean_toi(result.rows[:size])
