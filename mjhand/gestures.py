@@ -600,7 +600,7 @@ def play_sequence(
     adr = m.jnt_qposadr[m.actuator_trnid[:, 0]]
     frames: list[np.ndarray] = []
     frame_dt = 1.0 / sequence.fps
-    renderer = Renderer(m, *size) if render else None
+    renderer = Renderer(m, *size, video=True) if render else None
     t, next_frame = 0.0, 0.0
     step_errors = []
     unstable = None

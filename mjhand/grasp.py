@@ -38,6 +38,7 @@ holds all together.
 
 from __future__ import annotations
 
+import copy
 import math
 import tomllib
 from collections.abc import Callable
@@ -142,7 +143,9 @@ THUMB_SIDES = ("palmar", "dorsal", "lateral")
 """The values of a thumb contact's ``thumb_contact_side``."""
 
 VIDEO_SIZE = (480, 360)
-VIDEO_FPS = 30
+VIDEO_FPS = 15
+"""Frames per simulated second of a grasp video: 7.5 a period of the 2 Hz shake. Each frame
+costs a CPU render (about 0.1 s here, see :data:`mjhand.render.VIDEO_SAMPLES`)."""
 IMAGE_SIZE = (640, 480)
 _PREFIX = "hand/"
 _OBJECT_PREFIX = "object/"
@@ -1254,7 +1257,7 @@ def _with_video(scene: Scene, force_scale: float, path: Path) -> GraspResult:
     if path.suffix.lower() != ".mp4":
         raise GraspError(f"video {path}: accepted: a file name ending in .mp4")
     width, height = VIDEO_SIZE
-    with Renderer(scene.model, width, height) as renderer, atomic_path(path) as tmp:
+    with Renderer(scene.model, width, height, video=True) as renderer, atomic_path(path) as tmp:
         writer = imageio.get_writer(
             tmp,
             format="FFMPEG",
@@ -1283,7 +1286,7 @@ def held_image(scene: Scene, camera: str = "closeup", size=IMAGE_SIZE) -> np.nda
     from mjhand.render import Renderer
 
     held: list[np.ndarray] = []
-    latest: list[np.ndarray] = []
+    latest: list[mujoco.MjData] = []
     seen = [0]
     hold_end = phases(scene.scenario)[[p.name for p in phases(scene.scenario)].index("hold")].end
     with Renderer(scene.model, *size) as renderer:
@@ -1296,14 +1299,14 @@ def held_image(scene: Scene, camera: str = "closeup", size=IMAGE_SIZE) -> np.nda
                 return
             seen[0] += 1
             if seen[0] % 10 == 0:  # 5 a second: the moment of a failure, roughly
-                latest[:] = [renderer.render(data, camera)]
+                latest[:] = [copy.copy(data)]  # rendered only if the check fails
 
         simulate(scene, on_frame=grab, fps=50.0)
-    if held:
-        return held[0]
-    if not latest:
-        raise GraspError(f"grasp {scene.scenario.name}: the check failed at once")
-    return latest[0]
+        if held:
+            return held[0]
+        if not latest:
+            raise GraspError(f"grasp {scene.scenario.name}: the check failed at once")
+        return renderer.render(latest[0], camera)
 
 
 def write_grasp_renders(

@@ -20,21 +20,38 @@ from mjhand.io import atomic_path
 _MARKER_RGBA = np.array([0.95, 0.1, 0.1, 1.0], dtype=np.float32)
 
 
+VIDEO_SHADOW_SIZE = 1024
+"""Shadow map of video frames [px] (stills: the model's, 4096)."""
+VIDEO_SAMPLES = 0
+"""Multisampling of video frames (stills: the model's, 4x). On the CPU (Mesa) a 4096 shadow
+map and 4x multisampling make a 480 x 360 frame cost about 0.4 s, against 0.1 s without:
+a grasp video of 320 frames took minutes."""
+
+
 class Renderer:
     """Renders named cameras of one model; reuse it for many frames (the GL context is kept).
 
     Args:
         model: the compiled model; its off-screen buffer is enlarged if needed.
         width, height: image size [px].
+        video: frames for a video: a smaller shadow map and no multisampling
+            (:data:`VIDEO_SHADOW_SIZE`, :data:`VIDEO_SAMPLES`); the model keeps its own.
     """
 
-    def __init__(self, model: mujoco.MjModel, width: int = 640, height: int = 480):
+    def __init__(
+        self, model: mujoco.MjModel, width: int = 640, height: int = 480, video: bool = False
+    ):
         if width < 1 or height < 1 or width > 8192 or height > 8192:
             raise RenderError(f"image size {width}x{height}: accepted 1..8192 px per side")
         model.vis.global_.offwidth = max(model.vis.global_.offwidth, width)
         model.vis.global_.offheight = max(model.vis.global_.offheight, height)
         self.model = model
+        quality = model.vis.quality
+        kept = (quality.shadowsize, quality.offsamples)
+        if video:
+            quality.shadowsize, quality.offsamples = VIDEO_SHADOW_SIZE, VIDEO_SAMPLES
         try:
+            # The GL context reads the quality settings once, here.
             self._renderer = mujoco.Renderer(model, height=height, width=width)
         except Exception as exc:  # GL back ends fail in many ways; all mean the same here.
             backend = os.environ.get("MUJOCO_GL", "(unset)")
@@ -42,6 +59,8 @@ class Renderer:
                 f"off-screen rendering failed with MUJOCO_GL={backend}: {exc}; "
                 "install EGL (Debian: libegl1 libgl1-mesa-dri) or set MUJOCO_GL=osmesa"
             ) from None
+        finally:
+            quality.shadowsize, quality.offsamples = kept
 
     def camera_id(self, name: str) -> int:
         camera = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_CAMERA, name)

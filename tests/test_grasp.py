@@ -484,3 +484,46 @@ def test_committed_repertoire_renders_match_fresh_ones(hand, name):
     committed = iio.imread(REPO / "renders" / "grasps" / f"{name}.png")
     scene = build_scene(hand, load_scenario(name))
     assert_no_drift(committed, held_image(scene), "renders/grasps drifted: mjhand grasp --renders")
+
+
+def test_mug_has_its_stated_size_mass_and_handle():
+    """The mug (no scenario yet): 80 mm x 95 mm, 300 g of uniform stoneware as a wall, a
+    bottom and a handle of three rods; its inertia (with the handle's Ixz) recomputed here
+    from the parts, and the handle's opening (25 x 70 mm) from its geoms. Mutation checked:
+    the inertia of the body alone (the handle's 27.5 g dropped, COM on the axis) fails."""
+    rho = 0.300 / (
+        np.pi * (0.04**2 - 0.036**2) * 0.095
+        + np.pi * 0.036**2 * 0.006
+        + np.pi * 0.005**2 * (0.080 + 2 * 0.034)
+    )
+
+    def rod(r, h, pos, axis, ri=0.0):
+        m = rho * np.pi * (r * r - ri * ri) * h
+        a, t = m * (r * r + ri * ri) / 2, m * (3 * (r * r + ri * ri) + h * h) / 12
+        return m, np.array(pos), np.diag([t, t, a] if axis == "z" else [a, t, t])
+
+    parts = [
+        rod(0.040, 0.095, [0, 0, 0], "z", 0.036),
+        rod(0.036, 0.006, [0, 0, -0.0445], "z"),
+        rod(0.005, 0.080, [0.070, 0, 0], "z"),
+        rod(0.005, 0.034, [0.053, 0, 0.040], "x"),
+        rod(0.005, 0.034, [0.053, 0, -0.040], "x"),
+    ]
+    mass = sum(m for m, _, _ in parts)
+    com = sum(m * p for m, p, _ in parts) / mass
+    inertia = sum(
+        i + m * ((p - com) @ (p - com) * np.eye(3) - np.outer(p - com, p - com))
+        for m, p, i in parts
+    )
+    model = mujoco.MjModel.from_xml_string(object_xml("mug"))
+    body = model.body("object")
+    assert body.mass[0] == pytest.approx(0.300) and mass == pytest.approx(0.300)
+    np.testing.assert_allclose(body.ipos, com, atol=1e-6)
+    R = np.zeros(9)
+    mujoco.mju_quat2Mat(R, body.iquat)
+    R = R.reshape(3, 3)
+    np.testing.assert_allclose(R @ np.diag(body.inertia) @ R.T, inertia, atol=2e-7)
+    np.testing.assert_allclose(model.geom("collision").size[:2], [0.040, 0.0475], atol=1e-9)
+    bar, top = model.geom("handle_bar"), model.geom("handle_top")
+    assert bar.pos[0] - bar.size[0] - 0.040 == pytest.approx(0.025)
+    assert 2 * (top.pos[2] - top.size[0]) == pytest.approx(0.070)
