@@ -142,6 +142,11 @@ def _parser() -> argparse.ArgumentParser:
         "(default 60: mjhand.design.DEFAULT_BUDGET)",
     )
     design.add_argument("--workers", type=int, help="local processes (default: all cores)")
+    design.add_argument(
+        "--no-videos",
+        action="store_true",
+        help="skip the grasp and gesture-sequence videos (the images are kept)",
+    )
     design.add_argument("--fresh", action="store_true", help=FRESH_HELP)
     design.set_defaults(run=_design)
 
@@ -444,6 +449,7 @@ def _design(args: argparse.Namespace) -> int:
     options = DesignOptions(
         space=load_space(args.space) if args.space is not None else None,
         workers=args.workers,
+        videos=not args.no_videos,
     )
     if args.budget is not None:
         options.budget = args.budget

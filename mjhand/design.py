@@ -82,6 +82,9 @@ class DesignOptions:
     tol_mm: float = 1.0
     eps_mm: float = 0.5
     seed: int = 0
+    videos: bool = True
+    """Render the grasp videos and the gesture sequences' MP4 and GIF (frames render on the
+    CPU: most of those stages' time); without, the images only."""
     torque_margins: bool = True
     """Bisect each grasp's force limits for the smallest torques that hold (most of the
     grasp stage's time); without, each grasp is checked at the stated limits only."""
@@ -224,7 +227,9 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
         solver = GestureSolver(hand.compile(scene=False))
         gestures, sequences = load_library(solver.model)
         checks = [solver.check(g) for g in gestures.values()]
-        write_gesture_renders(solver, gestures, sequences, out / "gestures")
+        write_gesture_renders(
+            solver, gestures, sequences if options.videos else {}, out / "gestures"
+        )
         summary["gestures"] = [c.as_dict() for c in checks]
         summary["images"]["gesture_gallery"] = "gestures/gallery.png"
         options.log(f"  {sum(c.reachable for c in checks)}/{len(checks)} reachable")
@@ -234,7 +239,10 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
 
         # One scenario per worker: each check bisects its torques (dozens of simulations),
         # then renders its image and video.
-        tasks = [(spec, name, out / "grasps", options.torque_margins) for name in scenario_names()]
+        tasks = [
+            (spec, name, out / "grasps", options.torque_margins, options.videos)
+            for name in scenario_names()
+        ]
         grasps = list(runner.imap(_grasp, tasks))
         summary["grasps"] = [g.as_dict() for g in grasps]
         summary["images"]["grasps"] = {g.object: f"grasps/{g.object}.png" for g in grasps}
@@ -260,12 +268,12 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
     return summary
 
 
-def _grasp(task: tuple[HandSpec, str, Path, bool]):
+def _grasp(task: tuple[HandSpec, str, Path, bool, bool]):
     from mjhand.grasp import check_grasp, write_grasp_renders
 
-    spec, name, out_dir, torque_margins = task
+    spec, name, out_dir, torque_margins, videos = task
     result = check_grasp(spec, name, torque_margin=torque_margins)
-    write_grasp_renders(spec, out_dir, [name])
+    write_grasp_renders(spec, out_dir, [name], videos=videos)
     return result
 
 

@@ -1310,10 +1310,10 @@ def held_image(scene: Scene, camera: str = "closeup", size=IMAGE_SIZE) -> np.nda
 
 
 def write_grasp_renders(
-    spec: HandSpec, out_dir: Path, names: list[str] | None = None
+    spec: HandSpec, out_dir: Path, names: list[str] | None = None, videos: bool = True
 ) -> list[Path]:
-    """Write ``<name>.png`` (held, end of the hold) and ``<name>.mp4`` per scenario (all, or
-    ``names``)."""
+    """Write ``<name>.png`` (held, end of the hold) and ``<name>.mp4`` (unless not
+    ``videos``) per scenario (all, or ``names``)."""
     from mjhand.render import write_png
 
     out_dir = Path(out_dir)
@@ -1322,6 +1322,7 @@ def write_grasp_renders(
     for name in names or scenario_names():
         scene = build_scene(hand, load_scenario(name))
         written.append(write_png(held_image(scene), out_dir / f"{name}.png"))
-        _with_video(scene, 1.0, out_dir / f"{name}.mp4")
-        written.append(out_dir / f"{name}.mp4")
+        if videos:
+            _with_video(scene, 1.0, out_dir / f"{name}.mp4")
+            written.append(out_dir / f"{name}.mp4")
     return written

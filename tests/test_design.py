@@ -22,9 +22,15 @@ theta_deg = { min = 45.0, max = 45.0, step = 5.0 }
 
 
 def _options(lines):
-    # The grasps' torque bisections are tested in test_grasp; here they would only cost time.
+    # The grasps' torque bisections and the videos are tested in test_grasp and
+    # test_gestures; here they would only cost time.
     return DesignOptions(
-        space=parse_space(TINY), budget=2, workers=1, torque_margins=False, log=lines.append
+        space=parse_space(TINY),
+        budget=2,
+        workers=2,
+        torque_margins=False,
+        videos=False,
+        log=lines.append,
     )
 
 
