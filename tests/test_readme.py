@@ -97,9 +97,9 @@ def test_readme_kapandji_figures_are_the_measured_ones(default_kapandji):
         stated = table[t.finger][positions.index(t.position)]
         assert abs(stated - t.error_mm) <= 0.005 + 1e-9, (t.site, stated, t.error_mm)
     errors = [t.error_mm for t in result.targets]
-    assert "errors 0.01 to 0.32 mm, smallest distance -0.44 mm" in text
-    assert 0.005 <= min(errors) and max(errors) < 0.325
-    assert f"{min(t.min_distance_mm for t in result.targets):.2f}" == "-0.44"
+    assert "errors 0.02 to 0.30 mm, smallest distance -0.45 mm" in text
+    assert 0.015 <= min(errors) and max(errors) < 0.305
+    assert f"{min(t.min_distance_mm for t in result.targets):.2f}" == "-0.45"
     assert "the opposed finger flexed 0 to 41 deg" in text
     flexion = [t.q_finger_deg for t in result.targets]
     assert min(flexion) >= 0.0 and round(max(flexion)) == 41
