@@ -15,8 +15,8 @@ Stages, each timed and each printed as one line (a bar on the long ones):
 5. **opposability** - TOI and sigma_r;
 6. **gestures** - every gesture checked, rendered, and the sequences played
    (``DIR/gestures``);
-7. **grasps** - the can and the phone, their smallest torques, images and videos
-   (``DIR/grasps``);
+7. **grasps** - every grasp scenario, its smallest torques, its image and video
+   (``DIR/grasps``; ``videos=False`` skips the videos);
 8. **report** - ``DIR/summary.json`` and ``DIR/report/index.html`` (:mod:`mjhand.report`),
    written atomically at the very end: an interrupted run leaves the previous report or
    none, never half of one.
