@@ -218,7 +218,8 @@ class ContactIK:
         self._configuration = mink.Configuration(model)
         self._verify_data = mujoco.MjData(model)
         self.scratch = mujoco.MjData(model)
-        """A ``MjData`` callers may use for their own kinematics (nothing here reads it)."""
+        """A ``MjData`` for kinematics of the moment (the seeds' start pose; callers may use
+        it between solves)."""
         self._limits: dict[str | None, mink.CollisionAvoidanceLimit] = {}
 
     # -- checks --------------------------------------------------------------------------
@@ -317,7 +318,7 @@ class ContactIK:
     def _seeded(self, given, finger, target, thumb_site):
         """The clear candidates of :class:`SeedTable`, nearest first."""
         model = self.model
-        data = self._probe.data
+        data = self.scratch
         data.qpos[:] = given
         mujoco.mj_kinematics(model, data)
         if self._seeds is None:

@@ -366,7 +366,7 @@ def _solve(
 
     paper = None
     if position in POSITIONS:
-        paper = _paper_criterion(ik, model, q, finger, position, check.error)
+        paper = _paper_criterion(ik, q, finger, position, check.error)
     return TargetResult(
         finger=finger or "palm",
         position=position,
@@ -385,14 +385,13 @@ def _solve(
 
 def _paper_criterion(
     ik: ContactIK,
-    model: mujoco.MjModel,
     q: np.ndarray,
     finger: str,
     position: str,
     error: float,
 ) -> PaperCriterion:
     """The paper's sphere check at pose ``q`` (see :class:`PaperCriterion`)."""
-    data = ik.scratch
+    model, data = ik.model, ik.scratch
     data.qpos[:] = q
     mujoco.mj_kinematics(model, data)
     thumb_center, r_t = _cap_sphere(model, data, "thumb_distal")

@@ -28,7 +28,7 @@ def _skew(axis: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
 
-def _times(rot: np.ndarray, matrix: np.ndarray) -> np.ndarray:
+def times(rot: np.ndarray, matrix: np.ndarray) -> np.ndarray:
     """``rot @ matrix`` for a stack ``rot`` (N, 3, 3) and one ``matrix`` (3, 3) or (3,).
 
     As one (3N x 3) matrix product, far faster than N small ones.
@@ -72,12 +72,23 @@ def site_positions(
         for link, (rot, pos) in zip(chain.links, link_frames(chain, q[:, columns]), strict=True):
             for site in link.sites:
                 if site.name in wanted:
-                    out[site.name] = pos + _times(rot, site.pos)
+                    out[site.name] = pos + times(rot, site.pos)
     if frame == "world":
         out = {name: p @ MOUNT_ROT.T + MOUNT_POS for name, p in out.items()}
     if single:
         out = {name: p[0] for name, p in out.items()}
     return out
+
+
+def turned(rot: np.ndarray, axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
+    """Frames ``rot`` (N, 3, 3) turned by ``angles`` (N,) [rad] about their own unit ``axis``:
+    R @ Rodrigues(a, q) = R + sin q (R K) + (1 - cos q) (R K^2), K = [a]x."""
+    k = _skew(axis)
+    return (
+        rot
+        + np.sin(angles)[:, None, None] * times(rot, k)
+        + (1.0 - np.cos(angles))[:, None, None] * times(rot, k @ k)
+    )
 
 
 def link_frames(chain: Chain, q: np.ndarray) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -93,17 +104,10 @@ def link_frames(chain: Chain, q: np.ndarray) -> list[tuple[np.ndarray, np.ndarra
     frames = []
     column = 0
     for link in chain.links:
-        pos = pos + _times(rot, link.pos)
-        rot = _times(rot, link.rot)
+        pos = pos + times(rot, link.pos)
+        rot = times(rot, link.rot)
         for joint in link.joints:
-            # R @ Rodrigues(a, q) = R + sin q (R K) + (1 - cos q) (R K^2), K = [a]x
-            k = _skew(joint.axis)
-            angle = q[:, column]
-            rot = (
-                rot
-                + np.sin(angle)[:, None, None] * _times(rot, k)
-                + (1.0 - np.cos(angle))[:, None, None] * _times(rot, k @ k)
-            )
+            rot = turned(rot, joint.axis, q[:, column])
             column += 1
         frames.append((rot, pos))
     return frames
@@ -182,7 +186,7 @@ def grid_points(
     )
     if link == 0 or crosses or first == len(names):
         rot, pos = link_frames(chain, q)[link]
-        return pos + _times(rot, point), samples
+        return pos + times(rot, point), samples
     leaders = [k for k, name in enumerate(names) if name not in followers]
     outer = int(np.prod([samples[k] for k in leaders if k >= first]))
     # The grid runs the first link's DoFs slowest: rows a * outer + b.
@@ -194,6 +198,6 @@ def grid_points(
     frames = link_frames(chain, zero)
     base_rot, base_pos = frames[0][0][0], frames[0][1][0]
     rot, pos = frames[link]
-    local = (pos + _times(rot, point) - base_pos) @ base_rot  # in the first link's frame
+    local = (pos + times(rot, point) - base_pos) @ base_rot  # in the first link's frame
     points = pos0[:, None, :] + np.einsum("aij,bj->abi", rot0, local)
     return points.reshape(-1, 3), samples

@@ -21,7 +21,7 @@ import mujoco
 import numpy as np
 from scipy.spatial import cKDTree
 
-from mjhand.kinematics import _skew, _times
+from mjhand.kinematics import times, turned
 from mjhand.targets import TargetPoint, crease_point
 
 THUMB_STEP_DEG = 5.0
@@ -101,23 +101,16 @@ def body_frames(
         prot, ppos = frames.get(int(model.body_parentid[body]), parent_frame)
         local = np.zeros(9)
         mujoco.mju_quat2Mat(local, model.body_quat[body])
-        rot = _times(prot, local.reshape(3, 3))
-        pos = ppos + _times(prot, model.body_pos[body])
+        rot = times(prot, local.reshape(3, 3))
+        pos = ppos + times(prot, model.body_pos[body])
         for k, joint in enumerate(joints):
             if model.jnt_bodyid[joint] != body:
                 continue
-            # A hinge through ``anchor`` (body frame): x -> anchor + R(a, q) (x - anchor),
-            # with R_body R(a, q) = R_body + sin q (R_body K) + (1 - cos q) (R_body K^2).
+            # A hinge through ``anchor`` (body frame): x -> anchor + R(a, q) (x - anchor).
             anchor = model.jnt_pos[joint]
-            before = _times(rot, anchor)
-            skew = _skew(model.jnt_axis[joint])
-            angle = q[:, k][:, None, None]
-            rot = (
-                rot
-                + np.sin(angle) * _times(rot, skew)
-                + (1.0 - np.cos(angle)) * _times(rot, skew @ skew)
-            )
-            pos = pos + before - _times(rot, anchor)
+            before = times(rot, anchor)
+            rot = turned(rot, model.jnt_axis[joint], q[:, k])
+            pos = pos + before - times(rot, anchor)
         frames[body] = (rot, pos)
     return frames
 
