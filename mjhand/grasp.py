@@ -42,7 +42,7 @@ import copy
 import math
 import tomllib
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -53,8 +53,10 @@ from dm_control import mjcf
 
 from mjhand import quality
 from mjhand.errors import MjhandError
+from mjhand.geometry import HandGeometry
 from mjhand.kinematics import expand_actuated
 from mjhand.model import HandModel, build_model
+from mjhand.pinch import PADS, Pinch, solve_pinch
 from mjhand.spec import ACTUATOR_NAMES, HandSpec
 from mjhand.stability import unstable_reason
 from mjhand.units import m_from_mm, rad_from_deg
@@ -182,6 +184,9 @@ class Scenario:
             ``None``: from the palmar side, behind the fingertips, a little above.
         required: chains (:data:`CHAINS`) that must touch the object, ``[contacts]``.
         forbidden: chains that must not touch it (a precision grasp held by the palm fails).
+        pinch: a pad-to-pad pinch solved on each hand (``[pinch]``); until
+            :func:`resolve_pinch`, ``p_hand_object`` is ``None`` and ``preshape`` and
+            ``close`` hold only the actuators that do not move the pads.
     """
 
     name: str
@@ -200,6 +205,43 @@ class Scenario:
     view: np.ndarray | None = None
     required: tuple[str, ...] = ()
     forbidden: tuple[str, ...] = ()
+    pinch: PinchPlan | None = None
+
+
+@dataclass(frozen=True)
+class PinchPlan:
+    """A scenario's ``[pinch]``: the object between two pads, solved per hand
+    (:func:`mjhand.pinch.solve_pinch`). Offsets [rad] from the solved pinch, per actuator
+    that moves a pad: the preshape opens the pinch, the close presses past it."""
+
+    pads: tuple[str, str]
+    gap: float
+    """The object's width between the pads [m]."""
+    preshape: dict[str, float]
+    close: dict[str, float]
+
+
+def resolve_pinch(s: Scenario, geometry: HandGeometry) -> tuple[Scenario, Pinch | None]:
+    """The scenario made concrete on the hand ``geometry``: its pinch solved, the object's
+    centre and the pads' actuator targets filled in (offsets clipped to the ranges)."""
+    if s.pinch is None:
+        return s, None
+    plan = s.pinch
+    pinch = solve_pinch(geometry, plan.pads, plan.gap, s.close)
+    ranges = {a.name: a.range for a in geometry.actuators}
+
+    def offset(targets: dict[str, float], offsets: dict[str, float]) -> dict[str, float]:
+        moved = {a: float(np.clip(v + offsets[a], *ranges[a])) for a, v in pinch.targets.items()}
+        return {a: {**targets, **moved}[a] for a in ACTUATOR_NAMES}
+
+    resolved = replace(
+        s,
+        p_hand_object=pinch.centre,
+        preshape=offset(s.preshape, plan.preshape),
+        close=offset(s.close, plan.close),
+        pinch=None,
+    )
+    return resolved, pinch
 
 
 def scenario_names() -> list[str]:
@@ -257,9 +299,11 @@ def parse_scenario(data: dict, name: str) -> Scenario:
             return np.column_stack([x, other, np.cross(x, other)])
         return np.column_stack([x, np.cross(other, x), other])
 
-    def targets(value: Any, path: str, extra: tuple[str, ...] = ()) -> dict[str, float]:
-        t = table(value, path, ACTUATOR_NAMES + extra)
-        return {a: rad_from_deg(number(t[a], f"{path}.{a}", -180.0, 180.0)) for a in ACTUATOR_NAMES}
+    def targets(
+        value: Any, path: str, extra: tuple[str, ...] = (), names: tuple[str, ...] = ACTUATOR_NAMES
+    ) -> dict[str, float]:
+        t = table(value, path, names + extra)
+        return {a: rad_from_deg(number(t[a], f"{path}.{a}", -180.0, 180.0)) for a in names}
 
     def chains(value: Any, path: str) -> tuple[str, ...]:
         if not isinstance(value, list) or not all(isinstance(c, str) for c in value):
@@ -270,7 +314,7 @@ def parse_scenario(data: dict, name: str) -> Scenario:
         return tuple(value)
 
     keys = ("name", "description", "object", "support", "hand", "object_pose", "approach")
-    optional = ("view", "contacts")
+    optional = ("view", "contacts", "pinch")
     table(
         {k: v for k, v in data.items() if k not in optional},
         "scenario",
@@ -307,7 +351,24 @@ def parse_scenario(data: dict, name: str) -> Scenario:
     if data["support"] not in ("table", "fixture"):
         raise GraspError(f"{where}: support = {data['support']!r}: accepted: table, fixture")
     hand = table(data["hand"], "hand", ("xaxis", "yaxis"))
-    pose = table(data["object_pose"], "object_pose", ("pos_mm", "xaxis", "zaxis"))
+    plan, moved = None, ()
+    if "pinch" in data:
+        pinch = table(data["pinch"], "pinch", ("pads", "gap_mm", "preshape_deg", "close_deg"))
+        pads = pinch["pads"]
+        if not (isinstance(pads, list) and len(pads) == 2 and all(p in PADS for p in pads)):
+            raise GraspError(f"{where}: pinch.pads = {pads!r}: accepted: two of {', '.join(PADS)}")
+        if pads[0].split("_")[0] == pads[1].split("_")[0]:
+            raise GraspError(f"{where}: pinch.pads = {pads!r}: accepted: pads of two chains")
+        moved = tuple(a for a in ACTUATOR_NAMES if _moves_pad(a, pads))
+        plan = PinchPlan(
+            pads=(pads[0], pads[1]),
+            gap=m_from_mm(number(pinch["gap_mm"], "pinch.gap_mm", 1.0, 200.0)),
+            preshape=targets(pinch["preshape_deg"], "pinch.preshape_deg", names=moved),
+            close=targets(pinch["close_deg"], "pinch.close_deg", names=moved),
+        )
+    rest = tuple(a for a in ACTUATOR_NAMES if a not in moved)
+    pose_keys = ("xaxis", "zaxis") if plan else ("pos_mm", "xaxis", "zaxis")
+    pose = table(data["object_pose"], "object_pose", pose_keys)
     approach = table(data["approach"], "approach", ("start_offset_mm", "duration_s"))
     close = data["close"]
     if not isinstance(close, dict):
@@ -323,7 +384,9 @@ def parse_scenario(data: dict, name: str) -> Scenario:
             "hand",
             other_is_y=True,
         ),
-        p_hand_object=m_from_mm(vector(pose["pos_mm"], "object_pose.pos_mm", 500.0)),
+        p_hand_object=None
+        if plan
+        else m_from_mm(vector(pose["pos_mm"], "object_pose.pos_mm", 500.0)),
         R_hand_object=frame(
             vector(pose["xaxis"], "object_pose.xaxis", 1e3, True),
             vector(pose["zaxis"], "object_pose.zaxis", 1e3, True),
@@ -334,14 +397,20 @@ def parse_scenario(data: dict, name: str) -> Scenario:
             vector(approach["start_offset_mm"], "approach.start_offset_mm", 500.0)
         ),
         approach_time=number(approach["duration_s"], "approach.duration_s", 0.0, 10.0),
-        preshape=targets(data["preshape"], "preshape"),
-        close=targets(close, "close", ("duration_s", "squeeze_s")),
+        preshape=targets(data["preshape"], "preshape", names=rest),
+        close=targets(close, "close", ("duration_s", "squeeze_s"), names=rest),
         close_time=number(close["duration_s"], "close.duration_s", 0.01, 10.0),
         squeeze_time=number(close["squeeze_s"], "close.squeeze_s", 0.0, 10.0),
         view=view,
         required=required,
         forbidden=forbidden,
+        pinch=plan,
     )
+
+
+def _moves_pad(actuator: str, pads: list[str]) -> bool:
+    """Whether ``actuator`` (``index``, ``thumb_flex``, ...) moves the chain of a pad."""
+    return actuator.split("_")[0] in {p.split("_")[0] for p in pads}
 
 
 def object_names() -> list[str]:
@@ -382,6 +451,8 @@ class Scene:
     force_limits: np.ndarray
     """The spec's force limits [N m], in actuator order."""
     qpos_start: np.ndarray
+    pinch: Pinch | None = None
+    """The pinch solved on this hand, for a scenario with ``[pinch]``."""
 
 
 def build_scene(
@@ -396,7 +467,7 @@ def build_scene(
             the larger of two), overriding :data:`PAD_FRICTION` and the objects' values.
         with_object: ``False`` leaves the object out (a negative control).
     """
-    s = scenario
+    s, pinch = resolve_pinch(scenario, hand.geometry)
     arena = mjcf.RootElement(model=f"grasp_{s.name}")
     arena.compiler.angle = "radian"
     arena.compiler.autolimits = True
@@ -505,7 +576,7 @@ def build_scene(
     _add_cameras(arena, mocap, s, p_world_object)
 
     model = mujoco.MjModel.from_xml_string(arena.to_xml_string(), arena.get_assets())
-    return _scene(model, hand, s, p_world_grasp, with_object)
+    return replace(_scene(model, hand, s, p_world_grasp, with_object), pinch=pinch)
 
 
 def _object_extent(obj: mjcf.RootElement, R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -727,6 +798,8 @@ class GraspResult:
     squeeze (and, with a fixture, after its release and the settle: the hand alone holds the
     object), the contacts of the last step; a table still under the object is left out.
     ``None`` when not computed (the bisections' runs)."""
+    pinch: dict | None = None
+    """For a ``[pinch]`` scenario, the pinch solved on this hand (:meth:`Pinch.as_dict`)."""
 
     @property
     def thumb_force_share(self) -> float:
@@ -747,6 +820,7 @@ class GraspResult:
             "per_finger_force_n": {k: round(v, 3) for k, v in self.per_finger_force_n.items()},
             "contacts_per_chain": dict(self.per_chain_contacts),
             "quality": None if self.quality is None else self.quality.as_dict(),
+            "pinch": self.pinch,
             "thumb_force_share": round(self.thumb_force_share, 3),
             "thumb_contacts": [
                 {
@@ -1192,6 +1266,7 @@ def check_grasp(
         result = _with_video(scene, force_scale, Path(video))
     else:
         result = simulate(scene, force_scale, with_quality=True)
+    result.pinch = None if scene.pinch is None else scene.pinch.as_dict()
     if torque_margin and with_object:
         # The full-force run above is the bisection's upper end and gives its static
         # estimate: reuse it.

@@ -53,6 +53,7 @@ KEYS = {
     "held",
     "contacts_per_chain",
     "quality",
+    "pinch",
 }
 NEW = ["table_tennis_ball", "tennis_ball"]
 """The repertoire beyond the can and the phone (their verdicts without the bisections)."""

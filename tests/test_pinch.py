@@ -1,0 +1,130 @@
+"""The pinch solved per hand: the object between two pads, wherever the thumb sits."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from mjhand.errors import MjhandError
+from mjhand.grasp import GraspError, build_scene, load_scenario, parse_scenario, simulate
+from mjhand.kinematics import expand_actuated
+from mjhand.model import build_model
+from mjhand.pinch import MIN_CLEARANCE, PinchError, solve_pinch
+from mjhand.spec import ACTUATOR_NAMES
+
+BEST_BASE = (15.0, -1.0, -12.0, 55.0)
+"""The thumb-base search's best on the child hand (README): not the base the pinch
+scenario was first written for."""
+SECOND_BASE = (15.0, 1.0, -12.0, 50.0)
+"""The search's second best."""
+
+
+@pytest.fixture(scope="module")
+def hands(spec):
+    return {
+        "paper": build_model(spec),
+        "best": build_model(spec.with_thumb_base(*BEST_BASE)),
+        "second": build_model(spec.with_thumb_base(*SECOND_BASE)),
+    }
+
+
+@pytest.fixture(scope="module")
+def scenes(hands):
+    return {
+        k: build_scene(h, load_scenario("table_tennis_ball"))
+        for k, h in hands.items()
+        if k != "second"
+    }
+
+
+def _distances(scene) -> dict[str, float]:
+    """MuJoCo's distance from the ball to each hand collision geom, the hand at the solved
+    pinch and the wrist at the grasp pose [m]."""
+    m = scene.model
+    d = mujoco.MjData(m)
+    d.qpos[:] = m.qpos0
+    wrist = m.jnt_qposadr[m.joint("hand/wrist/").id]
+    d.qpos[wrist : wrist + 3] = scene.p_world_grasp
+    u = {**scene.scenario.close, **scene.pinch.targets}
+    q = expand_actuated(scene.hand.geometry, [u[a] for a in ACTUATOR_NAMES])[0]
+    for name, value in zip(scene.hand.geometry.joint_names, q, strict=True):
+        d.qpos[m.jnt_qposadr[m.joint("hand/" + name).id]] = value
+    mujoco.mj_kinematics(m, d)
+    ball = m.geom("object/collision").id
+    return {
+        m.geom(g).name: mujoco.mj_geomDistance(m, d, ball, g, 0.05, None)
+        for g in scene.chain_of_geom
+    }
+
+
+@pytest.mark.parametrize("base", ["paper", "best"])
+def test_the_ball_rests_on_both_pads_clear_of_the_rest(scenes, base):
+    """At the solved pinch, MuJoCo's own distances: the ball touches the thumb's distal and
+    the index's distal capsules (0 within 10 um) and stands at least MIN_CLEARANCE from
+    every other hand geom, the nearest at the clearance the solver reports. Mutation
+    checked: the thumb pad's normal taken as the link's palmar direction (not the end
+    cap's radius through the pulp) leaves the ball 4 mm off the thumb."""
+    scene = scenes[base]
+    dist = _distances(scene)
+    pads = {"hand/thumb_distal_collision", "hand/index_distal_collision"}
+    for name in pads:
+        assert abs(dist[name]) < 1e-5, (name, dist[name])
+    others = min(v for k, v in dist.items() if k not in pads)
+    assert others >= MIN_CLEARANCE - 1e-6
+    assert others == pytest.approx(scene.pinch.clearance, abs=1e-6)
+    assert scene.pinch.opposition_deg > 120.0
+
+
+def test_the_pinch_follows_the_thumb_base(hands, scenes):
+    """The pinch solved for the paper's base, replayed at the search's second-best base,
+    drops the ball when the fixture lets go (the thumb misses it: how a pose written for one
+    base failed ``mjhand design`` at another); solved for that base, it holds on the thumb
+    and the index. Mutation checked: ``resolve_pinch`` keeping its first answer for every
+    hand fails it."""
+    paper, best = scenes["paper"].pinch, scenes["best"].pinch
+    gap = max(abs(np.degrees(paper.targets[a] - best.targets[a])) for a in paper.targets)
+    assert gap > 5.0
+    wrong = simulate(build_scene(hands["second"], scenes["paper"].scenario))
+    assert not wrong.passed and "the thumb does not touch the object" in wrong.failure
+    right = simulate(build_scene(hands["second"], load_scenario("table_tennis_ball")))
+    assert right.passed, right.failure
+    assert right.per_finger_force_n["thumb"] > 0.05 and right.per_finger_force_n["index"] > 0.05
+
+
+def test_no_pinch_for_an_object_wider_than_the_span(hands):
+    """A 150 mm ball cannot be pinched between the thumb and the index pads: one line."""
+    with pytest.raises(PinchError, match=r"no pose brings the pads 150\.0 mm apart") as info:
+        solve_pinch(hands["paper"].geometry, ("thumb_pulp", "index_tip_target"), 0.150, {})
+    assert isinstance(info.value, MjhandError) and "\n" not in str(info.value)
+
+
+def _text(**changes) -> dict:
+    import tomllib
+    from importlib import resources
+
+    text = resources.files("mjhand.grasps").joinpath("table_tennis_ball.toml").read_text()
+    data = tomllib.loads(text)
+    for path, value in changes.items():
+        table, key = path.split(".")
+        data[table][key] = value
+    return data
+
+
+@pytest.mark.parametrize(
+    "changes, match",
+    [
+        ({"pinch.pads": ["thumb_pulp"]}, r"pinch.pads = \['thumb_pulp'\]: accepted: two of"),
+        ({"pinch.pads": ["thumb_pulp", "thumb_tip"]}, "accepted: two of thumb_pulp, index_"),
+        (
+            {"pinch.pads": ["index_tip_target", "index_tip_target"]},
+            "accepted: pads of two chains",
+        ),
+        ({"pinch.gap_mm": 0.0}, r"pinch.gap_mm = 0.0: out of range; accepted: 1..200"),
+        ({"pinch.close_deg": {"index": 1.0}}, "pinch.close_deg.thumb_abd: missing"),
+        ({"object_pose.pos_mm": [0.0, 0.0, 0.0]}, "object_pose.pos_mm: unknown key"),
+        ({"preshape.index": 3.0}, "preshape.index: unknown key"),
+    ],
+)
+def test_bad_pinch_tables_raise_one_line(changes, match):
+    with pytest.raises(GraspError, match=match) as info:
+        parse_scenario(_text(**changes), "table_tennis_ball")
+    assert "\n" not in str(info.value)
