@@ -15,6 +15,18 @@ normalisation, one newton of normal force per contact. The primitive wrenches ar
 
     w_ik = (f_ik, (p_i - c) x f_ik / L)   in R^6 [N, N m / m = N].
 
+Soft contacts: a contact that also resists spinning about its normal (MuJoCo's ``condim``
+4 or 6: torsional friction, coefficient gamma_i [m], a torque of at most gamma_i times the
+normal force) adds two edges, the normal force with that torque either way,
+
+    w_i+- = (n_i, ((p_i - c) x n_i +- gamma_i n_i) / L).
+
+The 8 sliding edges and these two lie on the surface of MuJoCo's elliptic cone for
+condim 4, ``(f_t / mu)^2 + (tau_n / gamma)^2 <= f_n^2``, so their hull is inside it: a
+conservative linearisation, as the 8-edge pyramid is of the circular cone. Two pads
+pinching a ball resist a torque about the line through them this way and no other; with
+point contacts (gamma 0) that grasp has no force closure.
+
 Grasp wrench spaces (GWS) and metrics, all in newtons per newton of normal force (the
 wrenches are built from unit normal forces, so epsilon is the largest disturbance wrench,
 in any direction of R^6, that the grasp resists with normal forces of at most one unit):
@@ -107,6 +119,8 @@ class Contacts(NamedTuple):
     """(N,) Coulomb coefficients."""
     geoms: np.ndarray
     """(N,) the id of the other geom at each contact (the one touching the object)."""
+    torsion: np.ndarray
+    """(N,) torsional friction coefficients [m] (0 for a contact that cannot resist spin)."""
 
 
 def tangent_basis(normals: np.ndarray, tangents: np.ndarray | None = None) -> np.ndarray:
@@ -132,10 +146,14 @@ def primitive_wrenches(
     centre: np.ndarray,
     length: float,
     tangents: np.ndarray | None = None,
+    torsion: float | np.ndarray | None = None,
 ) -> np.ndarray:
     """(N, 8, 6) wrenches (f, (p - c) x f / L) of the pyramid edges, unit normal force each.
 
     ``normals`` are normalised here; ``friction`` is one coefficient or one per contact.
+    With ``torsion`` (gamma [m], one or per contact), (N, 10, 6): each contact's two soft
+    edges follow its eight (for a contact with gamma 0 they are its pure normal wrench, the
+    mean of its eight: inside their hull, so they change nothing).
     """
     positions = np.atleast_2d(np.asarray(positions, dtype=float))
     normals = np.atleast_2d(np.asarray(normals, dtype=float))
@@ -149,7 +167,16 @@ def primitive_wrenches(
     forces = normals[:, None, :] + mu[:, None, None] * np.einsum("ke,nec->nkc", ring, basis)
     arms = (positions - np.asarray(centre, dtype=float))[:, None, :]
     torques = np.cross(np.broadcast_to(arms, forces.shape), forces) / length
-    return np.concatenate([forces, torques], axis=2)
+    wrenches = np.concatenate([forces, torques], axis=2)
+    if torsion is None:
+        return wrenches
+    gamma = np.broadcast_to(np.asarray(torsion, dtype=float), (len(normals),))
+    if np.any(gamma < 0):
+        raise ValueError(f"torsion must be >= 0, got {gamma}")
+    spin = np.array([1.0, -1.0])[None, :, None] * (gamma[:, None, None] * normals[:, None, :])
+    pure = np.cross(arms[:, 0, :], normals)[:, None, :] + spin
+    soft = np.concatenate([np.repeat(normals[:, None, :], 2, axis=1), pure / length], axis=2)
+    return np.concatenate([wrenches, soft], axis=1)
 
 
 def _rank(points: np.ndarray) -> int:
@@ -206,11 +233,11 @@ def _extreme_points(points: np.ndarray) -> np.ndarray:
 def linf_hull(wrenches: np.ndarray, max_points: int = LINF_MAX_POINTS) -> ConvexHull | bool | None:
     """The 6-D hull of the L-infinity GWS: the sum over contacts of {0} u W_i.
 
-    ``wrenches`` is (N, 8, 6). The sum is built one contact at a time. While a partial sum
-    is flat (rank < 6: the first two or three contacts) it is reduced to its hull vertices
-    in its own affine hull, which is cheap (the hull of A + B is the hull of (vertices of
-    A) + B); once full-dimensional only repeated points are dropped, and the final set is
-    hulled once. ``None`` when the sum is flat, ``False`` when it would exceed
+    ``wrenches`` is (N, E, 6), E edges per contact. The sum is built one contact at a time.
+    While a partial sum is flat (rank < 6: the first two or three contacts) it is reduced to
+    its hull vertices in its own affine hull, which is cheap (the hull of A + B is the hull
+    of (vertices of A) + B); once full-dimensional only repeated points are dropped, and the
+    final set is hulled once. ``None`` when the sum is flat, ``False`` when it would exceed
     ``max_points`` points (too costly to hull: not computed).
     """
     total = np.zeros((1, wrenches.shape[2]))
@@ -226,7 +253,7 @@ def linf_hull(wrenches: np.ndarray, max_points: int = LINF_MAX_POINTS) -> Convex
 
 
 def wrench_quality(wrenches: np.ndarray, linf_max_points: int = LINF_MAX_POINTS) -> GraspQuality:
-    """Epsilon L1, epsilon L-infinity and L1 volume of primitive ``wrenches`` (N, 8, 6).
+    """Epsilon L1, epsilon L-infinity and L1 volume of primitive ``wrenches`` (N, E, 6).
 
     ``epsilon_linf`` is ``None`` when the L-infinity sum grows beyond ``linf_max_points``
     points before it is hulled (see :data:`LINF_MAX_POINTS`).
@@ -255,16 +282,18 @@ def grasp_quality(
     centre: np.ndarray,
     length: float,
     tangents: np.ndarray | None = None,
+    torsion: float | np.ndarray | None = None,
 ) -> GraspQuality:
     """Ferrari-Canny epsilons and the L1 GWS volume of point contacts with friction.
 
     ``positions`` (N, 3) [m], ``normals`` (N, 3) pointing into the object, ``friction`` (one
     coefficient or N), ``centre`` (3,) the torque reference [m], ``length`` L [m] the torque
     scale, ``tangents`` (N, 3) optional first pyramid edge directions (see
-    :func:`tangent_basis`). See the module docstring for the definitions and units.
+    :func:`tangent_basis`), ``torsion`` the soft contacts' gamma [m] (one or N; ``None``:
+    point contacts). See the module docstring for the definitions and units.
     """
     return wrench_quality(
-        primitive_wrenches(positions, normals, friction, centre, length, tangents)
+        primitive_wrenches(positions, normals, friction, centre, length, tangents, torsion)
     )
 
 
@@ -289,7 +318,8 @@ def object_contacts(model: mujoco.MjModel, data: mujoco.MjData, body: int) -> Co
     Contacts inside the margin but apart (``dist > 0``) push nothing and are left out.
     MuJoCo's normal ``frame[:3]`` points from geom1 to geom2: it is used as is when the
     object is geom2 and flipped when it is geom1, so it points into the object. t1 is
-    ``frame[3:6]``; friction is ``friction[0]``, 0 for a frictionless (``dim == 1``) contact.
+    ``frame[3:6]``; friction is ``friction[0]``, 0 for a frictionless (``dim == 1``) contact;
+    torsion is ``friction[2]`` for a contact with torsional friction (``dim >= 4``), else 0.
     """
     own = set(np.flatnonzero(model.geom_bodyid == body).tolist())
     rows = []
@@ -303,13 +333,19 @@ def object_contacts(model: mujoco.MjModel, data: mujoco.MjData, body: int) -> Co
         if g1 in own:
             normal, other = -normal, g2
         mu = 0.0 if contact.dim == 1 else float(contact.friction[0])
-        rows.append((np.array(contact.pos), normal, np.array(contact.frame[3:6]), mu, other))
+        gamma = float(contact.friction[2]) if contact.dim >= 4 else 0.0
+        rows.append((np.array(contact.pos), normal, np.array(contact.frame[3:6]), mu, other, gamma))
     if not rows:
         empty = np.zeros((0, 3))
-        return Contacts(empty, empty, empty, np.zeros(0), np.zeros(0, dtype=int))
-    pos, normal, tangent, mu, other = zip(*rows, strict=True)
+        return Contacts(empty, empty, empty, np.zeros(0), np.zeros(0, dtype=int), np.zeros(0))
+    pos, normal, tangent, mu, other, gamma = zip(*rows, strict=True)
     return Contacts(
-        np.array(pos), np.array(normal), np.array(tangent), np.array(mu), np.array(other)
+        np.array(pos),
+        np.array(normal),
+        np.array(tangent),
+        np.array(mu),
+        np.array(other),
+        np.array(gamma),
     )
 
 
@@ -342,4 +378,5 @@ def from_mujoco(
         np.array(data.xipos[body]),
         radius_of_gyration(model, body) if length is None else length,
         contacts.tangents,
+        contacts.torsion if contacts.torsion.any() else None,
     )

@@ -251,7 +251,7 @@ def test_contacts_all_pushing_up_have_no_force_closure():
     assert grasp_quality(positions, normals, mu, ORIGIN, 1.0) == GraspQuality(0.0, 0.0, 0.0, 5)
 
 
-def _held_sphere_xml(touching: int) -> str:
+def _held_sphere_xml(touching: int, condim: int = 3) -> str:
     """A free sphere (r = 30 mm, centred at the origin, its body frame 10 mm above) with
     four fixed geoms at the tetrahedron's corners.
 
@@ -280,7 +280,7 @@ def _held_sphere_xml(touching: int) -> str:
     return f"""
 <mujoco>
   <option gravity="0 0 0"/>
-  <default><geom friction="0.5 0.005 0.0001" margin="0.005"/></default>
+  <default><geom friction="0.5 0.005 0.0001" margin="0.005" condim="{condim}"/></default>
   <worldbody>
     {fingers}
     <body name="object" pos="0 0 0.01">
@@ -292,8 +292,8 @@ def _held_sphere_xml(touching: int) -> str:
 </mujoco>"""
 
 
-def _forward(touching: int):
-    model = mujoco.MjModel.from_xml_string(_held_sphere_xml(touching))
+def _forward(touching: int, condim: int = 3):
+    model = mujoco.MjModel.from_xml_string(_held_sphere_xml(touching, condim))
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
     return model, data, mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "object")
@@ -350,3 +350,50 @@ def test_from_mujoco_keeps_only_the_contacts_with_the_geoms_it_is_given():
     assert from_mujoco(model, data, body, touching=fingers).contacts == 2
     assert from_mujoco(model, data, body, touching=[]) == GraspQuality(0.0, 0.0, 0.0, 0)
     assert from_mujoco(model, data, body, touching=range(model.ngeom)).contacts == 4
+
+
+@pytest.mark.parametrize("mu, gamma", [(1.0, 0.3), (0.5, 0.2), (0.3, 0.05), (1.0, 1.0)])
+def test_a_soft_antipodal_pair_matches_its_closed_form(mu, gamma):
+    """Two soft contacts face to face on a unit sphere (r = L = 1), torsional friction
+    gamma: no force closure without it, and with it (coordinates fx, the torque about the
+    contacts' axis, and per contact the plane of its sliding edges and their torques) the
+    nearest facet is the nearer of two:
+    - the torque about the axis mixed with both contacts' sliding, at the octagon's edge
+      mid-direction: 1 / sqrt(1 / gamma^2 + 1 / (mu cos(pi/8))^2);
+    - the force along the axis mixed with one contact's sliding:
+      1 / sqrt(1 + 2 / (mu cos(pi/8))^2).
+    Mutation checked: the soft edges' torque ``gamma n`` divided by L twice (or not at all
+    with L = 2 in the second call) misses the closed form."""
+    positions = np.array([[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
+    normals = -positions
+    tangents = np.array([E[1], E[1]])
+    c8 = math.cos(math.pi / 8)
+    expected = min(
+        1 / math.sqrt(1 / gamma**2 + 1 / (mu * c8) ** 2), 1 / math.sqrt(1 + 2 / (mu * c8) ** 2)
+    )
+    point = grasp_quality(positions, normals, mu, ORIGIN, 1.0, tangents)
+    assert point.epsilon_l1 == 0 and point.volume == 0
+    soft = grasp_quality(positions, normals, mu, ORIGIN, 1.0, tangents, torsion=gamma)
+    assert soft.epsilon_l1 == pytest.approx(expected, abs=1e-9)
+    assert soft.volume > 0 and soft.epsilon_linf >= soft.epsilon_l1
+    # Everything in metres twice as large, L too: the same figures.
+    scaled = grasp_quality(2 * positions, normals, mu, ORIGIN, 2.0, tangents, torsion=2 * gamma)
+    assert scaled.epsilon_l1 == pytest.approx(expected, abs=1e-9)
+
+
+def test_from_mujoco_reads_the_torsional_friction():
+    """condim 4 contacts carry their torsional coefficient (``friction[2]`` of the contact,
+    the geoms' 0.005 m) into the metric; condim 3 ones carry none. Mutation checked:
+    ``friction[1]`` (the second sliding coefficient, 0.5) read instead."""
+    model, data, body = _forward(touching=3, condim=4)
+    contacts = object_contacts(model, data, body)
+    assert np.allclose(contacts.torsion, 0.005)
+    ball = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "ball")
+    length = radius_of_gyration(model, body)
+    args = (contacts.positions, contacts.normals, 0.5, data.xipos[body], length, contacts.tangents)
+    soft = from_mujoco(model, data, body)
+    assert soft.epsilon_l1 == pytest.approx(grasp_quality(*args, torsion=0.005).epsilon_l1)
+    assert soft.epsilon_l1 > grasp_quality(*args).epsilon_l1
+    assert ball >= 0
+    model, data, body = _forward(touching=3)
+    assert not object_contacts(model, data, body).torsion.any()
