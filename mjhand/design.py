@@ -245,7 +245,9 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
         ]
         grasps = list(runner.imap(_grasp, tasks))
         summary["grasps"] = [g.as_dict() for g in grasps]
-        summary["images"]["grasps"] = {g.object: f"grasps/{g.object}.png" for g in grasps}
+        summary["images"]["grasps"] = {
+            g.object: f"grasps/{g.object}.png" for g in grasps if g.duration_s > 0
+        }
         options.log(
             "  " + ", ".join(f"{g.object} {'held' if g.passed else 'NOT held'}" for g in grasps)
         )
@@ -269,12 +271,17 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
 
 
 def _grasp(task: tuple[HandSpec, str, Path, bool, bool]):
-    from mjhand.grasp import check_grasp, write_grasp_renders
+    from mjhand.grasp import check_grasp
 
     spec, name, out_dir, torque_margins, videos = task
-    result = check_grasp(spec, name, torque_margin=torque_margins)
-    write_grasp_renders(spec, out_dir, [name], videos=videos)
-    return result
+    # The check's own run renders the image and the video.
+    return check_grasp(
+        spec,
+        name,
+        torque_margin=torque_margins,
+        image=out_dir / f"{name}.png",
+        video=out_dir / f"{name}.mp4" if videos else None,
+    )
 
 
 def summary_lines(summary: dict) -> list[str]:

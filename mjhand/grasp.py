@@ -38,6 +38,7 @@ holds all together.
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import math
 import tomllib
@@ -56,7 +57,7 @@ from mjhand.errors import MjhandError
 from mjhand.geometry import HandGeometry
 from mjhand.kinematics import expand_actuated
 from mjhand.model import HandModel, build_model
-from mjhand.pinch import PADS, Pinch, solve_pinch
+from mjhand.pinch import PADS, Pinch, PinchError, solve_pinch
 from mjhand.spec import ACTUATOR_NAMES, HandSpec
 from mjhand.stability import unstable_reason
 from mjhand.units import m_from_mm, rad_from_deg
@@ -800,6 +801,10 @@ class GraspResult:
     ``None`` when not computed (the bisections' runs)."""
     pinch: dict | None = None
     """For a ``[pinch]`` scenario, the pinch solved on this hand (:meth:`Pinch.as_dict`)."""
+    peak_force_nm: np.ndarray | None = None
+    """Each actuator's largest force over every step of the run [N m], actuator order. An
+    actuator whose peak stays under its limit was never clamped: the same run with its limit
+    lowered to the peak is the same run, step for step (the bisections use it)."""
 
     @property
     def thumb_force_share(self) -> float:
@@ -961,6 +966,7 @@ def simulate(
     on_frame: Callable[[mujoco.MjData, str], None] | None = None,
     fps: float = VIDEO_FPS,
     with_quality: bool = False,
+    on_hold: Callable[[mujoco.MjData], None] | None = None,
 ) -> GraspResult:
     """Run the protocol once on ``scene``; stop at the first failure of the lift, hold and
     shake. Chains touching the object against the scenario's ``[contacts]``
@@ -977,6 +983,7 @@ def simulate(
         on_frame: called with the data and the phase name ``fps`` times per simulated second.
         with_quality: compute :attr:`GraspResult.quality` (up to a second or so: the
             L-infinity hull of three contacts).
+        on_hold: called with the data at the end of the hold, if the run gets there.
     """
     s = scene.scenario
     model = scene.model
@@ -1003,6 +1010,7 @@ def simulate(
     contacts, per_chain, thumb = dict.fromkeys(CHAINS, 0), dict.fromkeys(CHAINS, 0.0), []
     wrong_chains = None
     grasp_quality = None
+    peak = np.zeros(model.nu)
     next_frame = 0.0
     phase_names = list(timeline)
     phase = phase_names[0]
@@ -1049,6 +1057,8 @@ def simulate(
         if has_object and (step == hold_end or (failure is not None and step < hold_end)):
             contacts, per_chain, thumb = _hand_forces(data, scene)
             wrong_chains = chain_failure(s, per_chain)
+        if on_hold is not None and step == hold_end:
+            on_hold(data)
         if on_frame is not None and t >= next_frame - 1e-9:
             on_frame(data, phase)
             next_frame += 1.0 / fps
@@ -1065,6 +1075,7 @@ def simulate(
             data.ctrl[:] = ctrl[i]
             data.mocap_pos[0] = wrist[i]
             mujoco.mj_step(model, data)
+            np.maximum(peak, np.abs(data.actuator_force), out=peak)
         step = stop
     if failure is None and not has_object:
         # The whole protocol still runs (the benchmark's contact-free baseline).
@@ -1091,6 +1102,7 @@ def simulate(
         force_scale=force_scale,
         duration_s=data.time,
         thumb_contacts=thumb,
+        peak_force_nm=peak,
     )
 
 
@@ -1167,37 +1179,91 @@ def static_force_scale(
 
 
 def _smallest_scale(
-    passes: Callable[[float], bool], estimate: float, hi: float
+    holds: Callable[[float], float | None], estimate: float, hi: float
 ) -> tuple[float, int]:
     """Smallest scale in [0, ``hi``] that passes, to :data:`FORCE_SCALE_RESOLUTION`, given
     that ``hi`` passes; ``estimate``, a lower estimate of it, is tried first. When the
     estimate fails, the bracket grows from it by doubling until a scale passes (the answer
     is usually within twice the estimate); when it passes it is the upper end, 0 the lower.
-    Assumes a scale that holds holds at every larger one. The smallest scale tried (and
-    reported) is the resolution: [0, resolution] is bracket enough, and a motor of no torque
-    at all is no requirement. Returns (scale, simulations).
+
+    ``holds(x)`` simulates at ``x``: ``None`` when the check fails, else the smallest scale
+    known to pass with it (``x``, or less when the run never needed ``x``: see
+    :func:`_same_run_scale`). Assumes a scale that holds holds at every larger one. The
+    smallest scale tried (and reported) is the resolution: [0, resolution] is bracket
+    enough, and a motor of no torque at all is no requirement. Returns (scale, simulations).
     """
     grow = estimate > FORCE_SCALE_RESOLUTION  # doubling from the resolution is blind
     estimate = max(estimate, FORCE_SCALE_RESOLUTION)
-    runs = int(estimate < hi)
-    if estimate >= hi or passes(estimate):
-        lo, hi = 0.0, min(estimate, hi)
-    else:
-        lo = estimate
-        while grow and 2 * lo < hi - FORCE_SCALE_RESOLUTION:
-            runs += 1
-            if passes(2 * lo):
-                hi = 2 * lo
-                break
-            lo = 2 * lo
+    lo, runs = 0.0, 0
+    if estimate < hi:
+        runs += 1
+        held = holds(estimate)
+        if held is not None:
+            hi = held
+        else:
+            lo = estimate
+            while grow and 2 * lo < hi - FORCE_SCALE_RESOLUTION:
+                runs += 1
+                held = holds(2 * lo)
+                if held is not None:
+                    hi = held
+                    break
+                lo = 2 * lo
     while hi - lo > FORCE_SCALE_RESOLUTION + 1e-12:
         mid = (lo + hi) / 2.0
         runs += 1
-        if passes(mid):
-            hi = mid
+        held = holds(mid)
+        if held is not None:
+            hi = held
         else:
             lo = mid
     return hi, runs
+
+
+def _same_run_scale(scene: Scene, run: GraspResult, scale: float, k: int | None) -> float:
+    """The smallest scale, for actuator ``k`` (every actuator together: ``None``), at which
+    the passing ``run`` (``scale`` there) would be the same run, step for step.
+
+    A force limit clamps an actuator only where its force reaches it: a limit lowered to the
+    run's peak force (:attr:`GraspResult.peak_force_nm`) changes no step. The common scale
+    can drop to the largest peak of all, one actuator's to its own; not below the
+    resolution.
+    """
+    used = run.peak_force_nm / scene.force_limits
+    peak = float(used.max() if k is None else used[k])
+    return min(scale, max(peak, FORCE_SCALE_RESOLUTION))
+
+
+def _min_common_scale(scene: Scene, full: GraspResult) -> tuple[float, float, int, GraspResult]:
+    """:func:`min_force_scale` on a passing full-force run; also the run at the scale found
+    (or one the same step for step)."""
+    estimate = min(static_force_scale(scene, full), 1.0)
+    hi = _same_run_scale(scene, full, 1.0, None)
+    same_as = {hi: full}
+    scale, runs = _smallest_scale(_holds(scene, None, None, same_as), estimate, hi)
+    return scale, estimate, runs, same_as[scale]
+
+
+def _holds(
+    scene: Scene, scales: np.ndarray | None, k: int | None, same_as: dict[float, GraspResult]
+) -> Callable[[float], float | None]:
+    """``holds(x)`` for :func:`_smallest_scale`: the check with every force limit at ``x``
+    (``k`` ``None``), or actuator ``k``'s at ``x`` and the others at ``scales``. Each passing
+    run is kept in ``same_as`` under the scale it stands for (:func:`_same_run_scale`)."""
+
+    def holds(x: float) -> float | None:
+        trial: float | np.ndarray = x
+        if k is not None:
+            trial = scales.copy()
+            trial[k] = x
+        run = simulate(scene, trial)
+        if not run.passed:
+            return None
+        low = _same_run_scale(scene, run, x, k)
+        same_as[low] = run
+        return low
+
+    return holds
 
 
 def min_force_scale(
@@ -1217,33 +1283,32 @@ def min_force_scale(
         full = simulate(scene, 1.0)
     if not full.passed:
         return None, None, 0
-    estimate = min(static_force_scale(scene, full), 1.0)
-    scale, runs = _smallest_scale(lambda x: simulate(scene, x).passed, estimate, 1.0)
+    scale, estimate, runs, _ = _min_common_scale(scene, full)
     return round(scale, 4), round(estimate, 4), runs
 
 
 def min_torques(
-    scene: Scene, common_scale: float, full: GraspResult
+    scene: Scene, common_scale: float, full: GraspResult, common: GraspResult | None = None
 ) -> tuple[np.ndarray, list[int]]:
     """Per-actuator force limits [N m] that still hold, starting from the common minimum.
 
-    Each actuator in turn is bisected down from ``common_scale`` times its limit, from its
-    own static estimate (:func:`static_force_scale` with ``k``), with the ones already
-    lowered kept at their new values and the rest at ``common_scale``: the returned set
-    passes the check all together (the bisection's upper end always held). ``full`` is the
-    full-force run the estimates use. Returns the limits and each bisection's simulations.
+    Each actuator in turn is bisected down from ``common_scale`` times its limit (or from
+    the peak force it used, when lower: the same run), from its own static estimate
+    (:func:`static_force_scale` with ``k``), with the ones already lowered kept at their new
+    values and the rest at ``common_scale``: the returned set passes the check all together
+    (the bisection's upper end always held). ``full`` is the full-force run the estimates
+    use; ``common``, the passing run at ``common_scale`` if known (else it is simulated).
+    Returns the limits and each bisection's simulations.
     """
     scales = np.full(len(scene.force_limits), common_scale)
+    current = common if common is not None else simulate(scene, scales)
     runs = []
     for k in range(len(scales)):
-
-        def passes(x: float, k: int = k) -> bool:
-            trial = scales.copy()
-            trial[k] = x
-            return simulate(scene, trial).passed
-
+        hi = _same_run_scale(scene, current, scales[k], k)
+        same_as = {hi: current}
         estimate = static_force_scale(scene, full, scales, k)
-        scales[k], n = _smallest_scale(passes, estimate, scales[k])
+        scales[k], n = _smallest_scale(_holds(scene, scales, k, same_as), estimate, hi)
+        current = same_as[scales[k]]
         runs.append(n)
     # Rounded up to 0.1 mN m, so that the reported set is no weaker than the one that held.
     return np.ceil(scales * scene.force_limits * 1e4 - 1e-9) / 1e4, runs
@@ -1257,30 +1322,52 @@ def check_grasp(
     video: Path | None = None,
     torque_margin: bool = True,
     with_object: bool = True,
+    image: Path | None = None,
 ) -> GraspResult:
-    """Run one scenario; see :func:`run_grasps`. ``with_object=False`` is a negative control."""
+    """Run one scenario; see :func:`run_grasps`. ``with_object=False`` is a negative control.
+    ``image``: also write the still of :func:`held_image` there (PNG), from the same run."""
     (name,) = _check_inputs([name], force_scale, friction)
     hand = spec if isinstance(spec, HandModel) else build_model(spec)
-    scene = build_scene(hand, load_scenario(name), friction, with_object)
-    if video is not None:
-        result = _with_video(scene, force_scale, Path(video))
-    else:
-        result = simulate(scene, force_scale, with_quality=True)
+    try:
+        scene = build_scene(hand, load_scenario(name), friction, with_object)
+    except PinchError as exc:
+        return _without_pose(name, exc)
+    result = _run_rendered(scene, force_scale, image, video)
     result.pinch = None if scene.pinch is None else scene.pinch.as_dict()
     if torque_margin and with_object:
         # The full-force run above is the bisection's upper end and gives its static
         # estimate: reuse it.
         full = result if force_scale == 1.0 else simulate(scene, 1.0)
-        scale, result.static_force_scale, runs = min_force_scale(scene, full)
-        result.min_force_scale = scale
-        result.simulations = {"min_force_scale": runs}
-        if scale is not None:
-            torques, runs = min_torques(scene, scale, full)
+        result.simulations = {"min_force_scale": 0}
+        if full.passed:
+            scale, estimate, runs, common = _min_common_scale(scene, full)
+            result.min_force_scale = round(scale, 4)
+            result.static_force_scale = round(estimate, 4)
+            result.simulations = {"min_force_scale": runs}
+            torques, runs = min_torques(scene, scale, full, common)
             result.min_torque_nm = {
                 a: float(t) for a, t in zip(ACTUATOR_NAMES, torques, strict=True)
             }
             result.simulations.update(zip(ACTUATOR_NAMES, runs, strict=True))
     return result
+
+
+def _without_pose(name: str, exc: PinchError) -> GraspResult:
+    """The result of a scenario that has no grasp pose on this hand: failed, not simulated
+    (``duration_s`` 0)."""
+    return GraspResult(
+        object=name,
+        passed=False,
+        max_slip_mm=0.0,
+        max_slip_deg=0.0,
+        final_slip_mm=0.0,
+        contacts=0,
+        normal_force_n=0.0,
+        per_finger_force_n=dict.fromkeys(CHAINS, 0.0),
+        per_chain_contacts=dict.fromkeys(CHAINS, 0),
+        warnings={},
+        failure=f"no grasp pose on this hand: {exc}",
+    )
 
 
 def run_grasps(
@@ -1323,81 +1410,106 @@ def run_grasps(
 # Renders
 
 
-def _with_video(scene: Scene, force_scale: float, path: Path) -> GraspResult:
+def _run_rendered(
+    scene: Scene, force_scale: float, image: Path | None, video: Path | None
+) -> GraspResult:
+    """One run of the check, with its quality, writing the ``image`` (PNG) and the ``video``
+    (MP4) asked for, both from that run."""
+    from mjhand.render import write_png
+
+    if video is not None and Path(video).suffix.lower() != ".mp4":
+        raise GraspError(f"video {video}: accepted: a file name ending in .mp4")
+    result, still = _rendered(scene, force_scale, "closeup" if image else None, IMAGE_SIZE, video)
+    if image is not None:
+        write_png(still, Path(image))
+    return result
+
+
+def _rendered(
+    scene: Scene,
+    force_scale: float,
+    camera: str | None,
+    size: tuple[int, int],
+    video: Path | None,
+) -> tuple[GraspResult, np.ndarray | None]:
+    """Simulate the check once (with its quality); render from ``camera`` (if any) the object
+    held at the end of the hold, or the last moment seen before a failure that comes first
+    (5 a second, or the video's frames), and write the ``video`` (if any): ``overview``,
+    :data:`VIDEO_SIZE`, :data:`VIDEO_FPS`. Returns the result and the still."""
     import imageio.v2 as imageio
 
     from mjhand.io import atomic_path
     from mjhand.render import Renderer
 
-    if path.suffix.lower() != ".mp4":
-        raise GraspError(f"video {path}: accepted: a file name ending in .mp4")
-    width, height = VIDEO_SIZE
-    with Renderer(scene.model, width, height, video=True) as renderer, atomic_path(path) as tmp:
-        writer = imageio.get_writer(
-            tmp,
-            format="FFMPEG",
-            fps=VIDEO_FPS,
-            codec="libx264",
-            quality=5,
-            macro_block_size=8,
-            pixelformat="yuv420p",
-            ffmpeg_log_level="error",
-        )
-        try:
-            result = simulate(
-                scene,
-                force_scale,
-                with_quality=True,
-                on_frame=lambda data, phase: writer.append_data(renderer.render(data, "overview")),
+    held: list[np.ndarray] = []
+    latest: list[mujoco.MjData] = []
+    with contextlib.ExitStack() as stack:
+        closeup = None if camera is None else stack.enter_context(Renderer(scene.model, *size))
+        writer = None
+        if video is not None:
+            overview = stack.enter_context(Renderer(scene.model, *VIDEO_SIZE, video=True))
+            tmp = stack.enter_context(atomic_path(Path(video)))
+            writer = imageio.get_writer(
+                tmp,
+                format="FFMPEG",
+                fps=VIDEO_FPS,
+                codec="libx264",
+                quality=5,
+                macro_block_size=8,
+                pixelformat="yuv420p",
+                ffmpeg_log_level="error",
             )
-        finally:
-            writer.close()
-    return result
+            stack.callback(writer.close)
+
+        def frame(data: mujoco.MjData, phase: str) -> None:
+            if writer is not None:
+                writer.append_data(overview.render(data, "overview"))
+            if closeup is not None and not held:
+                latest[:] = [copy.copy(data)]  # rendered only if the check fails
+
+        def hold(data: mujoco.MjData) -> None:
+            if closeup is not None:
+                held.append(closeup.render(data, camera))
+
+        result = simulate(
+            scene,
+            force_scale,
+            on_frame=frame if writer is not None or closeup is not None else None,
+            fps=VIDEO_FPS if writer is not None else 5.0,
+            with_quality=True,
+            on_hold=hold,
+        )
+        if closeup is None:
+            return result, None
+        if held:
+            return result, held[0]
+        if not latest:
+            raise GraspError(f"grasp {scene.scenario.name}: the check failed at once")
+        return result, closeup.render(latest[0], camera)
 
 
 def held_image(scene: Scene, camera: str = "closeup", size=IMAGE_SIZE) -> np.ndarray:
     """The object held at the end of the hold phase, seen from ``camera``; when the check
     fails before then (the object slipped), the last moment seen before it failed."""
-    from mjhand.render import Renderer
-
-    held: list[np.ndarray] = []
-    latest: list[mujoco.MjData] = []
-    seen = [0]
-    hold_end = phases(scene.scenario)[[p.name for p in phases(scene.scenario)].index("hold")].end
-    with Renderer(scene.model, *size) as renderer:
-
-        def grab(data: mujoco.MjData, phase: str) -> None:
-            if held:
-                return
-            if data.time >= hold_end - 1e-9:
-                held.append(renderer.render(data, camera))
-                return
-            seen[0] += 1
-            if seen[0] % 10 == 0:  # 5 a second: the moment of a failure, roughly
-                latest[:] = [copy.copy(data)]  # rendered only if the check fails
-
-        simulate(scene, on_frame=grab, fps=50.0)
-        if held:
-            return held[0]
-        if not latest:
-            raise GraspError(f"grasp {scene.scenario.name}: the check failed at once")
-        return renderer.render(latest[0], camera)
+    return _rendered(scene, 1.0, camera, size, None)[1]
 
 
 def write_grasp_renders(
     spec: HandSpec, out_dir: Path, names: list[str] | None = None, videos: bool = True
 ) -> list[Path]:
     """Write ``<name>.png`` (held, end of the hold) and ``<name>.mp4`` (unless not
-    ``videos``) per scenario (all, or ``names``)."""
-    from mjhand.render import write_png
+    ``videos``) per scenario (all, or ``names``); a scenario with no grasp pose on this hand
+    (a pinch it cannot make) has none."""
 
     out_dir = Path(out_dir)
     hand = build_model(spec)
     written = []
     for name in names or scenario_names():
-        scene = build_scene(hand, load_scenario(name))
-        written.append(write_png(held_image(scene), out_dir / f"{name}.png"))
-        if videos:
-            _with_video(scene, 1.0, out_dir / f"{name}.mp4")
-            written.append(out_dir / f"{name}.mp4")
+        try:
+            scene = build_scene(hand, load_scenario(name))
+        except PinchError:
+            continue  # no grasp pose on this hand: nothing to show
+        video = out_dir / f"{name}.mp4" if videos else None
+        _run_rendered(scene, 1.0, out_dir / f"{name}.png", video)
+        written += [out_dir / f"{name}.png", *([video] if video else [])]
     return written

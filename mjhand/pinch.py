@@ -9,9 +9,9 @@ the object's width between them, and :func:`solve_pinch` finds, on the hand it i
   where a sphere of that width touches both pads: its centre lies one radius out along
   each pad's surface normal (each pad site sits on its link's capsule, so the sphere is
   tangent to the capsule there), the two centres within :data:`GAP_TOLERANCE`;
-- among those poses, the one where the object stands farthest from every other part of the
-  hand (the other links of the two chains, the other fingers at their given targets, the
-  palm): a pinch that the palm or a neighbouring finger does not disturb;
+- among those poses, the one whose pads face each other most nearly (the pinch that needs
+  the least friction), with the object :data:`MIN_CLEARANCE` or more from the other fingers
+  at their given targets and the palm, and not into the pads' own other links;
 - the object's centre, in the hand frame.
 
 The grid is :data:`STEP_DEG` on every DoF of the two chains (vectorised forward kinematics,
@@ -42,6 +42,8 @@ MIN_CLEARANCE = 0.001
 """The object stands at least this far from every part of the hand but the two pads [m]."""
 EXACT = 1e-5
 """The refined pinch: the two centres within this [m]."""
+STARTS = 8
+"""Grid poses the refinement starts from, most opposed first, until one converges."""
 
 PADS = ("thumb_pulp", "index_tip_target", "middle_tip_target")
 """The pad sites a pinch may name: the thumb's pulp and the fingertip pads."""
@@ -54,7 +56,9 @@ class Pinch:
     Attributes:
         targets: the pads' actuators -> target [rad] (the others keep the scenario's).
         centre: the object's centre in the hand frame [m].
-        clearance: the object's distance to the nearest other part of the hand [m].
+        clearance: the object's distance to the nearest part of the hand outside the pads'
+            two chains (the other fingers, the palm) [m]; the pads' own other links may
+            touch the object but not overlap it.
         opposition_deg: the angle between the two pad normals (180: face to face).
     """
 
@@ -118,28 +122,32 @@ def solve_pinch(
     d = np.linalg.norm(centres[0][:, None, :] - centres[1][None, :, :], axis=-1)
     i, j = np.nonzero(d < GAP_TOLERANCE)
     mid = (centres[0][i] + centres[1][j]) / 2.0
-    clear = _clearance(geometry, chains, [grids[0][i], grids[1][j]], q_rest, mid, radius)
+    own, clear = _clearance(geometry, chains, [grids[0][i], grids[1][j]], q_rest, mid, radius)
     angle = _angle(normals[0][i], normals[1][j])
-    ok = clear > MIN_CLEARANCE
+    ok = (clear > MIN_CLEARANCE) & (own > 0.0)
     if not ok.any():
         raise PinchError(
             f"pinch {pads[0]}-{pads[1]}: no pose brings the pads {mm_from_m(gap):.1f} mm apart "
             f"clear of the rest of the hand (closest {mm_from_m(d.min()):.1f} mm from it; "
             f"most clearance {mm_from_m(clear.max(initial=-np.inf)):.1f} mm)"
         )
-    best = int(np.argmax(np.where(ok, angle, -np.inf)))
-
-    # Refined on the actuators, from the best grid pose: the pads as nearly face to face as
-    # the exact pinch and the clearance allow.
+    # Refined on the actuators from the grid poses, most opposed first: the pads as nearly
+    # face to face as the exact pinch and the clearance allow. The first start that
+    # converges gives the pinch.
     index = {a: k for k, a in enumerate(ACTUATOR_NAMES)}
     actuators = [geometry.actuators[index[a]] for a in names]
     column = {name: k for k, name in enumerate(geometry.joint_names)}
-    q_best = q_rest.copy()
-    for chain, q in zip(chains, (grids[0][i[best]], grids[1][j[best]]), strict=True):
-        q_best[_columns(geometry, chain)] = q
-    x0 = np.array([q_best[column[a.joint]] for a in actuators])
+
+    seen: dict[bytes, tuple] = {}  # SLSQP asks for the objective and each constraint apart
 
     def state(x: np.ndarray):
+        key = x.tobytes()
+        if key not in seen:
+            seen.clear()
+            seen[key] = _state(x)
+        return seen[key]
+
+    def _state(x: np.ndarray):
         u = u0.copy()
         u[[index[a] for a in names]] = x
         q = expand_actuated(geometry, u)[0]
@@ -149,32 +157,40 @@ def solve_pinch(
         ]
         centre = (ends[0][0] + ends[1][0]) / 2.0
         qs = [q[None, _columns(geometry, ch)] for ch in chains]
-        clearance = _clearance(geometry, chains, qs, q_rest, centre, radius)[0]
-        return ends, centre[0], clearance
+        own, clearance = _clearance(geometry, chains, qs, q_rest, centre, radius)
+        return ends, centre[0], clearance[0], own[0]
 
-    fit = minimize(
-        lambda x: -_angle(*(e[1] for e in state(x)[0]))[0] / 180.0,
-        x0,
-        method="SLSQP",
-        bounds=[a.range for a in actuators],
-        constraints=[
-            {"type": "eq", "fun": lambda x: (state(x)[0][0][0] - state(x)[0][1][0])[0] / EXACT},
-            {"type": "ineq", "fun": lambda x: (state(x)[2] - MIN_CLEARANCE) / EXACT},
-        ],
-        options={"maxiter": 200, "ftol": 1e-10},
-    )
-    ends, centre, clearance = state(fit.x)
-    miss = float(np.linalg.norm(ends[0][0] - ends[1][0]))
-    if miss > EXACT or clearance < MIN_CLEARANCE - EXACT:
-        raise PinchError(
-            f"pinch {pads[0]}-{pads[1]}: the refinement stopped {mm_from_m(miss):.3f} mm short "
-            f"of the pinch, {mm_from_m(clearance):.2f} mm clear of the hand"
+    closest = (np.inf, 0.0)
+    for best in np.flatnonzero(ok)[np.argsort(-angle[ok], kind="stable")][:STARTS]:
+        q_best = q_rest.copy()
+        for chain, q in zip(chains, (grids[0][i[best]], grids[1][j[best]]), strict=True):
+            q_best[_columns(geometry, chain)] = q
+        fit = minimize(
+            lambda x: -_angle(*(e[1] for e in state(x)[0]))[0] / 180.0,
+            np.array([q_best[column[a.joint]] for a in actuators]),
+            method="SLSQP",
+            bounds=[a.range for a in actuators],
+            constraints=[
+                {"type": "eq", "fun": lambda x: (state(x)[0][0][0] - state(x)[0][1][0])[0] / EXACT},
+                {"type": "ineq", "fun": lambda x: (state(x)[2] - MIN_CLEARANCE) / EXACT},
+                {"type": "ineq", "fun": lambda x: state(x)[3] / EXACT},
+            ],
+            options={"maxiter": 200, "ftol": 1e-10},
         )
-    return Pinch(
-        targets={a: float(v) for a, v in zip(names, fit.x, strict=True)},
-        centre=centre,
-        clearance=float(clearance),
-        opposition_deg=float(_angle(ends[0][1], ends[1][1])[0]),
+        ends, centre, clearance, own = state(fit.x)
+        miss = float(np.linalg.norm(ends[0][0] - ends[1][0]))
+        if miss <= EXACT and clearance >= MIN_CLEARANCE - EXACT and own >= -EXACT:
+            return Pinch(
+                targets={a: float(v) for a, v in zip(names, fit.x, strict=True)},
+                centre=centre,
+                clearance=float(clearance),
+                opposition_deg=float(_angle(ends[0][1], ends[1][1])[0]),
+            )
+        closest = min(closest, (miss, clearance))
+    raise PinchError(
+        f"pinch {pads[0]}-{pads[1]}: from {min(STARTS, int(ok.sum()))} starts the refinement "
+        f"came {mm_from_m(closest[0]):.3f} mm short of the pinch at best "
+        f"({mm_from_m(closest[1]):.2f} mm clear of the hand)"
     )
 
 
@@ -218,28 +234,31 @@ def _clearance(
     q_rest: np.ndarray,
     centres: np.ndarray,
     radius: float,
-) -> np.ndarray:
-    """Distance (N,) from a sphere at each of ``centres`` to the hand, the two pads' links
-    left out [m]: the pads' chains at ``qs`` (N rows each), the other chains at ``q_rest``,
-    the palm's boxes."""
+) -> tuple[np.ndarray, np.ndarray]:
+    """Distances (N,) from a sphere at each of ``centres`` to the hand [m]: to the pads'
+    chains at ``qs`` (N rows each) but their pad links, and to the rest of the hand (the
+    other chains at ``q_rest``, the palm's boxes)."""
     n = len(centres)
-    out = np.full(n, np.inf)
+    own, rest = np.full(n, np.inf), np.full(n, np.inf)
     moving = {c.name: q for c, q in zip(chains, qs, strict=True)}
     for chain in geometry.chains:
         if chain.name in moving:
             frames = link_frames(chain, moving[chain.name])[:-1]
             links = chain.links[:-1]
         else:
-            q = np.repeat(q_rest[None, _columns(geometry, chain)], 1, axis=0)
-            frames, links = link_frames(chain, q), chain.links
+            frames, links = link_frames(chain, q_rest[None, _columns(geometry, chain)]), chain.links
         for link, (rot, pos) in zip(links, frames, strict=True):
             a = np.broadcast_to(pos, (n, 3))
             b = a + np.broadcast_to(rot[:, :, 0] * link.capsule_end, (n, 3))
-            out = np.minimum(out, _to_segment(centres, a, b) - link.radius)
+            d = _to_segment(centres, a, b) - link.radius
+            if chain.name in moving:
+                own = np.minimum(own, d)
+            else:
+                rest = np.minimum(rest, d)
     for box in geometry.palm_boxes:
         outside = np.maximum(np.abs(centres - box.center) - box.half, 0.0)
-        out = np.minimum(out, np.linalg.norm(outside, axis=1))
-    return out - radius
+        rest = np.minimum(rest, np.linalg.norm(outside, axis=1))
+    return own - radius, rest - radius
 
 
 def _to_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:

@@ -16,7 +16,8 @@ def unstable_reason(data: mujoco.MjData) -> str | None:
     """Why the simulation in ``data`` is not to be trusted any more, or ``None``."""
     if not np.isfinite(data.qacc).all():
         return "NaN or infinite acceleration (qacc)"
-    warned = [mujoco.mjtWarning(i).name for i, w in enumerate(data.warning) if w.number]
-    if warned:
+    numbers = data.warning.number  # one array: called every step, this costs a few us
+    if numbers.any():
+        warned = [mujoco.mjtWarning(i).name for i in np.flatnonzero(numbers)]
         return f"MuJoCo warning {', '.join(warned)}"
     return None

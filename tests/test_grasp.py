@@ -1,5 +1,6 @@
 """Grasp checks with contact physics: the full can and the phone, and negative controls."""
 
+import copy
 import json
 import tomllib
 from dataclasses import replace
@@ -10,6 +11,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from mjhand import quality
 from mjhand.errors import MjhandError
 from mjhand.geometry import rot_z
 from mjhand.grasp import (
@@ -62,7 +64,7 @@ NEW = ["table_tennis_ball", "tennis_ball"]
 @pytest.fixture(scope="module")
 def results(spec):
     """Both scenarios at the stated limits, with the torque-margin bisections (about 1 min)."""
-    return {r.object: r for r in run_grasps(spec)}
+    return {r.object: r for r in run_grasps(spec, ["can", "phone"])}
 
 
 @pytest.fixture(scope="module")
@@ -338,19 +340,18 @@ def test_the_thumb_pinches_the_table_tennis_ball_with_its_pad(repertoire):
 
 
 def test_epsilon_and_volume_of_the_held_grasps(results, repertoire):
-    """Every held grasp with three or more contacts is in force closure (epsilon L1 and
-    volume > 0); the two-pad pinch of the table-tennis ball is not, and cannot be: two point
-    contacts with friction resist no torque about the line through them (MuJoCo's
-    torsional friction, condim 4, holds it; the metric has no such term). epsilon_linf is
-    reported up to three contacts, ``None`` beyond. Mutation checked: the quality computed
-    with ``touching`` set to the object's own geoms (no contact kept) gives 0 for all."""
+    """Every held grasp is in force closure (epsilon L1 and volume > 0), the two-pad pinch
+    of the table-tennis ball too: its two contacts resist a torque about the line through
+    them by their torsional friction (condim 4, as MuJoCo holds it), which the metric counts
+    (soft contacts, :mod:`mjhand.quality`). epsilon_linf is reported up to three contacts,
+    ``None`` beyond. Mutation checked: the quality computed with ``touching`` set to the
+    object's own geoms (no contact kept) gives 0 for all; without the torsion edges the
+    pinch's epsilon is 0."""
     for name, r in {**results, **repertoire}.items():
         q = r.as_dict()["quality"]
         assert r.held, name
-        if name == "table_tennis_ball":
-            assert q["contacts"] == 2 and q["epsilon_l1"] == 0 and q["volume"] == 0
-            continue
-        assert q["contacts"] >= 3 and q["force_closure"], (name, q)
+        assert q["contacts"] >= (2 if name == "table_tennis_ball" else 3), (name, q)
+        assert q["force_closure"], (name, q)
         assert q["epsilon_l1"] > 0 and q["volume"] > 0, (name, q)
         if q["contacts"] > 3:
             assert q["epsilon_linf"] is None
@@ -360,16 +361,30 @@ def test_epsilon_and_volume_of_the_held_grasps(results, repertoire):
 
 def test_the_ball_touched_by_the_index_alone(hand):
     """Negative control: the tennis ball with the thumb left flat and only the index closing
-    has no force closure (epsilon and volume 0) and fails, the failure naming the thumb.
-    Mutation checked: ``chain_failure`` skipping the required chains leaves a failure that
-    names only the slip."""
+    fails, the failure naming the thumb, and the index's contacts alone have no force
+    closure (epsilon and volume 0). The index presses the ball onto the palm: those two
+    soft contacts, nearly opposed, have a closure 18 times smaller than the pinch's
+    (epsilon 0.007 against 0.134) and the ball turns out of them in the hold. Mutation
+    checked: ``chain_failure`` skipping the required chains leaves a failure that names
+    only the slip."""
     s = load_scenario("tennis_ball")
     close = {a: (s.close["index"] if a == "index" else 0.0) for a in s.close}
     preshape = {a: 0.0 for a in s.preshape}
-    r = simulate(build_scene(hand, replace(s, preshape=preshape, close=close)), with_quality=True)
-    assert r.quality.epsilon_l1 == 0 and r.quality.volume == 0
-    assert 0 < r.quality.contacts, "the index touches the ball"
+    scene = build_scene(hand, replace(s, preshape=preshape, close=close))
+    lift: list[mujoco.MjData] = []
+
+    def at_lift(data, phase):
+        if phase == "lift" and not lift:
+            lift.append(copy.copy(data))
+
+    r = simulate(scene, on_frame=at_lift, fps=50.0, with_quality=True)
     assert not r.passed and "the thumb does not touch the object" in r.failure
+    assert r.per_chain_contacts["index"] >= 1 and r.per_chain_contacts["palm"] >= 1
+    assert 0 < r.quality.epsilon_l1 < 0.02
+    index = [g for g, chain in scene.chain_of_geom.items() if chain == "index"]
+    alone = quality.from_mujoco(scene.model, lift[0], scene.object_body, touching=index)
+    assert alone.contacts >= 1, "the index touches the ball"
+    assert alone.epsilon_l1 == 0 and alone.volume == 0
 
 
 def test_a_grasp_held_by_a_forbidden_chain_fails(hand):
@@ -528,3 +543,22 @@ def test_mug_has_its_stated_size_mass_and_handle():
     bar, top = model.geom("handle_bar"), model.geom("handle_top")
     assert bar.pos[0] - bar.size[0] - 0.040 == pytest.approx(0.025)
     assert 2 * (top.pos[2] - top.size[0]) == pytest.approx(0.070)
+
+
+def test_a_limit_lowered_to_the_peak_force_changes_no_step(can_scene):
+    """The bisections' shortcut: an actuator that never reached its limit in a run (its
+    ``peak_force_nm`` below it) runs the same, step for step, with the limit lowered to that
+    peak; 10 % under the peak, the run changes. Mutation checked: the peak taken at the 50 Hz
+    checks instead of every step (``np.maximum`` moved out of the stepping loop) leaves
+    steps whose force exceeded the recorded peak, and the lowered run's forces differ."""
+    full = simulate(can_scene)
+    scales = full.peak_force_nm / can_scene.force_limits
+    (unsaturated,) = np.nonzero(scales < 0.9)[0][:1]
+    trial = np.ones(len(scales))
+    trial[unsaturated] = scales[unsaturated]
+    same = simulate(can_scene, trial)
+    assert json.dumps(same.as_dict()) == json.dumps(full.as_dict())
+    assert np.array_equal(same.peak_force_nm, full.peak_force_nm)
+    trial[unsaturated] = 0.9 * scales[unsaturated]
+    lower = simulate(can_scene, trial)
+    assert lower.max_slip_mm != full.max_slip_mm

@@ -1,5 +1,7 @@
 """The pinch solved per hand: the object between two pads, wherever the thumb sits."""
 
+from dataclasses import replace
+
 import mujoco
 import numpy as np
 import pytest
@@ -59,16 +61,19 @@ def _distances(scene) -> dict[str, float]:
 @pytest.mark.parametrize("base", ["paper", "best"])
 def test_the_ball_rests_on_both_pads_clear_of_the_rest(scenes, base):
     """At the solved pinch, MuJoCo's own distances: the ball touches the thumb's distal and
-    the index's distal capsules (0 within 10 um) and stands at least MIN_CLEARANCE from
-    every other hand geom, the nearest at the clearance the solver reports. Mutation
-    checked: the thumb pad's normal taken as the link's palmar direction (not the end
-    cap's radius through the pulp) leaves the ball 4 mm off the thumb."""
+    the index's distal capsules (0 within 10 um), does not overlap the two chains' other
+    links, and stands at least MIN_CLEARANCE from every geom of the other fingers and the
+    palm, the nearest at the clearance the solver reports. Mutation checked: the thumb
+    pad's normal taken as the link's palmar direction (not the end cap's radius through the
+    pulp) leaves the ball 4 mm off the thumb."""
     scene = scenes[base]
     dist = _distances(scene)
     pads = {"hand/thumb_distal_collision", "hand/index_distal_collision"}
     for name in pads:
         assert abs(dist[name]) < 1e-5, (name, dist[name])
-    others = min(v for k, v in dist.items() if k not in pads)
+    own = [v for k, v in dist.items() if k.startswith(("hand/thumb_", "hand/index_"))]
+    assert min(own) > -1e-5
+    others = min(v for k, v in dist.items() if not k.startswith(("hand/thumb_", "hand/index_")))
     assert others >= MIN_CLEARANCE - 1e-6
     assert others == pytest.approx(scene.pinch.clearance, abs=1e-6)
     assert scene.pinch.opposition_deg > 120.0
@@ -128,3 +133,18 @@ def test_bad_pinch_tables_raise_one_line(changes, match):
     with pytest.raises(GraspError, match=match) as info:
         parse_scenario(_text(**changes), "table_tennis_ball")
     assert "\n" not in str(info.value)
+
+
+def test_a_pinch_the_hand_cannot_make_is_a_failed_grasp(hands, monkeypatch):
+    """On a hand where the pinch has no pose (here: a 150 mm ball), the check fails with the
+    reason, simulates nothing and raises nothing, so ``mjhand design`` reports it among the
+    grasps. Mutation checked: ``check_grasp`` without its ``PinchError`` handler raises."""
+    import mjhand.grasp as grasp
+
+    wide = load_scenario("table_tennis_ball")
+    wide = replace(wide, pinch=replace(wide.pinch, gap=0.150))
+    monkeypatch.setattr(grasp, "load_scenario", lambda name: wide)
+    r = grasp.check_grasp(hands["paper"], "table_tennis_ball")
+    assert not r.passed and not r.held and r.duration_s == 0
+    assert r.failure.startswith("no grasp pose on this hand: pinch thumb_pulp-index_tip_target")
+    assert set(r.as_dict()) >= {"passed", "failure", "quality"}
