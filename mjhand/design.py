@@ -16,7 +16,9 @@ Stages, each timed and each printed as one line (a bar on the long ones):
 6. **gestures** - every gesture checked, rendered, and the sequences played
    (``DIR/gestures``);
 7. **grasps** - every grasp scenario, its smallest torques, its image and video
-   (``DIR/grasps``; ``videos=False`` skips the videos);
+   (``DIR/grasps``; ``videos=False`` skips the videos). The check passes when the
+   scenarios the hand is designed for (``design_goal``: the can and the phone) pass; the
+   rest of the repertoire is reported, held or not;
 8. **report** - ``DIR/summary.json`` and ``DIR/report/index.html`` (:mod:`mjhand.report`),
    written atomically at the very end: an interrupted run leaves the previous report or
    none, never half of one.
@@ -86,8 +88,10 @@ class DesignOptions:
     """Render the grasp videos and the gesture sequences' MP4 and GIF (frames render on the
     CPU: most of those stages' time); without, the images only."""
     torque_margins: bool = True
-    """Bisect each grasp's force limits for the smallest torques that hold (most of the
-    grasp stage's time); without, each grasp is checked at the stated limits only."""
+    """Bisect the force limits of each grasp the hand is designed for (``design_goal``: the
+    motor requirement) for the smallest torques that hold, most of the grasp stage's time;
+    the rest of the repertoire, and everything without, is checked at the stated limits
+    (``mjhand grasp --all`` bisects every scenario)."""
     log: Callable[[str], Any] = print
     progress: Callable = Progress
     seconds: dict[str, float] = field(default_factory=dict)
@@ -235,13 +239,15 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
         options.log(f"  {sum(c.reachable for c in checks)}/{len(checks)} reachable")
 
     with stage("grasps"):
-        from mjhand.grasp import scenario_names
+        from mjhand.grasp import load_scenario, scenario_names
 
-        # One scenario per worker: each check bisects its torques (dozens of simulations),
-        # then renders its image and video.
+        # One scenario per worker: a design goal's check bisects its torques (dozens of
+        # simulations); every check's own run renders its image and video. The goals first:
+        # the longest tasks.
+        goal = {name: load_scenario(name).design_goal for name in scenario_names()}
         tasks = [
-            (spec, name, out / "grasps", options.torque_margins, options.videos)
-            for name in scenario_names()
+            (spec, name, out / "grasps", options.torque_margins and goal[name], options.videos)
+            for name in sorted(goal, key=lambda name: not goal[name])
         ]
         grasps = list(runner.imap(_grasp, tasks))
         summary["grasps"] = [g.as_dict() for g in grasps]
@@ -249,7 +255,12 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
             g.object: f"grasps/{g.object}.png" for g in grasps if g.duration_s > 0
         }
         options.log(
-            "  " + ", ".join(f"{g.object} {'held' if g.passed else 'NOT held'}" for g in grasps)
+            "  "
+            + ", ".join(
+                f"{g.object}{' (goal)' if g.design_goal else ''} "
+                f"{'passed' if g.passed else 'FAILED'}"
+                for g in grasps
+            )
         )
 
     threshold = space.rsd_threshold_percent
@@ -258,7 +269,7 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
         "kapandji": kapandji.passed,
         "balance": toi.rsd_percent < threshold,
         "gestures": all(c.reachable for c in checks),
-        "grasps": all(g.passed for g in grasps),
+        "grasps": all(g.passed for g in grasps if g.design_goal),
     }
     with stage("report"):
         with atomic_path(out / "spec.toml") as tmp:

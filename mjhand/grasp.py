@@ -185,6 +185,9 @@ class Scenario:
             ``None``: from the palmar side, behind the fingertips, a little above.
         required: chains (:data:`CHAINS`) that must touch the object, ``[contacts]``.
         forbidden: chains that must not touch it (a precision grasp held by the palm fails).
+        design_goal: the hand is designed to make this grasp (``design_goal = true``): the
+            grasps check of ``mjhand design`` needs it to pass; the others are the
+            repertoire, reported whatever their outcome.
         pinch: a pad-to-pad pinch solved on each hand (``[pinch]``); until
             :func:`resolve_pinch`, ``p_hand_object`` is ``None`` and ``preshape`` and
             ``close`` hold only the actuators that do not move the pads.
@@ -207,6 +210,7 @@ class Scenario:
     required: tuple[str, ...] = ()
     forbidden: tuple[str, ...] = ()
     pinch: PinchPlan | None = None
+    design_goal: bool = False
 
 
 @dataclass(frozen=True)
@@ -315,7 +319,7 @@ def parse_scenario(data: dict, name: str) -> Scenario:
         return tuple(value)
 
     keys = ("name", "description", "object", "support", "hand", "object_pose", "approach")
-    optional = ("view", "contacts", "pinch")
+    optional = ("view", "contacts", "pinch", "design_goal")
     table(
         {k: v for k, v in data.items() if k not in optional},
         "scenario",
@@ -344,6 +348,9 @@ def parse_scenario(data: dict, name: str) -> Scenario:
                 f"{where}: contacts: {', '.join(sorted(both))} both required and forbidden; "
                 "accepted: disjoint lists"
             )
+    goal = data.get("design_goal", False)
+    if not isinstance(goal, bool):
+        raise GraspError(f"{where}: design_goal = {goal!r}: accepted: true, false")
     if data["name"] != name:
         raise GraspError(f"{where}: name = {data['name']!r}: accepted: {name!r} (the file name)")
     objects = object_names()
@@ -406,6 +413,7 @@ def parse_scenario(data: dict, name: str) -> Scenario:
         required=required,
         forbidden=forbidden,
         pinch=plan,
+        design_goal=goal,
     )
 
 
@@ -801,6 +809,8 @@ class GraspResult:
     ``None`` when not computed (the bisections' runs)."""
     pinch: dict | None = None
     """For a ``[pinch]`` scenario, the pinch solved on this hand (:meth:`Pinch.as_dict`)."""
+    design_goal: bool = False
+    """The scenario is one the hand is designed for (:attr:`Scenario.design_goal`)."""
     peak_force_nm: np.ndarray | None = None
     """Each actuator's largest force over every step of the run [N m], actuator order. An
     actuator whose peak stays under its limit was never clamped: the same run with its limit
@@ -826,6 +836,7 @@ class GraspResult:
             "contacts_per_chain": dict(self.per_chain_contacts),
             "quality": None if self.quality is None else self.quality.as_dict(),
             "pinch": self.pinch,
+            "design_goal": self.design_goal,
             "thumb_force_share": round(self.thumb_force_share, 3),
             "thumb_contacts": [
                 {
@@ -1328,11 +1339,13 @@ def check_grasp(
     ``image``: also write the still of :func:`held_image` there (PNG), from the same run."""
     (name,) = _check_inputs([name], force_scale, friction)
     hand = spec if isinstance(spec, HandModel) else build_model(spec)
+    scenario = load_scenario(name)
     try:
-        scene = build_scene(hand, load_scenario(name), friction, with_object)
+        scene = build_scene(hand, scenario, friction, with_object)
     except PinchError as exc:
-        return _without_pose(name, exc)
+        return replace(_without_pose(name, exc), design_goal=scenario.design_goal)
     result = _run_rendered(scene, force_scale, image, video)
+    result.design_goal = scenario.design_goal
     result.pinch = None if scene.pinch is None else scene.pinch.as_dict()
     if torque_margin and with_object:
         # The full-force run above is the bisection's upper end and gives its static

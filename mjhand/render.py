@@ -26,6 +26,11 @@ VIDEO_SAMPLES = 0
 """Multisampling of video frames (stills: the model's, 4x). On the CPU (Mesa) a 4096 shadow
 map and 4x multisampling make a 480 x 360 frame cost about 0.4 s, against 0.1 s without:
 a grasp video of 320 frames took minutes."""
+VIDEO_SLICES = (12, 6)
+"""Slices and stacks of the capsules, spheres and cylinders in video frames (stills: the
+model's, 28 and 16). On the CPU the frame's cost is mostly these primitives' triangles,
+drawn twice (the shadow map, then the view), not its pixels: a grasp frame costs 0.13 s at
+480 x 360 with 28 x 16 and 0.05 s with 12 x 6 (0.14 s at 320 x 240 with 28 x 16)."""
 
 
 class Renderer:
@@ -34,8 +39,9 @@ class Renderer:
     Args:
         model: the compiled model; its off-screen buffer is enlarged if needed.
         width, height: image size [px].
-        video: frames for a video: a smaller shadow map and no multisampling
-            (:data:`VIDEO_SHADOW_SIZE`, :data:`VIDEO_SAMPLES`); the model keeps its own.
+        video: frames for a video: a smaller shadow map, no multisampling and coarser
+            primitives (:data:`VIDEO_SHADOW_SIZE`, :data:`VIDEO_SAMPLES`,
+            :data:`VIDEO_SLICES`); the model keeps its own.
     """
 
     def __init__(
@@ -47,9 +53,10 @@ class Renderer:
         model.vis.global_.offheight = max(model.vis.global_.offheight, height)
         self.model = model
         quality = model.vis.quality
-        kept = (quality.shadowsize, quality.offsamples)
+        kept = (quality.shadowsize, quality.offsamples, quality.numslices, quality.numstacks)
         if video:
             quality.shadowsize, quality.offsamples = VIDEO_SHADOW_SIZE, VIDEO_SAMPLES
+            quality.numslices, quality.numstacks = VIDEO_SLICES
         try:
             # The GL context reads the quality settings once, here.
             self._renderer = mujoco.Renderer(model, height=height, width=width)
@@ -60,7 +67,7 @@ class Renderer:
                 "install EGL (Debian: libegl1 libgl1-mesa-dri) or set MUJOCO_GL=osmesa"
             ) from None
         finally:
-            quality.shadowsize, quality.offsamples = kept
+            quality.shadowsize, quality.offsamples, quality.numslices, quality.numstacks = kept
 
     def camera_id(self, name: str) -> int:
         camera = mujoco.mj_name2id(self.model, mujoco.mjtObj.mjOBJ_CAMERA, name)

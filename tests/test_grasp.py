@@ -56,6 +56,7 @@ KEYS = {
     "contacts_per_chain",
     "quality",
     "pinch",
+    "design_goal",
 }
 NEW = ["table_tennis_ball", "tennis_ball"]
 """The repertoire beyond the can and the phone (their verdicts without the bisections)."""
@@ -73,7 +74,17 @@ def can_scene(hand):
 
 
 def test_scenarios_and_objects_ship_as_data():
-    assert scenario_names() == ["can", "phone", "table_tennis_ball", "tennis_ball"]
+    assert scenario_names() == [
+        "can",
+        "card",
+        "mug",
+        "pen",
+        "phone",
+        "table_tennis_ball",
+        "tennis_ball",
+    ]
+    # The grasps the hand is designed for; the rest is the repertoire.
+    assert [n for n in scenario_names() if load_scenario(n).design_goal] == ["can", "phone"]
     for name in scenario_names():
         text = resources.files("mjhand.grasps").joinpath(f"{name}.toml").read_text("utf-8")
         assert tomllib.loads(text)["name"] == name
@@ -199,7 +210,7 @@ def test_same_inputs_same_json(can_scene):
 @pytest.mark.parametrize(
     "kwargs, match",
     [
-        ({"names": ["cup"]}, "'cup' does not exist; available: can, phone, table_tennis_ball"),
+        ({"names": ["cup"]}, "'cup' does not exist; available: can, card, mug, pen, phone, "),
         ({"force_scale": 0.0}, "force scale 0.0"),
         ({"force_scale": float("nan")}, "force scale nan"),
         ({"force_scale": -1.0}, "force scale -1.0"),
@@ -407,6 +418,17 @@ def test_min_torques_of_the_tennis_ball(hand, spec):
     scales = np.array([r.min_torque_nm[a] for a in ACTUATOR_NAMES]) / scene.force_limits
     assert all(0 < t < spec.actuators.force_limit_nm[a] for a, t in r.min_torque_nm.items())
     assert simulate(scene, scales).passed
+
+
+@pytest.mark.parametrize("value", ["yes", 1, [True]])
+def test_bad_design_goal_is_one_line(value):
+    """Mutation checked: the bool check dropped lets ``"yes"`` through as a goal."""
+    text = resources.files("mjhand.grasps").joinpath("phone.toml").read_text("utf-8")
+    data = tomllib.loads(text)
+    data["design_goal"] = value
+    with pytest.raises(GraspError, match=r"design_goal = .*: accepted: true, false") as info:
+        parse_scenario(data, "phone")
+    assert "\n" not in str(info.value)
 
 
 @pytest.mark.parametrize(
