@@ -1,4 +1,5 @@
-"""``mjhand build``: a model folder (hand.xml, scene.xml, README.md model card, hand.png).
+"""``mjhand build``: a model folder (hand.xml, scene.xml, README.md model card, hand.png,
+and hand.toml, its hand description: :mod:`mjhand.hand`).
 
 The folder is Menagerie-shaped: the robot alone in ``hand.xml``, a ``scene.xml`` including
 it, a README whose first line names the model, an image, and the ``spec.toml`` it came from.
@@ -16,6 +17,7 @@ import mujoco
 import numpy as np
 
 from mjhand import __version__
+from mjhand.hand import DESCRIPTION_FILE, description_text
 from mjhand.io import output_errors
 from mjhand.kinematics import site_positions
 from mjhand.model import HAND_FILE, SCENE_FILE, HandModel, build_model
@@ -91,6 +93,9 @@ def build_model_dir(
             (staging / HAND_FILE).write_text(hand.hand_xml, encoding="utf-8")
             (staging / SCENE_FILE).write_text(hand.scene_xml, encoding="utf-8")
             (staging / SPEC_FILE).write_text(spec_text(spec), encoding="utf-8")
+            (staging / DESCRIPTION_FILE).write_text(
+                description_text(spec.name, SCENE_FILE), encoding="utf-8"
+            )
             (staging / CARD_FILE).write_text(model_card(hand, model, summary), encoding="utf-8")
             data = mujoco.MjData(model)
             mujoco.mj_resetDataKeyframe(model, data, model.key("home").id)
@@ -98,7 +103,7 @@ def build_model_dir(
             with Renderer(model, *IMAGE_SIZE) as renderer:
                 write_png(renderer.render(data, IMAGE_CAMERA), staging / IMAGE_FILE)
             out.mkdir(parents=True, exist_ok=True)
-            for name in (HAND_FILE, SCENE_FILE, SPEC_FILE, CARD_FILE, IMAGE_FILE):
+            for name in (HAND_FILE, SCENE_FILE, SPEC_FILE, DESCRIPTION_FILE, CARD_FILE, IMAGE_FILE):
                 (staging / name).replace(out / name)
         finally:
             shutil.rmtree(staging, ignore_errors=True)

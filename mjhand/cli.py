@@ -23,6 +23,11 @@ EXIT_FAILED = 1
 EXIT_BAD_INPUT = 2
 
 
+HAND_HELP = (
+    "a hand description TOML (or a model folder holding hand.toml), or a shipped one: "
+    "myohand (needs mjhand[human]), child_hand"
+)
+
 FRESH_HELP = (
     "start afresh: move an existing --out folder aside to DIR.old-N instead of resuming its journal"
 )
@@ -43,7 +48,8 @@ def _parser() -> argparse.ArgumentParser:
     build = commands.add_parser(
         "build",
         help="generate the MJCF model folder of a hand",
-        description="Write hand.xml, scene.xml, README.md (model card), spec.toml and hand.png.",
+        description="Write hand.xml, scene.xml, README.md (model card), spec.toml, hand.toml "
+        "(its hand description) and hand.png.",
     )
     build.add_argument("--spec", type=Path, help="hand spec TOML (default: the child hand)")
     build.add_argument("--out", type=Path, help="output folder (default: models/<spec name>)")
@@ -82,6 +88,7 @@ def _parser() -> argparse.ArgumentParser:
     source = kapandji.add_mutually_exclusive_group()
     source.add_argument("--spec", type=Path, help="hand spec TOML (default: the child hand)")
     source.add_argument("--model", type=Path, help="an MJCF file following mjhand's names")
+    source.add_argument("--hand", metavar="FILE|NAME", help=HAND_HELP)
     kapandji.add_argument(
         "--thumb-base",
         type=float,
@@ -110,7 +117,9 @@ def _parser() -> argparse.ArgumentParser:
         description="Volumes the thumb tip shares with each finger's MCP, PIP, DIP and tip over "
         "their joint spaces; TOI and the relative standard deviation across the fingers.",
     )
-    toi.add_argument("--spec", type=Path, help="hand spec TOML (default: the child hand)")
+    source = toi.add_mutually_exclusive_group()
+    source.add_argument("--spec", type=Path, help="hand spec TOML (default: the child hand)")
+    source.add_argument("--hand", metavar="FILE|NAME", help=HAND_HELP)
     toi.add_argument(
         "--thumb-base",
         type=float,
@@ -121,6 +130,23 @@ def _parser() -> argparse.ArgumentParser:
     toi.add_argument("--cell", type=float, default=2.0, help="grid cell edge [mm]")
     toi.add_argument("--json", action="store_true", help="print JSON")
     toi.set_defaults(run=_toi)
+
+    compare = commands.add_parser(
+        "compare",
+        help="the same tests on several hands, side by side",
+        description="The 16-target Kapandji test, the clinical score, TOI, sigma_r, the "
+        "per-finger volumes and the hand's length and breadth of each hand; writes "
+        "DIR/compare.md, DIR/compare.json and DIR/<hand>/contact_sheet.png.",
+    )
+    compare.add_argument(
+        "--hand", action="append", required=True, metavar="FILE|NAME", help=HAND_HELP
+    )
+    compare.add_argument("--out", type=Path, default=Path("compare"), help="output folder")
+    compare.add_argument("--tol", type=float, default=1.0, help="position tolerance [mm]")
+    compare.add_argument("--eps", type=float, default=0.5, help="accepted overlap [mm]")
+    compare.add_argument("--seed", type=int, default=0, help="seed of the random IK starts")
+    compare.add_argument("--json", action="store_true", help="print compare.json")
+    compare.set_defaults(run=_compare)
 
     design = commands.add_parser(
         "design",
@@ -251,7 +277,13 @@ def _parser() -> argparse.ArgumentParser:
         help="the scripted gesture library",
         description="List, check, render and play the gestures in gestures/.",
     )
-    gesture.add_argument("--spec", type=Path, help="hand spec TOML (default: the child hand)")
+    source = gesture.add_mutually_exclusive_group()
+    source.add_argument("--spec", type=Path, help="hand spec TOML (default: the child hand)")
+    source.add_argument(
+        "--hand",
+        metavar="FILE|NAME",
+        help=HAND_HELP + "; check only: the pose checks of the gestures whose joints map",
+    )
     gesture.add_argument(
         "--library",
         type=Path,
@@ -305,7 +337,7 @@ def _build(args: argparse.Namespace) -> int:
             f"{summary.actuators} actuators, {summary.mass_kg * 1000:.1f} g, "
             f"{summary.length_mm:.1f} mm long, {summary.breadth_mm:.1f} mm broad"
         )
-        print(f"wrote {out}/hand.xml, scene.xml, README.md, spec.toml, hand.png")
+        print(f"wrote {out}/hand.xml, scene.xml, README.md, spec.toml, hand.toml, hand.png")
     return EXIT_OK
 
 
@@ -371,8 +403,10 @@ def _kapandji(args: argparse.Namespace) -> int:
     from mjhand.kapandji import render_kapandji, run_kapandji, thumb_base_of
 
     _check_tolerances(args)
-    if args.model is not None and args.thumb_base is not None:
+    if (args.model is not None or args.hand is not None) and args.thumb_base is not None:
         raise MjhandError("--thumb-base: accepted only with --spec (a model file fixes its base)")
+    if args.hand is not None:
+        return _kapandji_hand(args)
     if args.spec is not None or args.model is None:
         spec = _load_spec(args.spec)
         if args.thumb_base is not None:
@@ -398,6 +432,31 @@ def _kapandji(args: argparse.Namespace) -> int:
     return EXIT_OK if result.passed else EXIT_FAILED
 
 
+def _kapandji_hand(args: argparse.Namespace) -> int:
+    from mjhand.hand import prepared
+    from mjhand.kapandji import render_kapandji, run_kapandji, thumb_base_of
+
+    hand = prepared(args.hand)
+    model = hand.model
+    # A thumb base is the metacarpal in the palm frame: mjhand's hands have one.
+    metacarpal = model.body("thumb_metacarpal").id
+    own_base = model.body_parentid[metacarpal] == model.body("palm").id
+    result = run_kapandji(
+        model,
+        tol_mm=args.tol,
+        eps_mm=args.eps,
+        seed=args.seed,
+        thumb_base=thumb_base_of(model) if own_base else None,
+        targets=args.target,
+    )
+    print(json.dumps(result.as_dict(), indent=2) if args.json else result.table())
+    if args.render is not None:
+        paths = render_kapandji(model, result, args.render)
+        if not args.json:
+            print(f"wrote {len(paths)} images to {args.render}")
+    return EXIT_OK if result.passed else EXIT_FAILED
+
+
 def _compile_kapandji(args: argparse.Namespace):
     from mjhand.model import build_model
 
@@ -412,10 +471,18 @@ def _toi(args: argparse.Namespace) -> int:
 
     if not 0.25 <= args.cell <= 10:
         raise MjhandError(f"--cell {args.cell}: accepted: 0.25 .. 10 mm")
-    spec = _load_spec(args.spec)
-    if args.thumb_base is not None:
-        spec = spec.with_thumb_base(*args.thumb_base)
-    result = thumb_opposability(hand_geometry(spec), cell_mm=args.cell)
+    if args.hand is not None:
+        from mjhand.hand import prepared
+        from mjhand.opposability import model_opposability
+
+        if args.thumb_base is not None:
+            raise MjhandError("--thumb-base: accepted only with --spec (a model fixes its base)")
+        result = model_opposability(prepared(args.hand).model, cell_mm=args.cell)
+    else:
+        spec = _load_spec(args.spec)
+        if args.thumb_base is not None:
+            spec = spec.with_thumb_base(*args.thumb_base)
+        result = thumb_opposability(hand_geometry(spec), cell_mm=args.cell)
     if args.json:
         print(json.dumps(result.as_dict(), indent=2))
         return EXIT_OK
@@ -427,6 +494,19 @@ def _toi(args: argparse.Namespace) -> int:
     for finger, volumes in result.volumes_mm3.items():
         parts = ", ".join(f"{p} {v:.0f}" for p, v in volumes.items())
         print(f"  {finger:7s} {result.per_finger_mm3[finger]:8.0f} mm^3  ({parts})")
+    return EXIT_OK
+
+
+def _compare(args: argparse.Namespace) -> int:
+    from mjhand.compare import compare_hands, markdown
+
+    _check_tolerances(args)
+    figures = compare_hands(args.hand, args.out, tol_mm=args.tol, eps_mm=args.eps, seed=args.seed)
+    if args.json:
+        print((args.out / "compare.json").read_text(encoding="utf-8"), end="")
+    else:
+        print(markdown(figures), end="")
+        print(f"wrote {args.out}/compare.md, compare.json and a contact sheet per hand")
     return EXIT_OK
 
 
@@ -576,6 +656,8 @@ def _gesture_library(args: argparse.Namespace):
     from mjhand.gestures import GestureSolver, load_library
     from mjhand.model import build_model
 
+    if args.hand is not None:
+        raise MjhandError(f"--hand: accepted only with gesture check, not {args.action}")
     model = build_model(_load_spec(args.spec)).compile()
     if args.library is not None and not args.library.is_dir():
         raise MjhandError(f"--library {args.library}: no such folder")
@@ -604,6 +686,8 @@ def _gesture_list(args: argparse.Namespace) -> int:
 
 
 def _gesture_check(args: argparse.Namespace) -> int:
+    if args.hand is not None:
+        return _gesture_check_hand(args)
     solver, gestures, _ = _gesture_library(args)
     results = [solver.check(gestures[name]) for name in _gesture_names(args, gestures)]
     if args.json:
@@ -615,6 +699,43 @@ def _gesture_check(args: argparse.Namespace) -> int:
                 f"{r.name:14s} settles in {r.dynamic['settle_s']} s, min distance "
                 f"{r.kinematic['min_distance_mm']:.2f} mm: {verdict}"
             )
+    return EXIT_OK if all(r.reachable for r in results) else EXIT_FAILED
+
+
+def _gesture_check_hand(args: argparse.Namespace) -> int:
+    """The pose checks on a described hand, for the gestures whose joints map onto it."""
+    from mjhand.gestures import GestureSolver, map_library
+    from mjhand.hand import prepared
+
+    if args.library is not None and not args.library.is_dir():
+        raise MjhandError(f"--library {args.library}: no such folder")
+    model = prepared(args.hand).model
+    gestures, unmapped = map_library(model, args.library)
+    if args.all:
+        names = list(gestures)
+    else:
+        if not args.names:
+            raise MjhandError("gesture: name at least one gesture, or --all")
+        for name in args.names:
+            if name not in gestures and name not in unmapped:
+                known = ", ".join([*gestures, *unmapped])
+                raise MjhandError(f"gesture {name!r} does not exist; accepted: {known}")
+        names = [n for n in args.names if n in gestures]
+        unmapped = {n: unmapped[n] for n in args.names if n in unmapped}
+    solver = GestureSolver(model, dynamic=False)
+    results = [solver.check(gestures[name]) for name in names]
+    if args.json:
+        out = {"checked": [r.as_dict() for r in results], "not_mapped": unmapped}
+        print(json.dumps(out, indent=2))
+    else:
+        for r in results:
+            verdict = "reachable" if r.reachable else "NOT reachable: " + "; ".join(r.failures)
+            print(
+                f"{r.name:14s} pose checks, min distance "
+                f"{r.kinematic['min_distance_mm']:.2f} mm: {verdict}"
+            )
+        for name, reason in unmapped.items():
+            print(f"{name:14s} does not map: {reason}")
     return EXIT_OK if all(r.reachable for r in results) else EXIT_FAILED
 
 

@@ -41,7 +41,7 @@ import numpy as np
 
 from mjhand.contacts import pair_distances
 from mjhand.errors import MjhandError
-from mjhand.ik import ContactIK, IKSettings
+from mjhand.ik import ContactIK, IKSettings, palm_bodies
 from mjhand.spec import read_text
 from mjhand.stability import unstable_reason
 from mjhand.units import deg_from_rad, rad_from_deg
@@ -163,6 +163,25 @@ def load_library(
     return gestures, sequences
 
 
+def map_library(
+    model: mujoco.MjModel, directory: Path | None = None
+) -> tuple[dict[str, Gesture], dict[str, str]]:
+    """The gestures of ``directory`` that map onto ``model`` (a described hand: their joints
+    and sites exist, their angles lie in its ranges; cameras are not needed for the pose
+    checks), and, by file name, why each other one does not (its one-line error)."""
+    directory = gesture_dir() if directory is None else Path(directory)
+    gestures: dict[str, Gesture] = {}
+    unmapped: dict[str, str] = {}
+    for path in sorted(directory.glob("*.toml")):
+        try:
+            gesture = load_gesture(path, model, cameras=False)
+        except GestureError as exc:
+            unmapped[path.stem] = str(exc)
+            continue
+        gestures[gesture.name] = gesture
+    return gestures, unmapped
+
+
 def _read(path: Path) -> dict:
     text = read_text(path, "gesture", GestureError)
     try:
@@ -184,14 +203,14 @@ def _keys(path, table, where, required, optional=()):
             raise GestureError(f"{path}: {where}.{key}: missing")
 
 
-def load_gesture(path: Path, model: mujoco.MjModel) -> Gesture:
-    """Read and validate one gesture file against ``model``'s joints and sites."""
+def load_gesture(path: Path, model: mujoco.MjModel, cameras: bool = True) -> Gesture:
+    """Read and validate one gesture file against ``model``'s joints and sites (and its
+    cameras, unless ``cameras`` is False: a described hand checked for poses only)."""
     data = _read(path)
     _keys(path, data, "(top)", ("name", "description", "fingers", "thumb", "checks"), ("camera",))
     camera = data.get("camera", "front")
-    if (
-        not isinstance(camera, str)
-        or mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, camera) < 0
+    if not isinstance(camera, str) or (
+        cameras and mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, camera) < 0
     ):
         names = [model.camera(i).name for i in range(model.ncam)]
         raise GestureError(f"{path}: camera = {camera!r}: accepted: {', '.join(names)}")
@@ -354,18 +373,36 @@ def load_sequence(path: Path, gestures: set[str]) -> Sequence:
 class GestureSolver:
     """Solves and checks gestures on one compiled hand model."""
 
-    def __init__(self, model: mujoco.MjModel, tol_mm: float = 1.0, eps_mm: float = 0.5):
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        tol_mm: float = 1.0,
+        eps_mm: float = 0.5,
+        dynamic: bool = True,
+        ik: ContactIK | None = None,
+    ):
+        """``dynamic=False``: the pose checks only (a described hand, whose actuators are not
+        mjhand's position actuators). ``ik``: a contact IK of ``model`` with these
+        tolerances to reuse (its seed tables)."""
         self.model = model
         self.tol, self.eps = tol_mm * 1e-3, eps_mm * 1e-3
-        self.ik = ContactIK(model, IKSettings(tol=self.tol, eps=self.eps))
+        self.dynamic = dynamic
+        settings = IKSettings(tol=self.tol, eps=self.eps)
+        if ik is not None and (ik.model is not model or ik.settings != settings):
+            raise GestureError("ik: accepted only a ContactIK of this model with these tolerances")
+        self.ik = ContactIK(model, settings) if ik is None else ik
         self.pairs = self.ik.pairs
-        palm = model.body("palm").id
+        palm = palm_bodies(model)
         self.palm_geoms = [
-            g for g in range(model.ngeom) if model.geom_bodyid[g] == palm and model.geom_contype[g]
+            g for g in range(model.ngeom) if model.geom_bodyid[g] in palm and model.geom_contype[g]
         ]
         key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, "home")
         self.home = model.key_qpos[key].copy()
         self.home_ctrl = model.key_ctrl[key].copy()
+        followers = {f for f, _, _ in self.ik.couplings}
+        self.free_fingers = {f for f in FINGERS if self._qadr(f"{f}_pip") not in followers}
+        """Fingers whose PIP and DIP do not follow the MCP: a gesture's finger state (one
+        flexion) is given to all three joints, 1:1 as on mjhand's fingers."""
 
     def _qadr(self, joint: str) -> int:
         return int(self.model.jnt_qposadr[self.model.joint(joint).id])
@@ -374,9 +411,12 @@ class GestureSolver:
         """The gesture's joint angles [rad], qpos order (contact goals solved by the IK)."""
         q = self.home.copy()
         for finger, state in gesture.fingers.items():
-            lo, hi = self.model.joint(f"{finger}_mcp").range
-            angle = {"extended": lo, "flexed": hi, "contact": (lo + hi) / 2}.get(state)
-            q[self._qadr(f"{finger}_mcp")] = angle if angle is not None else rad_from_deg(state)
+            joints = ["mcp", "pip", "dip"] if finger in self.free_fingers else ["mcp"]
+            for joint in joints:
+                lo, hi = self.model.joint(f"{finger}_{joint}").range
+                angle = {"extended": lo, "flexed": hi, "contact": (lo + hi) / 2}.get(state)
+                angle = angle if angle is not None else rad_from_deg(state)
+                q[self._qadr(f"{finger}_{joint}")] = float(np.clip(angle, lo, hi))
         if gesture.thumb_deg is not None:
             for dof, value in gesture.thumb_deg.items():
                 q[self._qadr(f"thumb_{dof}")] = rad_from_deg(value)
@@ -431,7 +471,7 @@ class GestureSolver:
             for j in range(self.model.njnt)
         }
         kinematic = self._kinematic(gesture, q, failures)
-        dynamic = self._dynamic(q, failures)
+        dynamic = self._dynamic(q, failures) if self.dynamic else {"skipped": True}
         return GestureCheck(gesture.name, joints, kinematic, dynamic, failures)
 
     def _kinematic(self, gesture: Gesture, q: np.ndarray, failures: list[str]) -> dict:
@@ -447,7 +487,7 @@ class GestureSolver:
             if not lo[j] - 1e-9 <= q[m.jnt_qposadr[j]] <= hi[j] + 1e-9
         ]
         failures += [f"joint limits: {o}" for o in outside]
-        coupling = max(abs(q[f] - r * q[ld]) for f, ld, r in self.ik.couplings)
+        coupling = max((abs(q[f] - r * q[ld]) for f, ld, r in self.ik.couplings), default=0.0)
         if coupling > 1e-6:
             failures.append(f"couplings: error {coupling:.2e} rad")
         distances = pair_distances(m, data, self.pairs, 0.05)
@@ -496,9 +536,16 @@ class GestureSolver:
         for g in self.palm_geoms:
             rot = data.geom_xmat[g].reshape(3, 3)
             local = rot.T @ (point - data.geom_xpos[g])
-            half = self.model.geom_size[g]
-            outside = np.maximum(np.abs(local) - half, 0.0)
-            best = min(best, float(np.linalg.norm(outside)))
+            size = self.model.geom_size[g]
+            kind = self.model.geom_type[g]
+            if kind == mujoco.mjtGeom.mjGEOM_CAPSULE:  # a described hand's palm
+                axis = np.array([0.0, 0.0, np.clip(local[2], -size[1], size[1])])
+                distance = max(float(np.linalg.norm(local - axis)) - size[0], 0.0)
+            elif kind == mujoco.mjtGeom.mjGEOM_SPHERE:
+                distance = max(float(np.linalg.norm(local)) - size[0], 0.0)
+            else:
+                distance = float(np.linalg.norm(np.maximum(np.abs(local) - size, 0.0)))
+            best = min(best, distance)
         return best * 1e3
 
     def actuator_targets(self, q: np.ndarray) -> np.ndarray:

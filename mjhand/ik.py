@@ -198,7 +198,7 @@ class ContactIK:
         _require(model, mujoco.mjtObj.mjOBJ_BODY, [b for bs in CHAIN_BODIES.values() for b in bs])
         self.couplings = _couplings(model)
         bodies = {name: {model.body(b).id for b in bs} for name, bs in CHAIN_BODIES.items()}
-        bodies["palm"] = {model.body("palm").id}
+        bodies["palm"] = palm_bodies(model)
         self._geoms = {
             name: [
                 g
@@ -221,6 +221,13 @@ class ContactIK:
         """A ``MjData`` for kinematics of the moment (the seeds' start pose; callers may use
         it between solves)."""
         self._limits: dict[str | None, mink.CollisionAvoidanceLimit] = {}
+        chain_joints = {model.joint(j).id for js in CHAIN_JOINTS.values() for j in js}
+        self._other_dofs = [
+            int(model.jnt_dofadr[j]) + k
+            for j in range(model.njnt)
+            if j not in chain_joints
+            for k in range(_DOFS[int(model.jnt_type[j])])
+        ]
 
     # -- checks --------------------------------------------------------------------------
 
@@ -385,6 +392,8 @@ class ContactIK:
             for j in chain
             if j not in moving
         ]
+        # Joints of no chain (a described hand's wrist, finger abduction) stay as given.
+        frozen += self._other_dofs
         constraints = [self._coupling]
         if frozen:
             constraints.append(mink.DofFreezingTask(model, dof_indices=frozen))
@@ -484,6 +493,32 @@ def verify_contact(
     couplings = _couplings(model) if couplings is None else couplings
     coupling_error = max((abs(q[f] - r * q[ld]) for f, ld, r in couplings), default=0.0)
     return ContactCheck(error, float(distances[k]), closest, within, float(coupling_error))
+
+
+_DOFS = {
+    int(mujoco.mjtJoint.mjJNT_FREE): 6,
+    int(mujoco.mjtJoint.mjJNT_BALL): 3,
+    int(mujoco.mjtJoint.mjJNT_SLIDE): 1,
+    int(mujoco.mjtJoint.mjJNT_HINGE): 1,
+}
+
+
+def palm_bodies(model: mujoco.MjModel) -> set[int]:
+    """The body ``palm`` and the bodies rigidly attached to it (no joint between), below the
+    world: a described hand's palm of several bones (metacarpals, carpals), or the body an
+    added ``palm`` frame hangs from. For mjhand's hands, the palm alone."""
+    palm = model.body("palm").id
+    weld, parent = model.body_weldid, model.body_parentid
+    top = palm
+    while parent[top] != 0 and weld[parent[top]] == weld[palm]:
+        top = int(parent[top])
+
+    def below_top(b: int) -> bool:
+        while b != 0 and b != top:
+            b = int(parent[b])
+        return b == top
+
+    return {b for b in range(1, model.nbody) if weld[b] == weld[palm] and below_top(b)}
 
 
 def _require(model: mujoco.MjModel, kind: mujoco.mjtObj, names: list[str]) -> None:

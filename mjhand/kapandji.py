@@ -27,7 +27,7 @@ import mujoco
 import numpy as np
 
 from mjhand.errors import MjhandError
-from mjhand.ik import CHAIN_BODIES, FINGERS, ContactIK, IKSettings
+from mjhand.ik import CHAIN_BODIES, CHAIN_JOINTS, FINGERS, ContactIK, IKSettings
 from mjhand.targets import target_point
 from mjhand.units import deg_from_rad, mm_from_m
 
@@ -77,6 +77,9 @@ class TargetResult:
     seconds: float
     paper: PaperCriterion | None = None
     """The paper's own criterion at this pose (None for the clinical-only positions)."""
+    joints_deg: dict[str, float] | None = None
+    """The moving chains' joints (thumb, then the opposed finger) [deg]: with a hand whose
+    joints are free (a described human hand) the fields above do not fix the pose."""
 
     @property
     def site(self) -> str:
@@ -99,6 +102,8 @@ class TargetResult:
         }
         if self.paper is not None:
             out["paper_criterion"] = self.paper.as_dict()
+        if self.joints_deg is not None:
+            out["joints_deg"] = {j: round(v, 4) for j, v in self.joints_deg.items()}
         return out
 
 
@@ -231,6 +236,7 @@ def run_kapandji(
     order: list[str] | None = None,
     stop_on_failure: bool = False,
     seeded: bool = True,
+    ik: ContactIK | None = None,
 ) -> KapandjiResult:
     """Run the 16-target test (and the clinical score) on a compiled hand model.
 
@@ -249,6 +255,8 @@ def run_kapandji(
             the targets tried (the test is failed either way).
         seeded: start each target from the nearest sampled pose (:mod:`mjhand.seeds`);
             False runs the given and random starts only, the reference solver.
+        ik: a contact IK of ``model`` with these settings to reuse (its seed tables are
+            built once per model); by default a new one.
     """
     all_targets = [f"{f}_{p}" for f in FINGERS for p in POSITIONS]
     for name in targets or []:
@@ -257,7 +265,10 @@ def run_kapandji(
     wanted = set(targets or all_targets)
     clinical = clinical and targets is None
     settings = IKSettings(tol=tol_mm * 1e-3, eps=eps_mm * 1e-3, seeded=seeded)
-    ik = ContactIK(model, settings)
+    if ik is None:
+        ik = ContactIK(model, settings)
+    elif ik.model is not model or ik.settings != settings:
+        raise MjhandError("ik: accepted only a ContactIK of this model with these settings")
 
     # Each target draws its random starts from its own stream (seed, target number), so a
     # target's result does not depend on which other targets run.
@@ -380,6 +391,7 @@ def _solve(
         iterations=solution.iterations,
         seconds=seconds,
         paper=paper,
+        joints_deg={j: angle(j) for j in CHAIN_JOINTS["thumb"] + CHAIN_JOINTS.get(finger, ())},
     )
 
 
@@ -389,8 +401,10 @@ def _paper_criterion(
     finger: str,
     position: str,
     error: float,
-) -> PaperCriterion:
-    """The paper's sphere check at pose ``q`` (see :class:`PaperCriterion`)."""
+) -> PaperCriterion | None:
+    """The paper's sphere check at pose ``q`` (see :class:`PaperCriterion`); None when the
+    thumb or the finger has no collision capsules ``<link>_collision`` to take spheres from
+    (a described hand that gives its radii as numbers)."""
     model, data = ik.model, ik.scratch
     data.qpos[:] = q
     mujoco.mj_kinematics(model, data)
@@ -403,7 +417,9 @@ def _paper_criterion(
         body = int(model.jnt_bodyid[joint.id])
         radii = [_capsule(model, b)[1] for b in (body, int(model.body_parentid[body]))]
         # At the MCP the parent is the palm (a box): the joint's width is the proximal link's.
-        r_f = max(r for r in radii if r is not None)
+        r_f = max((r for r in radii if r is not None), default=None)
+    if r_t is None or r_f is None:
+        return None
     distance = float(np.linalg.norm(thumb_center - center))
     required = r_t + r_f - ik.settings.eps
     passed = error <= ik.settings.tol and distance >= required
@@ -418,9 +434,14 @@ def _capsule(model: mujoco.MjModel, body: int) -> tuple[int, float | None]:
     return geom, float(model.geom_size[geom, 0])
 
 
-def _cap_sphere(model: mujoco.MjModel, data: mujoco.MjData, body: str) -> tuple[np.ndarray, float]:
-    """Centre [m] and radius [m] of the far end cap of a link's capsule (its tip sphere)."""
+def _cap_sphere(
+    model: mujoco.MjModel, data: mujoco.MjData, body: str
+) -> tuple[np.ndarray, float | None]:
+    """Centre [m] and radius [m] of the far end cap of a link's capsule (its tip sphere);
+    radius None when the link has no capsule."""
     geom, radius = _capsule(model, model.body(body).id)
+    if radius is None:
+        return np.zeros(3), None
     axis = data.geom_xmat[geom].reshape(3, 3)[:, 2]
     # The capsule runs along its z axis from the link's origin; the far cap is the end away
     # from the body origin.

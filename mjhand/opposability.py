@@ -81,11 +81,15 @@ def swept_cells(centres: np.ndarray, radius: float, cell: float) -> np.ndarray:
     The centres' cells are marked on a dense grid; a cell counts when its centre lies within
     the radius of a marked cell's centre (the grid dilation by a ball of ``radius``).
     """
-    index = np.floor(centres / cell).astype(np.int64)
-    pad = int(np.ceil(radius / cell)) + 1
+    return dilated_cells(np.floor(centres / cell).astype(np.int64), radius / cell)
+
+
+def dilated_cells(index: np.ndarray, radius_cells: float) -> np.ndarray:
+    """Cells (K x 3) within ``radius_cells`` of any of the marked cells ``index`` (M x 3)."""
+    pad = int(np.ceil(radius_cells)) + 1
     origin = index.min(axis=0) - pad
     shape = index.max(axis=0) - origin + pad + 1
-    return np.argwhere(_dilate(index - origin, shape, radius / cell)) + origin
+    return np.argwhere(_dilate(index - origin, shape, radius_cells)) + origin
 
 
 def _dilate(marked: np.ndarray, shape, radius_cells: float) -> np.ndarray:
@@ -286,3 +290,180 @@ def thumb_opposability(
         finger_samples=finger_samples,
         weights=weights,
     ).measure(*thumb.base_mm, thumb.theta_z_deg)
+
+
+# -- any hand, from its compiled model -------------------------------------------------------
+
+COARSE_THUMB_SAMPLES = 24
+"""Per thumb DoF when the thumb has more than mjhand's three (a free IP): 24^4 = 331,776."""
+COARSE_FINGER_SAMPLES = 46
+"""Per finger DoF when a finger's joints are free (2 deg steps over 90 deg): 46^3 = 97,336.
+Successive ball centres are then at most about a cell apart at the fingertip, and the balls
+(radius 3 cells or more) fill the gaps."""
+
+
+def model_opposability(
+    model,
+    *,
+    cell_mm: float = DEFAULT_CELL_MM,
+    thumb_samples: int | None = None,
+    finger_samples: int | None = None,
+    weights: dict[str, dict[str, float]] | None = None,
+) -> OpposabilityResult:
+    """The TOI of a compiled hand that follows mjhand's names (built, or described by
+    :mod:`mjhand.hand`), by forward kinematics of the model itself (:func:`seeds.body_frames`).
+
+    The same balls as :func:`thumb_opposability` (see the module docstring), read from the
+    model: the thumb's at its distal end cap (the ``thumb_tip`` site one radius back along
+    the link), a finger's at its joints' anchors and its end cap; radii from
+    :func:`mjhand.targets.link_radius`. Joints of no chain stay at ``home``; couplings hold.
+    Samples per actuated DoF: mjhand's (48 thumb, 181 finger) when the chain has mjhand's
+    DoFs, else :data:`COARSE_THUMB_SAMPLES` / :data:`COARSE_FINGER_SAMPLES`, unless given.
+    Positions are taken in the ``palm`` body's frame, where mjhand's hands measure theirs.
+    """
+    import mujoco
+
+    from mjhand.ik import CHAIN_BODIES, CHAIN_JOINTS, _couplings
+    from mjhand.seeds import body_frames
+    from mjhand.targets import link_radius
+
+    cell = m_from_mm(cell_mm)
+    couplings = _couplings(model)
+    data = mujoco.MjData(model)
+    key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, "home")
+    data.qpos[:] = model.key_qpos[key] if key >= 0 else model.qpos0
+    mujoco.mj_kinematics(model, data)
+    palm = model.body("palm").id
+    palm_rot, palm_pos = data.xmat[palm].reshape(3, 3), data.xpos[palm]
+
+    def site(name):
+        k = model.site(name).id
+        return int(model.site_bodyid[k]), model.site_pos[k].copy()
+
+    def anchor(joint):
+        j = model.joint(joint).id
+        return int(model.jnt_bodyid[j]), model.jnt_pos[j].copy()
+
+    def cap(chain, last_joint):
+        body, tip = site(f"{chain}_tip")
+        base = anchor(last_joint)[1]
+        radius = link_radius(model, body)
+        return body, tip - radius * (tip - base) / np.linalg.norm(tip - base), radius
+
+    radius = {
+        n: [link_radius(model, model.body(b).id) for b in bs] for n, bs in CHAIN_BODIES.items()
+    }
+    used = {"thumb": 0, "finger": 0}
+
+    def cells_of(chain: str, points: dict, default: int, coarse: int, given: int | None):
+        joints = [model.joint(j).id for j in CHAIN_JOINTS[chain]]
+        adr = [int(model.jnt_qposadr[j]) for j in joints]
+        follows = {f: (ld, r) for f, ld, r in couplings if f in adr}
+        leaders = [k for k, a in enumerate(adr) if a not in follows]
+        mjhand_dofs = 3 if chain == "thumb" else 1
+        n = given or (default if len(leaders) <= mjhand_dofs else coarse)
+        used["thumb" if chain == "thumb" else "finger"] = n
+        axes = [np.linspace(*model.jnt_range[joints[k]], n) for k in leaders]
+        bodies = [model.body(b).id for b in CHAIN_BODIES[chain]]
+        parent = int(model.body_parentid[bodies[0]])
+        rot = palm_rot.T @ data.xmat[parent].reshape(3, 3)
+        pos = (data.xpos[parent] - palm_pos) @ palm_rot
+        marked = {name: [] for name in points}
+        # In chunks of the first DoF's samples, the others' grid in each: memory stays small.
+        grid = np.zeros((1, 0))
+        if len(axes) > 1:
+            grid = np.stack(np.meshgrid(*axes[1:], indexing="ij"), -1).reshape(-1, len(axes) - 1)
+        chunks = [axes[0]] if len(axes) == 1 else [[v] for v in axes[0]]
+        for values in chunks:
+            q = np.zeros((len(values) * len(grid), len(joints)))
+            q[:, leaders[0]] = np.repeat(values, len(grid))
+            q[:, leaders[1:]] = np.tile(grid, (len(values), 1))
+            for k, a in enumerate(adr):
+                if a in follows:
+                    leader, ratio = follows[a]
+                    q[:, k] = ratio * q[:, adr.index(leader)]
+            frames = body_frames(model, bodies, joints, q)
+            for name, (body, local, _) in points.items():
+                brot, bpos = frames[body]
+                centres = (bpos + brot @ local) @ rot.T + pos
+                marked[name].append(np.unique(np.floor(centres / cell).astype(np.int64), axis=0))
+        return {
+            name: dilated_cells(np.unique(np.concatenate(marked[name]), axis=0), r / cell)
+            for name, (_, _, r) in points.items()
+        }
+
+    tb, tlocal, tr = cap("thumb", "thumb_ip")
+    thumb_cells = cells_of(
+        "thumb",
+        {"tip": (tb, tlocal, tr)},
+        DEFAULT_THUMB_SAMPLES,
+        COARSE_THUMB_SAMPLES,
+        thumb_samples,
+    )["tip"]
+    weights = {f: {p: (weights or {}).get(f, {}).get(p, 1.0) for p in POSITIONS} for f in FINGERS}
+    volumes = {}
+    for finger in FINGERS:
+        r = radius[finger]
+        points = {
+            "mcp": (*anchor(f"{finger}_mcp"), r[0]),
+            "pip": (*anchor(f"{finger}_pip"), max(r[0], r[1])),
+            "dip": (*anchor(f"{finger}_dip"), max(r[1], r[2])),
+            "tip": cap(finger, f"{finger}_dip"),
+        }
+        cells = cells_of(
+            finger, points, DEFAULT_FINGER_SAMPLES, COARSE_FINGER_SAMPLES, finger_samples
+        )
+        volumes[finger] = {p: _shared(thumb_cells, c) * cell_mm**3 for p, c in cells.items()}
+    lengths = _thumb_lengths(model)
+    thumb_length = float(mm_from_m(sum(lengths)))
+    weighted = sum(weights[f][p] * v for f, vs in volumes.items() for p, v in vs.items())
+    per_finger = np.array([sum(v.values()) for v in volumes.values()])
+    mean = per_finger.mean()
+    return OpposabilityResult(
+        toi=weighted / thumb_length**3,
+        rsd_percent=float(per_finger.std() / mean * 100.0) if mean > 0 else float("inf"),
+        thumb_length_mm=thumb_length,
+        cell_mm=cell_mm,
+        volumes_mm3=volumes,
+        thumb_samples=used["thumb"],
+        finger_samples=used["finger"],
+    )
+
+
+def _shared(a: np.ndarray, b: np.ndarray) -> int:
+    """How many cells (rows) two cell sets have in common."""
+    lo = np.minimum(a.min(axis=0), b.min(axis=0))
+    span = np.maximum(a.max(axis=0), b.max(axis=0)) - lo + 1
+    strides = np.array([span[1] * span[2], span[2], 1])
+    return len(np.intersect1d((a - lo) @ strides, (b - lo) @ strides, assume_unique=True))
+
+
+def _thumb_lengths(model) -> list[float]:
+    """The thumb's three link lengths [m]: CMC to MCP, MCP to IP, IP to the tip site."""
+    import mujoco
+
+    def point_in(joint_or_site: str, body: str, kind) -> np.ndarray:
+        b = model.body(body).id
+        if kind == "site":
+            k = model.site(joint_or_site).id
+            own, local = int(model.site_bodyid[k]), model.site_pos[k]
+        else:
+            k = model.joint(joint_or_site).id
+            own, local = int(model.jnt_bodyid[k]), model.jnt_pos[k]
+        if own == b:
+            return local.copy()
+        rot = np.zeros(9)
+        mujoco.mju_quat2Mat(rot, model.body_quat[own])
+        return model.body_pos[own] + rot.reshape(3, 3) @ local
+
+    cmc = point_in("thumb_cmc_abd", "thumb_metacarpal", "joint")
+    mcp = point_in("thumb_mcp", "thumb_metacarpal", "joint")
+    ip_a = point_in("thumb_ip", "thumb_proximal", "joint")
+    mcp_p = point_in("thumb_mcp", "thumb_proximal", "joint")
+    ip_d = point_in("thumb_ip", "thumb_distal", "joint")
+    tip = point_in("thumb_tip", "thumb_distal", "site")
+    return [
+        float(np.linalg.norm(mcp - cmc)),
+        float(np.linalg.norm(ip_a - mcp_p)),
+        float(np.linalg.norm(tip - ip_d)),
+    ]

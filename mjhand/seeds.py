@@ -22,7 +22,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from mjhand.kinematics import times, turned
-from mjhand.targets import TargetPoint, crease_point
+from mjhand.targets import TargetPoint
 
 THUMB_STEP_DEG = 5.0
 """Grid step of the thumb's DoFs [deg]: the nearest sample is a few mm from any pose."""
@@ -103,7 +103,9 @@ def body_frames(
         mujoco.mju_quat2Mat(local, model.body_quat[body])
         rot = times(prot, local.reshape(3, 3))
         pos = ppos + times(prot, model.body_pos[body])
-        for k, joint in enumerate(joints):
+        # A body's hinges turn in the model's order, whatever the order of ``joints``.
+        for k in sorted(range(len(joints)), key=lambda k: joints[k]):
+            joint = joints[k]
             if model.jnt_bodyid[joint] != body:
                 continue
             # A hinge through ``anchor`` (body frame): x -> anchor + R(a, q) (x - anchor).
@@ -173,9 +175,7 @@ class SeedTable:
             if target.offset is not None:
                 local = target.offset
             else:
-                local = crease_point(
-                    grid.q[:, grid.joints.index(target.joint)], *target.radii, target.palmar
-                )
+                local = target.crease(grid.q[:, grid.joints.index(target.joint)])
             where = _to_world(self.model, data, grid, grid.points(target.body, local))
             grid_q = grid.q
             fadr = [int(self.model.jnt_qposadr[j]) for j in finger]

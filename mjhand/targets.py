@@ -98,23 +98,33 @@ def _exit_scalar(q: float, r_thick: float, r_thin: float) -> float:
 
 
 def crease_point(
-    q: np.ndarray, r_proximal: float, r_distal: float, palmar: np.ndarray
+    q: np.ndarray,
+    r_proximal: float,
+    r_distal: float,
+    palmar: np.ndarray,
+    link: np.ndarray = _X,
 ) -> np.ndarray:
-    """The crease in the distal-side link's body frame, shape ``q.shape + (3,)`` [m]."""
+    """The crease in the distal-side link's body frame, shape ``q.shape + (3,)`` [m],
+    from the joint; ``link`` is the unit direction of that link (its body x for mjhand's
+    hands)."""
     if np.ndim(q) == 0:
         along, normal = _offset_scalar(float(q), r_proximal, r_distal)
-        return along * _X + normal * palmar
+        return along * link + normal * palmar
     along, normal = np.moveaxis(crease_offset(q, r_proximal, r_distal), -1, 0)
-    return along[..., None] * _X + normal[..., None] * palmar
+    return along[..., None] * link + normal[..., None] * palmar
 
 
 def crease_derivative(
-    q: float, r_proximal: float, r_distal: float, palmar: np.ndarray
+    q: float,
+    r_proximal: float,
+    r_distal: float,
+    palmar: np.ndarray,
+    link: np.ndarray = _X,
 ) -> np.ndarray:
     """d crease_point / dq in the body frame [m/rad], by a central difference."""
     q = max(float(q), _H)
-    lo = crease_point(q - _H, r_proximal, r_distal, palmar)
-    return (crease_point(q + _H, r_proximal, r_distal, palmar) - lo) / (2 * _H)
+    lo = crease_point(q - _H, r_proximal, r_distal, palmar, link)
+    return (crease_point(q + _H, r_proximal, r_distal, palmar, link) - lo) / (2 * _H)
 
 
 @dataclass(frozen=True)
@@ -135,13 +145,24 @@ class TargetPoint:
     """(proximal-side, distal-side) capsule radii at the crease [m]."""
     palmar: np.ndarray | None = None
     """Palmar direction of the crease's link in its body frame."""
+    link: np.ndarray | None = None
+    """Unit direction of the crease's link (the distal-side one) in its body frame (None:
+    its x axis)."""
+    anchor: np.ndarray | None = None
+    """The crease joint's position in the body frame [m] (None: the body origin)."""
 
     def local(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
         """The point in its body frame at the current configuration [m]."""
         if self.offset is not None:
             return self.offset
         q = data.qpos[model.jnt_qposadr[self.joint]]
-        return crease_point(np.asarray(q), *self.radii, self.palmar)
+        return self.crease(np.asarray(q))
+
+    def crease(self, q: np.ndarray) -> np.ndarray:
+        """The crease at joint angles ``q`` (any shape) [rad], body frame, ``q.shape + (3,)``
+        [m]."""
+        point = crease_point(q, *self.radii, self.palmar, _X if self.link is None else self.link)
+        return point if self.anchor is None else point + self.anchor
 
     def position(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
         """World position (needs ``mj_kinematics`` or ``mj_forward`` first) [m]."""
@@ -155,8 +176,9 @@ class TargetPoint:
         if self.offset is None:
             q = data.qpos[model.jnt_qposadr[self.joint]]
             rot = data.xmat[self.body].reshape(3, 3)
+            link = _X if self.link is None else self.link
             jac[:, model.jnt_dofadr[self.joint]] += rot @ crease_derivative(
-                q, *self.radii, self.palmar
+                q, *self.radii, self.palmar, link
             )
         return jac
 
@@ -165,8 +187,16 @@ def target_point(model: mujoco.MjModel, name: str) -> TargetPoint:
     """The target called ``name`` on a model that follows mjhand's names.
 
     ``<finger>_pip_target`` and ``<finger>_dip_target`` are creases (computed from the joint
-    ``<finger>_pip|dip``, the capsules ``<link>_collision`` of the two bodies meeting there
-    and the joint axis); any other name is a site of the model.
+    ``<finger>_pip|dip``, the radii of the two bodies meeting there (:func:`link_radius`, or
+    the custom numeric ``<joint>_radii``: a hand description's, where a link's surface is not
+    one radius from the joint axis), the joint axis and the link's direction); any other
+    name is a site of the model.
+
+    The link's direction is from the joint to the next one (``<finger>_dip``) or to the
+    fingertip site ``<finger>_tip``, made perpendicular to the axis (body x when neither
+    exists); the palmar direction is axis x link, the way a point of the link moves when the
+    joint flexes, unless the model holds a custom numeric ``<body>_palmar`` (3 values, a
+    hand description's override).
     """
     finger, _, rest = name.partition("_")
     joint_name = f"{finger}_{rest.removesuffix('_target')}"
@@ -180,10 +210,19 @@ def target_point(model: mujoco.MjModel, name: str) -> TargetPoint:
         body = int(model.jnt_bodyid[joint])
         parent = int(model.body_parentid[body])
         axis = model.jnt_axis[joint]
-        palmar = np.cross(axis, _X)
-        palmar /= np.linalg.norm(palmar)
-        radii = (_capsule_radius(model, parent), _capsule_radius(model, body))
-        return TargetPoint(name, body, None, joint, radii, palmar)
+        anchor = model.jnt_pos[joint].copy()
+        link = _link_direction(model, finger, rest.removesuffix("_target"), body, anchor, axis)
+        palmar = _numeric(model, f"{model.body(body).name}_palmar", 3)
+        if palmar is None:
+            palmar = np.cross(axis, link)
+        palmar = palmar / np.linalg.norm(palmar)
+        radii = _numeric(model, f"{joint_name}_radii", 2)
+        if radii is None:
+            radii = (link_radius(model, parent), link_radius(model, body))
+        radii = tuple(float(r) for r in radii)
+        return TargetPoint(
+            name, body, None, joint, radii, palmar, link, anchor if anchor.any() else None
+        )
     site = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, name)
     if site < 0:
         raise ModelError(
@@ -193,12 +232,56 @@ def target_point(model: mujoco.MjModel, name: str) -> TargetPoint:
     return TargetPoint(name, int(model.site_bodyid[site]), model.site_pos[site].copy())
 
 
-def _capsule_radius(model: mujoco.MjModel, body: int) -> float:
-    name = f"{model.body(body).name}_collision"
-    geom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, name)
+def link_radius(model: mujoco.MjModel, body: int) -> float:
+    """A link's radius [m]: the custom numeric ``<body>_radius`` if the model has one (a hand
+    description's), else the radius of its collision geom ``<body>_collision``."""
+    name = model.body(body).name
+    radius = _numeric(model, f"{name}_radius", 1)
+    if radius is not None:
+        return float(radius[0])
+    geom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"{name}_collision")
     if geom < 0:
-        raise ModelError(f"model has no collision geom {name!r}; a crease target needs one")
+        raise ModelError(
+            f"model has no collision geom {name + '_collision'!r}; a crease target needs one"
+        )
     return float(model.geom_size[geom, 0])
+
+
+def _numeric(model: mujoco.MjModel, name: str, size: int) -> np.ndarray | None:
+    k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, name)
+    if k < 0:
+        return None
+    adr, n = model.numeric_adr[k], model.numeric_size[k]
+    if n != size:
+        raise ModelError(f"model numeric {name!r} has {n} values; accepted: {size}")
+    return model.numeric_data[adr : adr + n].copy()
+
+
+def _link_direction(
+    model: mujoco.MjModel,
+    finger: str,
+    joint: str,
+    body: int,
+    anchor: np.ndarray,
+    axis: np.ndarray,
+) -> np.ndarray:
+    """The crease link's unit direction in its body frame, perpendicular to ``axis``."""
+    if joint == "pip":
+        nxt = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, f"{finger}_dip")
+        if nxt < 0 or model.body_parentid[model.jnt_bodyid[nxt]] != body:
+            return _X
+        child = int(model.jnt_bodyid[nxt])
+        rot = np.zeros(9)
+        mujoco.mju_quat2Mat(rot, model.body_quat[child])
+        end = model.body_pos[child] + rot.reshape(3, 3) @ model.jnt_pos[nxt]
+    else:
+        tip = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"{finger}_tip")
+        if tip < 0 or model.site_bodyid[tip] != body:
+            return _X
+        end = model.site_pos[tip]
+    link = end - anchor
+    link = link - (link @ axis) * axis
+    return link / np.linalg.norm(link)
 
 
 def chain_target(chain: Chain, position: str) -> tuple[int, Callable[[np.ndarray], np.ndarray]]:

@@ -14,7 +14,7 @@ from mjhand.render import Renderer
 from conftest import REPO, assert_no_drift, run_cli
 
 COMMITTED = REPO / "models" / "child_hand"
-TEXT_FILES = ("hand.xml", "scene.xml", "README.md", "spec.toml")
+TEXT_FILES = ("hand.xml", "scene.xml", "README.md", "spec.toml", "hand.toml")
 
 
 @pytest.fixture(scope="module")
