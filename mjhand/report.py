@@ -920,6 +920,7 @@ def _grasps(p: _Page) -> str:
         rows.append(
             [
                 p.v(*g, "object"),
+                p.v(*g, "design_goal"),
                 p.v(*g, "passed"),
                 p.v(*g, "held"),
                 p.v(*g, "max_slip_mm"),
@@ -938,6 +939,7 @@ def _grasps(p: _Page) -> str:
         _table(
             [
                 "object",
+                "design goal",
                 "passed",
                 "held",
                 "max slip [mm]",
@@ -953,7 +955,9 @@ def _grasps(p: _Page) -> str:
             ],
             rows,
         ),
-        "<p>Slip: the object's motion in the palm frame from the moment the hand carries it; "
+        "<p>Design goal: a grasp the hand is designed for; the grasps check passes when every "
+        "design goal passes, and the other scenarios, the repertoire, are reported held or not. "
+        "Slip: the object's motion in the palm frame from the moment the hand carries it; "
         "contacts and force at the end of the hold. Passed: held (lift, hold and shake) by the "
         "chains the scenario names. Epsilon (Ferrari-Canny, the normal forces bounded in sum "
         "or each; the max norm is not computed beyond three contacts) and the wrench space "

@@ -385,15 +385,13 @@ def test_from_mujoco_reads_the_torsional_friction():
     """condim 4 contacts carry their torsional coefficient (``friction[2]`` of the contact,
     the geoms' 0.005 m) into the metric; condim 3 ones carry none. Mutation checked:
     ``friction[1]`` (the second sliding coefficient, 0.5) read instead."""
-    model, data, body = _forward(touching=3, condim=4)
+    model, data, body = _forward(touching=4, condim=4)  # 4 contacts: no L-infinity hull
     contacts = object_contacts(model, data, body)
-    assert np.allclose(contacts.torsion, 0.005)
-    ball = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, "ball")
+    assert len(contacts.torsion) == 4 and np.allclose(contacts.torsion, 0.005)
     length = radius_of_gyration(model, body)
     args = (contacts.positions, contacts.normals, 0.5, data.xipos[body], length, contacts.tangents)
     soft = from_mujoco(model, data, body)
     assert soft.epsilon_l1 == pytest.approx(grasp_quality(*args, torsion=0.005).epsilon_l1)
     assert soft.epsilon_l1 > grasp_quality(*args).epsilon_l1
-    assert ball >= 0
-    model, data, body = _forward(touching=3)
+    model, data, body = _forward(touching=4)
     assert not object_contacts(model, data, body).torsion.any()
