@@ -15,10 +15,10 @@ Stages, each timed and each printed as one line (a bar on the long ones):
 5. **opposability** - TOI and sigma_r;
 6. **gestures** - every gesture checked, rendered, and the sequences played
    (``DIR/gestures``);
-7. **grasps** - every grasp scenario, its smallest torques, its image and video
-   (``DIR/grasps``; ``videos=False`` skips the videos). The check passes when the
-   scenarios the hand is designed for (``design_goal``: the can and the phone) pass; the
-   rest of the repertoire is reported, held or not;
+7. **grasps** - every grasp scenario and its image (``DIR/grasps``); the scenarios the hand
+   is designed for (``design_goal``: the can and the phone) also their smallest torques and
+   a video (``videos=False`` skips it). The check passes when those pass; the rest of the
+   repertoire is reported, held or not;
 8. **report** - ``DIR/summary.json`` and ``DIR/report/index.html`` (:mod:`mjhand.report`),
    written atomically at the very end: an interrupted run leaves the previous report or
    none, never half of one.
@@ -85,8 +85,10 @@ class DesignOptions:
     eps_mm: float = 0.5
     seed: int = 0
     videos: bool = True
-    """Render the grasp videos and the gesture sequences' MP4 and GIF (frames render on the
-    CPU: most of those stages' time); without, the images only."""
+    """Render the videos of the grasps the hand is designed for (``design_goal``) and the
+    gesture sequences' MP4 and GIF (frames render on the CPU: a grasp's video costs about as
+    much as eight of its simulations); without, the images only. ``mjhand grasp --renders``
+    writes every scenario's video."""
     torque_margins: bool = True
     """Bisect the force limits of each grasp the hand is designed for (``design_goal``: the
     motor requirement) for the smallest torques that hold, most of the grasp stage's time;
@@ -242,11 +244,17 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
         from mjhand.grasp import load_scenario, scenario_names
 
         # One scenario per worker: a design goal's check bisects its torques (dozens of
-        # simulations); every check's own run renders its image and video. The goals first:
-        # the longest tasks.
+        # simulations); every check's own run renders its image (and a goal's, its video).
+        # The goals first: the longest tasks.
         goal = {name: load_scenario(name).design_goal for name in scenario_names()}
         tasks = [
-            (spec, name, out / "grasps", options.torque_margins and goal[name], options.videos)
+            (
+                spec,
+                name,
+                out / "grasps",
+                options.torque_margins and goal[name],
+                options.videos and goal[name],
+            )
             for name in sorted(goal, key=lambda name: not goal[name])
         ]
         grasps = list(runner.imap(_grasp, tasks))
