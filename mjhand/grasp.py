@@ -57,10 +57,10 @@ from mjhand.errors import MjhandError
 from mjhand.geometry import HandGeometry
 from mjhand.kinematics import expand_actuated
 from mjhand.model import HandModel, build_model
-from mjhand.pinch import PADS, Pinch, PinchError, solve_pinch
+from mjhand.pinch import PADS, TRIPOD, Pinch, PinchError, solve_pinch
 from mjhand.spec import ACTUATOR_NAMES, HandSpec
 from mjhand.stability import unstable_reason
-from mjhand.units import m_from_mm, rad_from_deg
+from mjhand.units import m_from_mm, mm_from_m, rad_from_deg
 
 # --------------------------------------------------------------------------------------
 # The protocol. Lengths [m], times [s].
@@ -174,7 +174,8 @@ class Scenario:
             world, released once the hand has closed).
         R_world_hand: hand frame orientation at the grasp (3x3).
         p_hand_object: object origin in the hand frame at the grasp [m].
-        R_hand_object: object orientation in the hand frame (3x3).
+        R_hand_object: object orientation in the hand frame (3x3); for a tripod
+            (``[pinch]`` of three pads), ``None`` until :func:`resolve_pinch`.
         start_offset: hand start position relative to its grasp pose, hand frame [m].
         approach_time: [s]
         preshape: actuator targets during the approach, by actuator name [rad].
@@ -215,24 +216,28 @@ class Scenario:
 
 @dataclass(frozen=True)
 class PinchPlan:
-    """A scenario's ``[pinch]``: the object between two pads, solved per hand
+    """A scenario's ``[pinch]``: the object between two pads (a sphere), or a pen on the
+    three of a tripod (:data:`mjhand.pinch.TRIPOD`), solved per hand
     (:func:`mjhand.pinch.solve_pinch`). Offsets [rad] from the solved pinch, per actuator
     that moves a pad: the preshape opens the pinch, the close presses past it."""
 
-    pads: tuple[str, str]
+    pads: tuple[str, ...]
     gap: float
-    """The object's width between the pads [m]."""
+    """The object's width between the pads [m]: a ball's diameter, a pen's."""
     preshape: dict[str, float]
     close: dict[str, float]
+    length: float = 0.0
+    """A tripod's pen length [m], its collision cylinder's (the object file's)."""
 
 
 def resolve_pinch(s: Scenario, geometry: HandGeometry) -> tuple[Scenario, Pinch | None]:
     """The scenario made concrete on the hand ``geometry``: its pinch solved, the object's
-    centre and the pads' actuator targets filled in (offsets clipped to the ranges)."""
+    centre (and a tripod's pen orientation) and the pads' actuator targets filled in
+    (offsets clipped to the ranges)."""
     if s.pinch is None:
         return s, None
     plan = s.pinch
-    pinch = solve_pinch(geometry, plan.pads, plan.gap, s.close)
+    pinch = solve_pinch(geometry, plan.pads, plan.gap, s.close, plan.length)
     ranges = {a.name: a.range for a in geometry.actuators}
 
     def offset(targets: dict[str, float], offsets: dict[str, float]) -> dict[str, float]:
@@ -242,6 +247,7 @@ def resolve_pinch(s: Scenario, geometry: HandGeometry) -> tuple[Scenario, Pinch 
     resolved = replace(
         s,
         p_hand_object=pinch.centre,
+        R_hand_object=s.R_hand_object if pinch.R_hand_object is None else pinch.R_hand_object,
         preshape=offset(s.preshape, plan.preshape),
         close=offset(s.close, plan.close),
         pinch=None,
@@ -318,8 +324,8 @@ def parse_scenario(data: dict, name: str) -> Scenario:
                 raise GraspError(f"{where}: {path}: {chain!r}: accepted: {', '.join(CHAINS)}")
         return tuple(value)
 
-    keys = ("name", "description", "object", "support", "hand", "object_pose", "approach")
-    optional = ("view", "contacts", "pinch", "design_goal")
+    keys = ("name", "description", "object", "support", "hand", "approach")
+    optional = ("view", "contacts", "pinch", "design_goal", "object_pose")
     table(
         {k: v for k, v in data.items() if k not in optional},
         "scenario",
@@ -363,20 +369,38 @@ def parse_scenario(data: dict, name: str) -> Scenario:
     if "pinch" in data:
         pinch = table(data["pinch"], "pinch", ("pads", "gap_mm", "preshape_deg", "close_deg"))
         pads = pinch["pads"]
-        if not (isinstance(pads, list) and len(pads) == 2 and all(p in PADS for p in pads)):
-            raise GraspError(f"{where}: pinch.pads = {pads!r}: accepted: two of {', '.join(PADS)}")
-        if pads[0].split("_")[0] == pads[1].split("_")[0]:
+        tripod = pads == list(TRIPOD)
+        if not (
+            tripod or (isinstance(pads, list) and len(pads) == 2 and all(p in PADS for p in pads))
+        ):
+            raise GraspError(
+                f"{where}: pinch.pads = {pads!r}: accepted: two of {', '.join(PADS)}; or the "
+                f"three of a tripod, {', '.join(TRIPOD)}"
+            )
+        if not tripod and pads[0].split("_")[0] == pads[1].split("_")[0]:
             raise GraspError(f"{where}: pinch.pads = {pads!r}: accepted: pads of two chains")
+        gap = m_from_mm(number(pinch["gap_mm"], "pinch.gap_mm", 1.0, 200.0))
         moved = tuple(a for a in ACTUATOR_NAMES if _moves_pad(a, pads))
         plan = PinchPlan(
-            pads=(pads[0], pads[1]),
-            gap=m_from_mm(number(pinch["gap_mm"], "pinch.gap_mm", 1.0, 200.0)),
+            pads=tuple(pads),
+            gap=gap,
             preshape=targets(pinch["preshape_deg"], "pinch.preshape_deg", names=moved),
             close=targets(pinch["close_deg"], "pinch.close_deg", names=moved),
+            length=_pen_length(data["object"], gap, where) if tripod else 0.0,
         )
     rest = tuple(a for a in ACTUATOR_NAMES if a not in moved)
+    # A tripod solves the pen's whole pose (its axis along the pads): no [object_pose].
+    # A sphere pinch solves the centre: the axes only. Otherwise: the centre and the axes.
+    solved = plan is not None and len(plan.pads) == 3
+    if solved and "object_pose" in data:
+        raise GraspError(
+            f"{where}: object_pose: a tripod's pen pose is solved on each hand (its axis "
+            "along the pads); accepted: no [object_pose]"
+        )
+    if not solved and "object_pose" not in data:
+        raise GraspError(f"{where}: object_pose: missing; required: the object's pose")
     pose_keys = ("xaxis", "zaxis") if plan else ("pos_mm", "xaxis", "zaxis")
-    pose = table(data["object_pose"], "object_pose", pose_keys)
+    pose = None if solved else table(data["object_pose"], "object_pose", pose_keys)
     approach = table(data["approach"], "approach", ("start_offset_mm", "duration_s"))
     close = data["close"]
     if not isinstance(close, dict):
@@ -395,7 +419,9 @@ def parse_scenario(data: dict, name: str) -> Scenario:
         p_hand_object=None
         if plan
         else m_from_mm(vector(pose["pos_mm"], "object_pose.pos_mm", 500.0)),
-        R_hand_object=frame(
+        R_hand_object=None
+        if solved
+        else frame(
             vector(pose["xaxis"], "object_pose.xaxis", 1e3, True),
             vector(pose["zaxis"], "object_pose.zaxis", 1e3, True),
             "object_pose",
@@ -415,6 +441,25 @@ def parse_scenario(data: dict, name: str) -> Scenario:
         pinch=plan,
         design_goal=goal,
     )
+
+
+def _pen_length(name: str, gap: float, where: str) -> float:
+    """A tripod's pen length [m]: the object's collision geom, a cylinder ``gap`` wide."""
+    model = mujoco.MjModel.from_xml_string(object_xml(name))
+    pens = [g for g in range(model.ngeom) if model.geom_contype[g]]
+    kind = [model.geom_type[g] for g in pens]
+    if kind != [mujoco.mjtGeom.mjGEOM_CYLINDER]:
+        raise GraspError(
+            f"{where}: pinch.pads: a tripod holds a pen; object {name!r} is not one "
+            "(accepted: one collision cylinder)"
+        )
+    radius, half = model.geom_size[pens[0], :2]
+    if abs(2.0 * radius - gap) > 1e-5:
+        raise GraspError(
+            f"{where}: pinch.gap_mm = {mm_from_m(gap):g}: accepted: {mm_from_m(2.0 * radius):g} "
+            f"(the {name}'s diameter)"
+        )
+    return float(2.0 * half)
 
 
 def _moves_pad(actuator: str, pads: list[str]) -> bool:

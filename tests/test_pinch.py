@@ -18,6 +18,8 @@ BEST_BASE = (15.0, -1.0, -12.0, 55.0)
 scenario was first written for."""
 SECOND_BASE = (15.0, 1.0, -12.0, 50.0)
 """The search's second best."""
+NEAR_BASE = (5.0, 0.0, -5.0, 45.0)
+"""A base 7 mm nearer the wrist than the paper's: where the paper's tripod misses."""
 
 
 @pytest.fixture(scope="module")
@@ -26,6 +28,7 @@ def hands(spec):
         "paper": build_model(spec),
         "best": build_model(spec.with_thumb_base(*BEST_BASE)),
         "second": build_model(spec.with_thumb_base(*SECOND_BASE)),
+        "near": build_model(spec.with_thumb_base(*NEAR_BASE)),
     }
 
 
@@ -34,7 +37,7 @@ def scenes(hands):
     return {
         k: build_scene(h, load_scenario("table_tennis_ball"))
         for k, h in hands.items()
-        if k != "second"
+        if k in ("paper", "best")
     }
 
 
@@ -148,3 +151,105 @@ def test_a_pinch_the_hand_cannot_make_is_a_failed_grasp(hands, monkeypatch):
     assert not r.passed and not r.held and r.duration_s == 0
     assert r.failure.startswith("no grasp pose on this hand: pinch thumb_pulp-index_tip_target")
     assert set(r.as_dict()) >= {"passed", "failure", "quality"}
+
+
+# --------------------------------------------------------------------------------------
+# The tripod: a pen on the thumb's pulp and the index's and middle's fingertip pads.
+
+PEN_PADS = {
+    "hand/thumb_distal_collision",
+    "hand/index_distal_collision",
+    "hand/middle_distal_collision",
+}
+
+
+@pytest.fixture(scope="module")
+def pens(hands):
+    return {k: build_scene(hands[k], load_scenario("pen")) for k in ("paper", "best", "near")}
+
+
+@pytest.mark.parametrize("base", ["paper", "best"])
+def test_the_pen_rests_on_the_three_pads_clear_of_the_rest(pens, base):
+    """At the solved tripod, MuJoCo's own distances from the pen's cylinder: tangent to the
+    thumb's, the index's and the middle's distal capsules (0 within 10 um), not into the
+    three chains' other links, at least MIN_CLEARANCE from the other fingers and the palm,
+    the nearest at the clearance the solver reports (which takes the pen as the capsule
+    round it: within its radius' rim). The axis is the pen's z, and the thumb's point lies
+    between the two fingertips. Mutation checked: the axis left through the pad points
+    (``_tangent_line`` returning the line it is given) leaves the pen 33 um into the
+    middle's capsule at the paper's base."""
+    scene = pens[base]
+    dist = _distances(scene)
+    for name in PEN_PADS:
+        assert abs(dist[name]) < 1e-5, (name, dist[name])
+    chains = ("hand/thumb_", "hand/index_", "hand/middle_")
+    assert min(v for k, v in dist.items() if k.startswith(chains)) > -1e-5
+    others = min(v for k, v in dist.items() if not k.startswith(chains))
+    assert others >= MIN_CLEARANCE
+    assert others == pytest.approx(scene.pinch.clearance, abs=1e-4)
+    pinch = scene.pinch
+    assert pinch.opposition_deg > 150.0
+    np.testing.assert_allclose(scene.scenario.R_hand_object[:, 2], pinch.axis, atol=1e-12)
+    # Between the fingertips: the index's tip on the +y side of the centre, the middle's on -y.
+    assert pinch.axis[1] < -0.9
+
+
+def test_the_tripod_follows_the_thumb_base(hands, pens):
+    """The tripod solved for the paper's base, replayed at a base 7 mm nearer the wrist (its
+    targets, the pen's pose), drops the pen when the fixture lets go: the thumb does not
+    reach it (how the authored tripod failed at the search's best base); solved for that
+    base, it holds on the thumb's pad, the index and the middle. Mutation checked:
+    ``resolve_pinch`` keeping its first answer for every hand fails it."""
+    paper, near = pens["paper"].pinch, pens["near"].pinch
+    gap = max(abs(np.degrees(paper.targets[a] - near.targets[a])) for a in paper.targets)
+    assert gap > 5.0
+    wrong = simulate(build_scene(hands["near"], pens["paper"].scenario))
+    assert not wrong.passed and "the thumb does not touch the object" in wrong.failure
+    right = simulate(pens["near"])
+    assert right.passed, right.failure
+    for chain in ("thumb", "index", "middle"):
+        assert right.per_finger_force_n[chain] > 0.05, (chain, right.per_finger_force_n)
+    assert {c["side"] for c in right.thumb_contacts} == {"palmar"}
+
+
+def _pen(**changes) -> dict:
+    import tomllib
+    from importlib import resources
+
+    data = tomllib.loads(resources.files("mjhand.grasps").joinpath("pen.toml").read_text())
+    for path, value in changes.items():
+        if "." in path:
+            table, key = path.split(".")
+            data[table][key] = value
+        else:
+            data[path] = value
+    return data
+
+
+@pytest.mark.parametrize(
+    "changes, match",
+    [
+        (
+            {"pinch.pads": ["thumb_pulp", "middle_tip_target", "index_tip_target"]},
+            "or the three of a tripod, thumb_pulp, index_tip_target, middle_tip_target",
+        ),
+        ({"pinch.gap_mm": 10.0}, r"pinch.gap_mm = 10: accepted: 12 \(the marker's diameter\)"),
+        ({"object": "table_tennis_ball"}, "a tripod holds a pen; object 'table_tennis_ball'"),
+        ({"object_pose": {"xaxis": [1.0, 0.0, 0.0]}}, "accepted: no \\[object_pose\\]"),
+        ({"pinch.close_deg": {"index": 1.0}}, "pinch.close_deg.middle: missing"),
+    ],
+)
+def test_bad_tripod_tables_raise_one_line(changes, match):
+    """Mutation checked: without the object's diameter check, a 10 mm gap on the 12 mm
+    marker parses."""
+    with pytest.raises(GraspError, match=match) as info:
+        parse_scenario(_pen(**changes), "pen")
+    assert "\n" not in str(info.value)
+
+
+def test_a_sphere_pinch_still_needs_its_object_axes():
+    data = _text()
+    del data["object_pose"]
+    with pytest.raises(GraspError, match="object_pose: missing") as info:
+        parse_scenario(data, "table_tennis_ball")
+    assert "\n" not in str(info.value)
