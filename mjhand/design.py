@@ -18,7 +18,9 @@ Stages, each timed and each printed as one line (a bar on the long ones):
 7. **grasps** - every grasp scenario and its image (``DIR/grasps``); the scenarios the hand
    is designed for (``design_goal``: the can and the phone) also their smallest torques and
    a video (``videos=False`` skips it). The check passes when those pass; the rest of the
-   repertoire is reported, held or not;
+   repertoire is reported, held or not. The checks run on the workers from the end of the
+   search on, beside stages 3-6 (which run in this process); the stage's time is the wait
+   for them after stage 6;
 8. **report** - ``DIR/summary.json`` and ``DIR/report/index.html`` (:mod:`mjhand.report`),
    written atomically at the very end: an interrupted run leaves the previous report or
    none, never half of one.
@@ -173,6 +175,10 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
             f"  {sum(found.counts()[s] for s in ('pass', 'fail'))} verified, "
             f"best: {'none' if found.best is None else found.best.base}; using {chosen}"
         )
+    # The grasp checks need only the chosen base: they start now on the workers, which
+    # the next stages (in this process) leave idle, and are collected in their own stage.
+    grasp_tasks = _grasp_tasks(spec, out / "grasps", options)
+    pending_grasps = runner.start(_grasp, grasp_tasks)
     thumb = spec.thumb
     summary["placement"] = {
         "fingers": {
@@ -241,23 +247,7 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
         options.log(f"  {sum(c.reachable for c in checks)}/{len(checks)} reachable")
 
     with stage("grasps"):
-        from mjhand.grasp import load_scenario, scenario_names
-
-        # One scenario per worker: a design goal's check bisects its torques (dozens of
-        # simulations); every check's own run renders its image (and a goal's, its video).
-        # The goals first: the longest tasks.
-        goal = {name: load_scenario(name).design_goal for name in scenario_names()}
-        tasks = [
-            (
-                spec,
-                name,
-                out / "grasps",
-                options.torque_margins and goal[name],
-                options.videos and goal[name],
-            )
-            for name in sorted(goal, key=lambda name: not goal[name])
-        ]
-        grasps = list(runner.imap(_grasp, tasks))
+        grasps = [task.result() for task in pending_grasps]
         summary["grasps"] = [g.as_dict() for g in grasps]
         summary["images"]["grasps"] = {
             g.object: f"grasps/{g.object}.png" for g in grasps if g.duration_s > 0
@@ -287,6 +277,25 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
     summary["seconds"] = dict(options.seconds)
     summary["report"] = str(index)
     return summary
+
+
+def _grasp_tasks(spec: HandSpec, out_dir: Path, options: DesignOptions) -> list[tuple]:
+    """One task per scenario: a design goal's check bisects its torques (dozens of
+    simulations) and renders a video; every check's own run renders its image. The goals
+    first: the longest tasks."""
+    from mjhand.grasp import load_scenario, scenario_names
+
+    goal = {name: load_scenario(name).design_goal for name in scenario_names()}
+    return [
+        (
+            spec,
+            name,
+            out_dir,
+            options.torque_margins and goal[name],
+            options.videos and goal[name],
+        )
+        for name in sorted(goal, key=lambda name: not goal[name])
+    ]
 
 
 def _grasp(task: tuple[HandSpec, str, Path, bool, bool]):

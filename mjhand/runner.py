@@ -126,6 +126,14 @@ class Runner:
             for future in pending:
                 future.cancel()
 
+    def start(self, fn: Callable[[Any], Any], tasks: Iterable[Any]) -> list:
+        """Submit every task now, to run while this process does other work; each returned
+        handle's ``result()`` waits for its task (``cancel()`` drops it if not begun). In
+        this process (``Runner(1)``) a task runs when its result is asked for."""
+        if self._pool is None and self._client is None:
+            return [task if isinstance(task, Done) else _Later(fn, task) for task in tasks]
+        return [self._submit(fn, task) for task in tasks]
+
     def _submit(self, fn, task):
         if isinstance(task, Done):
             return task
@@ -154,6 +162,21 @@ class Runner:
 
     def __exit__(self, exc_type, *_) -> None:
         self.close(abort=exc_type is not None)
+
+
+class _Later:
+    """A task of the in-process runner, run when its result is first asked for."""
+
+    def __init__(self, fn: Callable[[Any], Any], task: Any):
+        self.fn, self.task = fn, task
+
+    def result(self) -> Any:
+        if not hasattr(self, "value"):
+            self.value = self.fn(self.task)
+        return self.value
+
+    def cancel(self) -> bool:
+        return True
 
 
 def _watch_plugin(parent: int):

@@ -436,3 +436,22 @@ def test_the_runner_stops_its_workers_at_once_when_interrupted():
     assert time.monotonic() - began < 5
     assert all(f.done() for f in futures)
     assert not any(_alive(p) for p in pids)
+
+
+def test_started_tasks_run_while_the_caller_works():
+    """``Runner.start`` submits every task at once (``mjhand design`` runs its grasps beside
+    its other stages): two 0.5 s tasks on 2 workers are done by the time the caller has
+    worked 3 s, and come back in task order; in process they run when asked. Mutation:
+    ``start`` handing a pool lazy handles (nothing submitted) makes the wait 1 s."""
+    from mjhand.runner import Runner
+
+    with Runner(2) as runner:
+        handles = runner.start(time.sleep, [0.5, 0.5])
+        time.sleep(3.0)
+        began = time.monotonic()
+        assert [h.result() for h in handles] == [None, None]
+        assert time.monotonic() - began < 0.3
+        assert [h.result() for h in runner.start(abs, [-3, -1, -2])] == [3, 1, 2]
+    with Runner(1) as runner:
+        handles = runner.start(abs, [-3, -1])
+        assert [h.result() for h in handles] == [3, 1]
