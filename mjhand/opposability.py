@@ -25,6 +25,7 @@ units; it is read as a typo for sigma / v_bar.)
 
 from __future__ import annotations
 
+import threading
 from collections import OrderedDict
 from dataclasses import dataclass
 
@@ -175,6 +176,7 @@ class Opposability:
         self._groups = np.repeat(np.arange(len(sizes)), sizes)
         self._starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
         self._swept_cache: OrderedDict = OrderedDict()
+        self._lock = threading.Lock()
         self.thumb_length_mm = float(mm_from_m(sum(link.length for link in thumb.links)))
 
     _CACHE = 64
@@ -188,9 +190,10 @@ class Opposability:
         bases sharing theta and the fraction share this grid (a grid space has a handful).
         """
         key = (theta_deg, *fraction)
-        if key in self._swept_cache:
-            self._swept_cache.move_to_end(key)
-            return self._swept_cache[key]
+        with self._lock:  # measure_many may run in several threads (the search's TOI)
+            if key in self._swept_cache:
+                self._swept_cache.move_to_end(key)
+                return self._swept_cache[key]
         rot = rot_z(rad_from_deg(theta_deg))
         scaled = self._thumb_centres_mm @ rot.T / self.cell_mm + np.array(fraction)
         index = np.floor(scaled).astype(np.int64)
@@ -198,9 +201,10 @@ class Opposability:
         shape = index.max(axis=0) - origin + self._pad + 1
         # One layer of empty cells around the grid: cells outside it are clipped onto it.
         entry = (origin, np.pad(_dilate(index - origin, shape, self._radius_cells), 1))
-        self._swept_cache[key] = entry
-        if len(self._swept_cache) > self._CACHE:
-            self._swept_cache.popitem(last=False)
+        with self._lock:
+            self._swept_cache[key] = entry
+            if len(self._swept_cache) > self._CACHE:
+                self._swept_cache.popitem(last=False)
         return entry
 
     def measure(self, x_mm: float, y_mm: float, z_mm: float, theta_deg: float):

@@ -38,6 +38,7 @@ import math
 import time
 import tomllib
 from collections.abc import Callable, Iterator
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -56,7 +57,7 @@ from mjhand.kinematics import chain_grid, grid_points, link_frames
 from mjhand.model import build_model, move_thumb_base, thumb_probe
 from mjhand.opposability import FINGERS, Opposability
 from mjhand.placement import hand_length_mm
-from mjhand.runner import Done, Runner
+from mjhand.runner import Done, Runner, local_cores
 from mjhand.spec import HandSpec, _Reader, read_text
 from mjhand.targets import CREASE_JOINTS, chain_target
 from mjhand.units import m_from_mm, mm_from_m, rad_from_deg
@@ -297,10 +298,13 @@ class ReachScreen:
         In each base's frame a target is R(theta)^T (p - t): the rotated targets are shared
         by the bases of one theta, and a base only shifts them by R(theta)^T t. Voxel
         coordinates in float32 (a voxel's 1e-7 relative error is far inside the slack).
+        Chunks of bases run in threads, one a core (numpy releases the GIL in them); each
+        writes its own rows, so the result does not depend on the threads.
         """
         out = np.empty((len(bases), len(self.targets)))
         shape = np.array(self.field.shape)
         top = (shape - 1).astype(np.float32)
+        parts = []
         for theta in np.unique(bases[:, 3]):
             rows = np.flatnonzero(bases[:, 3] == theta)
             c, s = math.cos(rad_from_deg(theta)), math.sin(rad_from_deg(theta))
@@ -309,15 +313,21 @@ class ReachScreen:
             targets = ((self.targets @ rt.T - self.origin) / self.voxel).astype(np.float32)
             shifts = (m_from_mm(bases[rows, :3]) @ rt.T / self.voxel).astype(np.float32)
             for start in range(0, len(rows), chunk):
-                part = rows[start : start + chunk]
-                p = targets[None] - shifts[start : start + chunk, None, None, :]
-                # Outside the field's box of voxel centres: the distance to the box adds.
-                clipped = np.clip(p, 0.5, top + 0.5)
-                outside = np.linalg.norm(p - clipped, axis=-1) * self.voxel
-                index = np.minimum(clipped.astype(np.int32), shape - 1)
-                inside = self.field[index[..., 0], index[..., 1], index[..., 2]] - outside
-                distance = np.maximum(outside, inside).min(axis=-1)  # over the flexion samples
-                out[part] = mm_from_m(distance - self.slack)
+                parts.append((targets, shifts[start : start + chunk], rows[start : start + chunk]))
+
+        def bound(part: tuple[np.ndarray, np.ndarray, np.ndarray]) -> None:
+            targets, shift, rows = part
+            p = targets[None] - shift[:, None, None, :]
+            # Outside the field's box of voxel centres: the distance to the box adds.
+            clipped = np.clip(p, 0.5, top + 0.5)
+            outside = np.linalg.norm(p - clipped, axis=-1) * self.voxel
+            index = np.minimum(clipped.astype(np.int32), shape - 1)
+            inside = self.field[index[..., 0], index[..., 1], index[..., 2]] - outside
+            distance = np.maximum(outside, inside).min(axis=-1)  # over the flexion samples
+            out[rows] = mm_from_m(distance - self.slack)
+
+        with ThreadPoolExecutor(local_cores()) as threads:
+            list(threads.map(bound, parts))
         return out
 
 
@@ -520,8 +530,9 @@ def run_search(
             rows[k].record(result)
             yield k, result
 
-    def opposes(ks: list[int]) -> None:
-        for k, o in zip(ks, measure.measure_many(bases[ks]), strict=True):
+    def opposes(ks: list[int], measured: list | None = None) -> None:
+        measured = measure.measure_many(bases[ks]) if measured is None else measured
+        for k, o in zip(ks, measured, strict=True):
             row = rows[k]
             row.toi, row.rsd_percent, row.volumes_mm3 = o.toi, o.rsd_percent, o.volumes_mm3
 
@@ -538,10 +549,15 @@ def run_search(
             for row in rows:
                 if row.screen_mm > tol_mm:
                     row.status, row.passed = "rejected", False
-            with progress("opposability", len(screened)) as bar:
-                for start in range(0, len(screened), 1024):
-                    part = screened[start : start + 1024]
-                    opposes(part)
+            with (
+                progress("opposability", len(screened)) as bar,
+                ThreadPoolExecutor(local_cores()) as threads,
+            ):
+                # Chunks in threads, one a core (numpy releases the GIL), written in order.
+                parts = [screened[i : i + 1024] for i in range(0, len(screened), 1024)]
+                measured = threads.map(lambda ks: measure.measure_many(bases[ks]), parts)
+                for part, results in zip(parts, measured, strict=True):
+                    opposes(part, results)
                     bar.advance(len(part))
             order = sorted(
                 (k for k in screened if rows[k].rsd_percent < threshold),
