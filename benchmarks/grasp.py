@@ -136,7 +136,11 @@ def main() -> None:
             f"{1 + common + sum(runs.values())} simulations: full force 1, common scale "
             f"{common} (static estimate {result.static_force_scale}, found "
             f"{result.min_force_scale}), per actuator {sum(runs.values())} {runs}; "
-            f"epsilon L1 {q.epsilon_l1:.3f}, Linf {q.epsilon_linf}, volume {q.volume:.3g}"
+            + (
+                "no quality (failed before the lift)"
+                if q is None
+                else f"epsilon L1 {q.epsilon_l1:.3f}, Linf {q.epsilon_linf}, volume {q.volume:.3g}"
+            )
         )
     print(
         f"the repertoire with its bisections on 2 workers: {wall:.1f} s wall, {total} "

@@ -176,7 +176,7 @@ def solve_pinch(
 
     # Refined from the grid poses, most opposed first: the pads as nearly face to face as
     # the exact pinch and the clearance allow.
-    starts = np.flatnonzero(ok)[np.argsort(-angle[ok], kind="stable")][:STARTS]
+    starts = _most_opposed(ok, angle)
     pose, x, closest = _refine(
         geometry,
         chains,
@@ -301,7 +301,7 @@ def solve_tripod(
         ]
         return [e[0][0] for e in ends], [e[1] for e in ends]
 
-    starts = np.flatnonzero(ok)[np.argsort(-angle[ok], kind="stable")][:STARTS]
+    starts = _most_opposed(ok, angle)
     pose, x, closest = _refine(
         geometry,
         chains,
@@ -432,6 +432,17 @@ def _refine(geometry, chains, pads, u0, q_rest, starts, evaluator, ftol=1e-10):
             return pose, {a: float(v) for a, v in zip(names, fit.x, strict=True)}, closest
         closest = min(closest, (miss, pose.clearance))
     return None, None, closest
+
+
+def _most_opposed(ok: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    """The :data:`STARTS` grid poses among ``ok`` with the largest ``angle``, in that order,
+    ties in grid order. The angles are rounded to 1e-6 deg first: the grid's forward
+    kinematics runs in BLAS, whose last bits depend on its thread count, and near-equal
+    poses must not swap places with it (the refinement's optimum is flat along the pinch
+    family: another start ends at another pinch)."""
+    candidates = np.flatnonzero(ok)
+    order = np.argsort(-np.round(angle[candidates], 6), kind="stable")
+    return candidates[order][:STARTS]
 
 
 def _angle(a: np.ndarray, b: np.ndarray) -> np.ndarray:

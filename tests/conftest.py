@@ -1,8 +1,11 @@
-"""Shared fixtures. The GL back end is chosen before mujoco is first imported."""
+"""Shared fixtures. The GL back end and one BLAS thread are chosen before mujoco and numpy
+are first imported, as ``import mjhand`` does for the command line."""
 
 import os
 
 os.environ.setdefault("MUJOCO_GL", "egl")
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 from pathlib import Path
 
