@@ -1291,8 +1291,14 @@ def _same_run_scale(scene: Scene, run: GraspResult, scale: float, k: int | None)
 
 
 def _min_common_scale(scene: Scene, full: GraspResult) -> tuple[float, float, int, GraspResult]:
-    """:func:`min_force_scale` on a passing full-force run; also the run at the scale found
-    (or one the same step for step)."""
+    """The smallest common scale on the force limits at which the check passes, given the
+    passing full-force run ``full``: bisected from :func:`static_force_scale` (a few
+    simulations) to :data:`FORCE_SCALE_RESOLUTION`.
+
+    Returns:
+        (the scale, the static estimate, the simulations the bisection ran, the run at the
+        scale found or one the same step for step).
+    """
     estimate = min(static_force_scale(scene, full), 1.0)
     hi = _same_run_scale(scene, full, 1.0, None)
     same_as = {hi: full}
@@ -1320,27 +1326,6 @@ def _holds(
         return low
 
     return holds
-
-
-def min_force_scale(
-    scene: Scene, full: GraspResult | None = None
-) -> tuple[float | None, float | None, int]:
-    """Smallest common scale on the force limits at which the check passes.
-
-    Bisected from :func:`static_force_scale` (a few simulations) to
-    :data:`FORCE_SCALE_RESOLUTION`. ``full`` is the run at the full force limits when the
-    caller already simulated it (simulations are deterministic, so it is not run again).
-
-    Returns:
-        (the scale, or ``None`` when the check fails at full force; the static estimate;
-        the simulations the bisection ran, the full-force one not counted).
-    """
-    if full is None or full.force_scale != 1.0:
-        full = simulate(scene, 1.0)
-    if not full.passed:
-        return None, None, 0
-    scale, estimate, runs, _ = _min_common_scale(scene, full)
-    return round(scale, 4), round(estimate, 4), runs
 
 
 def min_torques(

@@ -176,22 +176,16 @@ def solve_pinch(
 
     # Refined from the grid poses, most opposed first: the pads as nearly face to face as
     # the exact pinch and the clearance allow.
-    starts = _most_opposed(ok, angle)
-    pose, x, closest = _refine(
+    pose, x = _refine(
         geometry,
         chains,
         pads,
         u0,
         q_rest,
-        [(grids[0][i[k]], grids[1][j[k]]) for k in starts],
+        [(grids[0][i[k]], grids[1][j[k]]) for k in _most_opposed(ok, angle)],
         lambda x0: evaluate,
+        f"pinch {pads[0]}-{pads[1]}",
     )
-    if pose is None:
-        raise PinchError(
-            f"pinch {pads[0]}-{pads[1]}: from {len(starts)} starts the refinement "
-            f"came {mm_from_m(closest[0]):.3f} mm short of the pinch at best "
-            f"({mm_from_m(closest[1]):.2f} mm clear of the hand)"
-        )
     return Pinch(
         targets=x,
         centre=pose.centre,
@@ -301,23 +295,17 @@ def solve_tripod(
         ]
         return [e[0][0] for e in ends], [e[1] for e in ends]
 
-    starts = _most_opposed(ok, angle)
-    pose, x, closest = _refine(
+    pose, x = _refine(
         geometry,
         chains,
         pads,
         u0,
         q_rest,
-        [(grids[0][t[j]], grids[1][i[k[j]]], grids[2][m[k[j]]]) for j in starts],
+        [(grids[0][t[j]], grids[1][i[k[j]]], grids[2][m[k[j]]]) for j in _most_opposed(ok, angle)],
         lambda x0: evaluator(_expand(geometry, u0, pads, x0)),
+        "tripod",
         ftol=TRIPOD_FTOL,
     )
-    if pose is None:
-        raise PinchError(
-            f"tripod: from {len(starts)} starts the refinement came "
-            f"{mm_from_m(closest[0]):.3f} mm short of the tripod at best "
-            f"({mm_from_m(closest[1]):.2f} mm clear of the hand)"
-        )
     press = pose.press / np.linalg.norm(pose.press)
     return Pinch(
         targets=x,
@@ -372,7 +360,7 @@ def _pad_grids(geometry: HandGeometry, chains: list[Chain], pads, radius: float)
     return grids, centres, normals
 
 
-def _refine(geometry, chains, pads, u0, q_rest, starts, evaluator, ftol=1e-10):
+def _refine(geometry, chains, pads, u0, q_rest, starts, evaluator, what, ftol=1e-10):
     """Least squares on the pads' actuators from each start (per chain, its grid joints),
     in order, until one reaches the pinch: the pose's ``miss`` zero within :data:`EXACT`,
     the clearances kept, the opposition as large as they allow. ``evaluator(x0)`` gives
@@ -380,13 +368,16 @@ def _refine(geometry, chains, pads, u0, q_rest, starts, evaluator, ftol=1e-10):
     SLSQP's tolerance on the objective (the opposition / 180 deg).
 
     Returns:
-        the pose reached, the pads' actuators -> target [rad], and the closest miss and its
-        clearance over the starts ((None, None, that) when none reaches it).
+        the pose reached and the pads' actuators -> target [rad].
+
+    Raises:
+        PinchError: no start reaches it (``what`` names the pinch: its closest miss).
     """
     names = pinch_actuators(geometry, tuple(pads))
     index = {a: k for k, a in enumerate(ACTUATOR_NAMES)}
     actuators = [geometry.actuators[index[a]] for a in names]
     column = {name: k for k, name in enumerate(geometry.joint_names)}
+    starts = list(starts)
     closest = (np.inf, 0.0)
     for start in starts:
         q_best = q_rest.copy()
@@ -429,20 +420,20 @@ def _refine(geometry, chains, pads, u0, q_rest, starts, evaluator, ftol=1e-10):
             and inside
             and bool(np.isfinite(pose.centre).all())
         ):
-            return pose, {a: float(v) for a, v in zip(names, fit.x, strict=True)}, closest
+            return pose, {a: float(v) for a, v in zip(names, fit.x, strict=True)}
         closest = min(closest, (miss, pose.clearance))
-    return None, None, closest
+    noun = what.split()[0]
+    raise PinchError(
+        f"{what}: from {len(starts)} starts the refinement came {mm_from_m(closest[0]):.3f} "
+        f"mm short of the {noun} at best ({mm_from_m(closest[1]):.2f} mm clear of the hand)"
+    )
 
 
 def _most_opposed(ok: np.ndarray, angle: np.ndarray) -> np.ndarray:
     """The :data:`STARTS` grid poses among ``ok`` with the largest ``angle``, in that order,
-    ties in grid order. The angles are rounded to 1e-6 deg first: the grid's forward
-    kinematics runs in BLAS, whose last bits depend on its thread count, and near-equal
-    poses must not swap places with it (the refinement's optimum is flat along the pinch
-    family: another start ends at another pinch)."""
+    ties in grid order."""
     candidates = np.flatnonzero(ok)
-    order = np.argsort(-np.round(angle[candidates], 6), kind="stable")
-    return candidates[order][:STARTS]
+    return candidates[np.argsort(-angle[candidates], kind="stable")][:STARTS]
 
 
 def _angle(a: np.ndarray, b: np.ndarray) -> np.ndarray:
