@@ -25,9 +25,9 @@ import numpy as np
 
 import mjhand  # noqa: F401  (GL back end before mujoco)
 from mjhand.compare import compare_hands, markdown
-from mjhand.hand import FINGER_JOINTS, prepared
-from mjhand.ik import CHAIN_BODIES, CHAIN_JOINTS
+from mjhand.hand import prepared
 from mjhand.kapandji import run_kapandji
+from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, FINGER_JOINTS
 from mjhand.targets import target_point
 
 

@@ -564,7 +564,8 @@ def _search(args: argparse.Namespace) -> int:
     spec = _load_spec(args.spec)
     # The folder first, before the heavy imports: a second run into it is refused at once.
     with hold(args.out or Path("search") / spec.name, fresh=args.fresh) as out:
-        from mjhand.search import TARGETS, default_space, load_space, top_table
+        from mjhand.names import TARGETS
+        from mjhand.search import default_space, load_space, top_table
 
         _check_tolerances(args)
         targets = tuple(args.target or TARGETS)

@@ -14,10 +14,9 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from mjhand.hand import FINGERS, PreparedHand, prepared
+from mjhand.hand import PreparedHand, prepared
 from mjhand.io import atomic_path, output_errors
-
-POSITIONS = ("mcp", "pip", "dip", "tip")
+from mjhand.names import FINGERS, POSITIONS
 
 
 @dataclass(frozen=True)

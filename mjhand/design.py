@@ -43,24 +43,11 @@ from mjhand.errors import MjhandError
 from mjhand.geometry import hand_geometry
 from mjhand.io import atomic_path
 from mjhand.model import CAMERAS, build_model
-from mjhand.placement import PAPER_BASES
+from mjhand.paper import PAPER
 from mjhand.progress import Progress
 from mjhand.search import SearchSpace, default_space, run_search, write_search
 from mjhand.spec import HandSpec, default_spec, spec_text
 from mjhand.units import mm_from_m
-
-PAPER = {
-    "length_mm": 120.0,
-    "mass_g_max": 600.0,
-    "dofs": 7,
-    "toi": 0.196,
-    "finger_bases": {
-        name: {"base_mm": list(base), "orientation_deg": angle}
-        for name, (base, angle) in PAPER_BASES.items()
-    },
-    "thumb_base": {"x_mm": 12.0, "y_mm": 2.0, "z_mm": -5.0, "theta_deg": 45.0},
-}
-"""Cerruti et al. (ICRA 2015), as design-method.md restates them."""
 
 DEFAULT_BUDGET = 60
 """Kapandji verifications the search may spend (the fast path, highest TOI first)."""

@@ -18,15 +18,8 @@ from typing import Literal
 
 import numpy as np
 
-from mjhand.spec import (
-    ACTUATOR_NAMES,
-    FINGER_JOINTS,
-    FINGER_LINKS,
-    THUMB_JOINTS,
-    THUMB_LINKS,
-    FingerSpec,
-    HandSpec,
-)
+from mjhand.names import ACTUATOR_NAMES, FINGER_JOINTS, FINGER_LINKS, THUMB_JOINTS, THUMB_LINKS
+from mjhand.spec import FingerSpec, HandSpec
 from mjhand.units import kg_from_g, m_from_mm, rad_from_deg
 
 # The hand frame in the world: the wrist 0.1 m above the floor, the fingers pointing up

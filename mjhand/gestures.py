@@ -39,14 +39,15 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from mjhand.config import read_text
 from mjhand.contacts import pair_distances
 from mjhand.errors import MjhandError
 from mjhand.ik import ContactIK, IKSettings, palm_bodies
-from mjhand.spec import read_text
+from mjhand.names import FINGERS
 from mjhand.stability import unstable_reason
+from mjhand.trajectory import min_jerk
 from mjhand.units import deg_from_rad, rad_from_deg
 
-FINGERS = ("index", "middle", "ring", "little")
 FINGER_STATES = ("extended", "flexed", "contact")
 THUMB_DOFS = ("cmc_abd", "cmc_flex", "mcp")
 FAR_MM = 30.0
@@ -615,11 +616,6 @@ GESTURE_CAMERA = "front"
 """The camera a person facing the robot sees the hand from."""
 
 
-def _min_jerk(s: float) -> float:
-    s = min(max(s, 0.0), 1.0)
-    return s**3 * (10 - 15 * s + 6 * s * s)
-
-
 def play_sequence(
     solver: GestureSolver,
     sequence: Sequence,
@@ -661,7 +657,7 @@ def play_sequence(
                 if renderer is not None and t >= next_frame - 1e-9:
                     frames.append(renderer.render(data, GESTURE_CAMERA))
                     next_frame += frame_dt
-                s = _min_jerk((t - begin) / step.transition_s)
+                s = min_jerk((t - begin) / step.transition_s)
                 data.ctrl[:] = start + s * (target - start)
                 mujoco.mj_step(m, data)
                 t += m.opt.timestep

@@ -57,9 +57,11 @@ from mjhand.errors import MjhandError
 from mjhand.geometry import HandGeometry
 from mjhand.kinematics import expand_actuated
 from mjhand.model import HandModel, build_model
+from mjhand.names import ACTUATOR_NAMES
 from mjhand.pinch import PADS, TRIPOD, Pinch, PinchError, solve_pinch
-from mjhand.spec import ACTUATOR_NAMES, HandSpec
+from mjhand.spec import HandSpec
 from mjhand.stability import unstable_reason
+from mjhand.trajectory import min_jerk_many
 from mjhand.units import m_from_mm, mm_from_m, rad_from_deg
 
 # --------------------------------------------------------------------------------------
@@ -779,24 +781,13 @@ def phases(s: Scenario) -> list[Phase]:
     return out
 
 
-def _min_jerk(x: np.ndarray) -> np.ndarray:
-    """The minimum-jerk profile at each ``x`` in [0, 1] (clipped), one at a time: numpy's
-    powers differ from Python's in the last bit, and a grasp is chaotic enough to show it
-    (the can's slip peak 1.686 mm instead of 1.659)."""
-    out = []
-    for v in np.asarray(x, dtype=float).tolist():
-        v = min(max(v, 0.0), 1.0)
-        out.append(v**3 * (10.0 - 15.0 * v + 6.0 * v**2))
-    return np.array(out)
-
-
 def _wrist_target(s: Scenario, timeline: dict[str, Phase], t: np.ndarray) -> np.ndarray:
     """Mocap wrist position at the times ``t`` [s], relative to the grasp pose, world frame
     [m], one row per time."""
     t = np.asarray(t, dtype=float)
     offset = np.zeros((len(t), 3))
     lift = timeline["lift"]
-    offset[:, 2] = LIFT_HEIGHT * _min_jerk((t - lift.start) / LIFT_TIME)
+    offset[:, 2] = LIFT_HEIGHT * min_jerk_many((t - lift.start) / LIFT_TIME)
     for k, axis in enumerate(SHAKE_AXES):
         shake = timeline[f"shake_{axis}"]
         inside = (shake.start <= t) & (t < shake.end)
@@ -807,7 +798,7 @@ def _wrist_target(s: Scenario, timeline: dict[str, Phase], t: np.ndarray) -> np.
     before = t < approach.end
     start = s.R_world_hand @ s.start_offset
     x = (t[before] - approach.start) / max(approach.end, 1e-9)
-    offset[before] = np.outer(1.0 - _min_jerk(x), start)
+    offset[before] = np.outer(1.0 - min_jerk_many(x), start)
     return offset
 
 

@@ -63,7 +63,6 @@ import contextlib
 import importlib
 import logging
 import math
-import tomllib
 import warnings
 from dataclasses import dataclass, field
 from importlib import resources
@@ -73,15 +72,13 @@ from typing import Any
 import mujoco
 import numpy as np
 
+from mjhand.config import Reader, join, read_text
 from mjhand.errors import MjhandError
-from mjhand.spec import _join, _Reader, read_text
+from mjhand.ik import joint_couplings
+from mjhand.names import FINGER_JOINTS, FINGER_LINKS, FINGERS, THUMB_JOINTS, THUMB_LINKS
+from mjhand.targets import numeric_field
 from mjhand.units import deg_from_rad, m_from_mm, mm_from_m, rad_from_deg
 
-FINGERS = ("index", "middle", "ring", "little")
-FINGER_JOINTS = ("mcp", "pip", "dip")
-FINGER_LINKS = ("proximal", "middle", "distal")
-THUMB_JOINTS = ("cmc_abd", "cmc_flex", "mcp", "ip")
-THUMB_LINKS = ("metacarpal", "proximal", "distal")
 MOTIONS = ("coupled", "free")
 SIDES = ("right", "left")
 DESCRIPTION_FILE = "hand.toml"
@@ -142,9 +139,9 @@ class HandDescription:
 # -- reading -----------------------------------------------------------------------------
 
 
-class _DescriptionReader(_Reader):
-    def fail(self, path: str, message: str) -> HandError:
-        return HandError(f"hand description {self.source}: {path}{message}")
+class _DescriptionReader(Reader):
+    what = "hand description"
+    error = HandError
 
     def names(self, value: Any, path: str, size: int | None = None) -> tuple[str, ...]:
         if (
@@ -169,10 +166,7 @@ class _DescriptionReader(_Reader):
 def parse_description(text: str, source: str = "<string>", base: Path | None = None):
     """Validate the TOML ``text`` of a hand description; ``base`` resolves ``source.model``."""
     reader = _DescriptionReader(source)
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise HandError(f"hand description {source}: not valid TOML: {exc}") from None
+    data = reader.loads(text)
     top = reader.table(
         data,
         "",
@@ -203,7 +197,7 @@ def parse_description(text: str, source: str = "<string>", base: Path | None = N
     if not isinstance(raw_fixed, dict):
         raise reader.fail("fixed", f" = {raw_fixed!r}: expected a table of joint = deg")
     for joint, value in raw_fixed.items():
-        fixed[joint] = reader.number(value, _join("fixed", joint), -360.0, 360.0, unit="deg")
+        fixed[joint] = reader.number(value, join("fixed", joint), -360.0, 360.0, unit="deg")
 
     palm = reader.table(top["palm"], "palm", ("body",), ("wrist_joint", "x", "y"))
     if ("x" in palm) != ("y" in palm):
@@ -232,10 +226,10 @@ def parse_description(text: str, source: str = "<string>", base: Path | None = N
     for k, item in enumerate(raw):
         path = f"collision.exclude[{k}]"
         item = reader.table(item, path, ("bodies", "reason"))
-        bodies = reader.names(item["bodies"], _join(path, "bodies"), 2)
-        reason = reader.string(item["reason"], _join(path, "reason"))
+        bodies = reader.names(item["bodies"], join(path, "bodies"), 2)
+        reason = reader.string(item["reason"], join(path, "reason"))
         if not reason.strip():
-            raise reader.fail(_join(path, "reason"), ": empty; say why the pair may overlap")
+            raise reader.fail(join(path, "reason"), ": empty; say why the pair may overlap")
         exclusions.append(Exclusion((bodies[0], bodies[1]), reason))
     return HandDescription(
         name=name,
@@ -265,38 +259,38 @@ def _chain(reader: _DescriptionReader, value: Any, path: str, joints: int, thumb
     table = reader.table(value, path, ("joints", "bodies"), optional)
     collision = radius = palmar = tip = pulp = pulp_site = None
     if "collision" in table:
-        collision = reader.names(table["collision"], _join(path, "collision"), 3)
+        collision = reader.names(table["collision"], join(path, "collision"), 3)
     if "radius_mm" in table:
         raw = table["radius_mm"]
         if not isinstance(raw, list) or len(raw) != 3:
-            raise reader.fail(_join(path, "radius_mm"), f" = {raw!r}: expected 3 radii (mm)")
+            raise reader.fail(join(path, "radius_mm"), f" = {raw!r}: expected 3 radii (mm)")
         radius = tuple(
             reader.number(r, f"{path}.radius_mm[{i}]", 0.0, 200.0, lo_open=True, unit="mm")
             for i, r in enumerate(raw)
         )
     if collision is None and radius is None:
         raise reader.fail(
-            _join(path, "collision"), ": missing; give collision (3 geoms) or radius_mm"
+            join(path, "collision"), ": missing; give collision (3 geoms) or radius_mm"
         )
     if "palmar" in table:
         raw = table["palmar"]
         if not isinstance(raw, list) or len(raw) != 3:
-            raise reader.fail(_join(path, "palmar"), f" = {raw!r}: expected 3 directions")
+            raise reader.fail(join(path, "palmar"), f" = {raw!r}: expected 3 directions")
         palmar = tuple(reader.direction(v, f"{path}.palmar[{i}]") for i, v in enumerate(raw))
     if "tip_mm" in table:
-        tip = reader.point(table["tip_mm"], _join(path, "tip_mm"))
+        tip = reader.point(table["tip_mm"], join(path, "tip_mm"))
     if thumb:
         if ("pulp_mm" in table) == ("pulp_site" in table):
-            raise reader.fail(_join(path, "pulp_mm"), ": give exactly one of pulp_mm or pulp_site")
+            raise reader.fail(join(path, "pulp_mm"), ": give exactly one of pulp_mm or pulp_site")
         if "pulp_mm" in table:
-            pulp = reader.point(table["pulp_mm"], _join(path, "pulp_mm"))
+            pulp = reader.point(table["pulp_mm"], join(path, "pulp_mm"))
         else:
-            pulp_site = reader.string(table["pulp_site"], _join(path, "pulp_site"))
+            pulp_site = reader.string(table["pulp_site"], join(path, "pulp_site"))
     if collision is None and tip is None:
-        raise reader.fail(_join(path, "tip_mm"), ": missing; radius_mm needs the fingertip")
+        raise reader.fail(join(path, "tip_mm"), ": missing; radius_mm needs the fingertip")
     return Chain(
-        joints=reader.names(table["joints"], _join(path, "joints"), joints),
-        bodies=reader.names(table["bodies"], _join(path, "bodies"), 3),
+        joints=reader.names(table["joints"], join(path, "joints"), joints),
+        bodies=reader.names(table["bodies"], join(path, "bodies"), 3),
         collision=collision,
         radius_mm=radius,
         palmar=palmar,
@@ -451,7 +445,7 @@ def prepare(description: HandDescription) -> PreparedHand:
                 spec.add_numeric(name=f"{name}_palmar", data=list(chain.palmar[k]))
     model = _compile(spec, where)
     if d.motion == "coupled":
-        have = {(f, ld) for f, ld, _ in _couplings(model)}
+        have = {(f, ld) for f, ld, _ in joint_couplings(model)}
         for finger in FINGERS:
             mcp = model.joint(f"{finger}_mcp")
             for j in FINGER_JOINTS[1:]:
@@ -672,12 +666,6 @@ def _one_line(exc: Exception) -> str:
     return " ".join(str(exc).split())
 
 
-def _couplings(model: mujoco.MjModel):
-    from mjhand.ik import _couplings as couplings
-
-    return couplings(model)
-
-
 def _home(model: mujoco.MjModel, d: HandDescription, renames) -> np.ndarray:
     """The model's ``home`` (or qpos0), the fixed joints at their values, couplings applied,
     every hinge inside its range."""
@@ -697,7 +685,7 @@ def _home(model: mujoco.MjModel, d: HandDescription, renames) -> np.ndarray:
         if model.jnt_type[j] == int(mujoco.mjtJoint.mjJNT_HINGE) and model.jnt_limited[j]:
             adr = model.jnt_qposadr[j]
             q[adr] = np.clip(q[adr], *model.jnt_range[j])
-    for follower, leader, ratio in _couplings(model):
+    for follower, leader, ratio in joint_couplings(model):
         q[follower] = ratio * q[leader]
     return q
 
@@ -811,9 +799,7 @@ def _surface(model: mujoco.MjModel, body: int, point: np.ndarray, direction: np.
 
 
 def _palmar(model: mujoco.MjModel, joint: int, link: np.ndarray, body: int) -> np.ndarray:
-    from mjhand.targets import _numeric
-
-    given = _numeric(model, f"{model.body(body).name}_palmar", 3)
+    given = numeric_field(model, f"{model.body(body).name}_palmar", 3)
     palmar = np.cross(model.jnt_axis[joint], link) if given is None else given
     return palmar / np.linalg.norm(palmar)
 

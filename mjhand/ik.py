@@ -25,19 +25,9 @@ import numpy as np
 
 from mjhand.contacts import DistanceProbe, GeomPair, collision_pairs, pair_distances
 from mjhand.errors import ModelError
+from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, PULP
 from mjhand.seeds import SeedTable
 from mjhand.targets import TargetPoint, target_point
-
-FINGERS = ("index", "middle", "ring", "little")
-CHAIN_JOINTS = {
-    **{f: (f"{f}_mcp", f"{f}_pip", f"{f}_dip") for f in FINGERS},
-    "thumb": ("thumb_cmc_abd", "thumb_cmc_flex", "thumb_mcp", "thumb_ip"),
-}
-CHAIN_BODIES = {
-    **{f: (f"{f}_proximal", f"{f}_middle", f"{f}_distal") for f in FINGERS},
-    "thumb": ("thumb_metacarpal", "thumb_proximal", "thumb_distal"),
-}
-PULP = "thumb_pulp"
 
 
 @dataclass(frozen=True)
@@ -134,7 +124,7 @@ class CouplingTask(mink.Task):
     """The model's couplings as hard rows: q_follower - ratio * q_leader = 0.
 
     The rows come from the model's own joint equalities and fixed-tendon equalities
-    (:func:`_couplings`); they are linear, so the Jacobian is constant. A test holds them
+    (:func:`joint_couplings`); they are linear, so the Jacobian is constant. A test holds them
     equal, row for row up to sign, to the equality rows ``mj_forward`` puts in ``efc_J``.
     mink's ``EqualityConstraintTask`` would build the same rows from ``efc_J`` at every
     step (and, in mink 1.3.0, gets the tendon row wrong: ``Configuration.update`` never
@@ -160,7 +150,7 @@ class CouplingTask(mink.Task):
         return self._jacobian
 
 
-def _couplings(model: mujoco.MjModel) -> list[tuple[int, int, float]]:
+def joint_couplings(model: mujoco.MjModel) -> list[tuple[int, int, float]]:
     """(follower qpos address, leader qpos address, ratio) of every coupling of the model."""
     out = []
     for i in range(model.neq):
@@ -196,7 +186,7 @@ class ContactIK:
         _require(model, mujoco.mjtObj.mjOBJ_SITE, [PULP])
         _require(model, mujoco.mjtObj.mjOBJ_JOINT, [j for js in CHAIN_JOINTS.values() for j in js])
         _require(model, mujoco.mjtObj.mjOBJ_BODY, [b for bs in CHAIN_BODIES.values() for b in bs])
-        self.couplings = _couplings(model)
+        self.couplings = joint_couplings(model)
         bodies = {name: {model.body(b).id for b in bs} for name, bs in CHAIN_BODIES.items()}
         bodies["palm"] = palm_bodies(model)
         self._geoms = {
@@ -490,7 +480,7 @@ def verify_contact(
     limited = model.jnt_limited.astype(bool)
     qpos = q[model.jnt_qposadr]
     within = bool(np.all((qpos >= lo - 1e-9) & (qpos <= hi + 1e-9) | ~limited))
-    couplings = _couplings(model) if couplings is None else couplings
+    couplings = joint_couplings(model) if couplings is None else couplings
     coupling_error = max((abs(q[f] - r * q[ld]) for f, ld, r in couplings), default=0.0)
     return ContactCheck(error, float(distances[k]), closest, within, float(coupling_error))
 

@@ -71,13 +71,14 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
         try:
             yield tmp_path
             # mkstemp makes the file private; give it the permissions a plain open() would.
-            os.chmod(tmp_path, 0o666 & ~_umask())
+            os.chmod(tmp_path, 0o666 & ~umask())
             os.replace(tmp_path, path)
         finally:
             tmp_path.unlink(missing_ok=True)
 
 
-def _umask() -> int:
+def umask() -> int:
+    """The process's file-creation mask (read without changing it)."""
     mask = os.umask(0)
     os.umask(mask)
     return mask

@@ -27,11 +27,10 @@ import mujoco
 import numpy as np
 
 from mjhand.errors import MjhandError
-from mjhand.ik import CHAIN_BODIES, CHAIN_JOINTS, FINGERS, ContactIK, IKSettings
+from mjhand.ik import ContactIK, IKSettings
+from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, FINGERS, POSITIONS
 from mjhand.targets import target_point
 from mjhand.units import deg_from_rad, mm_from_m
-
-POSITIONS = ("mcp", "pip", "dip", "tip")
 
 CLINICAL_POSITIONS = (
     (1, "index_middle_lateral_target", "index"),

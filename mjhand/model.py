@@ -81,8 +81,8 @@ def build_model(spec: HandSpec, home: bool = True) -> HandModel:
     whose thumb :func:`move_thumb_base` will move and give its home.
     """
     geometry = hand_geometry(spec)
-    root = _hand_root(geometry)
-    hand_xml = _xml_text(root)
+    root = model_root(geometry)
+    hand_xml = xml_text(root)
     # The home pose is found on the compiled model: it must be free of contacts there.
     home = (
         home_configuration(geometry, mujoco.MjModel.from_xml_string(hand_xml))
@@ -95,15 +95,15 @@ def build_model(spec: HandSpec, home: bool = True) -> HandModel:
         qpos=expand_actuated(geometry, home)[0],
         ctrl=home,
     )
-    hand_xml = _xml_text(root)
+    hand_xml = xml_text(root)
     return HandModel(geometry, hand_xml, scene_xml(spec.name))
 
 
-def _xml_text(root: mjcf.RootElement) -> str:
+def xml_text(root: mjcf.RootElement) -> str:
     return root.to_xml_string(precision=_PRECISION) + "\n"
 
 
-def _hand_root(geometry: HandGeometry) -> mjcf.RootElement:
+def model_root(geometry: HandGeometry) -> mjcf.RootElement:
     spec = geometry.spec
     root = mjcf.RootElement(model=spec.name)
     root.compiler.angle = "radian"

@@ -34,10 +34,8 @@ from scipy import ndimage
 
 from mjhand.geometry import HandGeometry, rot_z
 from mjhand.kinematics import chain_grid, link_frames
+from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, FINGERS, POSITIONS
 from mjhand.units import m_from_mm, mm_from_m, rad_from_deg
-
-FINGERS = ("index", "middle", "ring", "little")
-POSITIONS = ("mcp", "pip", "dip", "tip")
 
 DEFAULT_CELL_MM = 2.0
 DEFAULT_THUMB_SAMPLES = 48
@@ -327,12 +325,12 @@ def model_opposability(
     """
     import mujoco
 
-    from mjhand.ik import CHAIN_BODIES, CHAIN_JOINTS, _couplings
+    from mjhand.ik import joint_couplings
     from mjhand.seeds import body_frames
     from mjhand.targets import link_radius
 
     cell = m_from_mm(cell_mm)
-    couplings = _couplings(model)
+    couplings = joint_couplings(model)
     data = mujoco.MjData(model)
     key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, "home")
     data.qpos[:] = model.key_qpos[key] if key >= 0 else model.qpos0

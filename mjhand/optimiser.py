@@ -28,18 +28,18 @@ from scipy.optimize import differential_evolution
 
 from mjhand.errors import MjhandError
 from mjhand.geometry import hand_geometry
+from mjhand.names import TARGETS
 from mjhand.opposability import Opposability
+from mjhand.progress import Silent
 from mjhand.runner import Runner
 from mjhand.search import (
     AXES,
-    TARGETS,
     ReachScreen,
     Row,
     SearchResult,
     SearchSpace,
-    _Check,
-    _silent,
-    _verify,
+    VerifyTask,
+    verify_task,
 )
 from mjhand.spec import HandSpec
 
@@ -104,7 +104,7 @@ def run_optimiser(
                 if row.rsd_percent >= threshold:
                     penalty[b] = 2.0 + min(row.rsd_percent - threshold, 1e3) / 100.0
             checks = [
-                _Check(
+                VerifyTask(
                     k,
                     spec,
                     row.base,
@@ -117,7 +117,7 @@ def run_optimiser(
                 for k, row in enumerate(new)
                 if row.base not in penalty
             ]
-            for k, result in runner.imap(_verify, checks):
+            for k, result in runner.imap(verify_task, checks):
                 row = new[k]
                 row.record(result)
                 row.kept = row.passed
@@ -126,7 +126,7 @@ def run_optimiser(
             bar.advance(len(fresh))
         return np.array([penalty[b] for b in bases])
 
-    with (progress or _silent)("optimiser (DE)", total) as bar:
+    with (progress or Silent)("optimiser (DE)", total) as bar:
         differential_evolution(
             lambda xs: evaluate(xs, bar),
             bounds,

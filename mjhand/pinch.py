@@ -35,7 +35,7 @@ from scipy.optimize import minimize
 from mjhand.errors import MjhandError
 from mjhand.geometry import Chain, HandGeometry
 from mjhand.kinematics import chain_grid, expand_actuated, link_frames, times
-from mjhand.spec import ACTUATOR_NAMES
+from mjhand.names import ACTUATOR_NAMES
 from mjhand.units import deg_from_rad, mm_from_m, rad_from_deg
 
 STEP_DEG = 5.0

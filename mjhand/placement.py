@@ -51,7 +51,6 @@ from __future__ import annotations
 import dataclasses
 import math
 import re
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -60,23 +59,21 @@ from typing import Any
 import mujoco
 import numpy as np
 
-from mjhand import model as _model
+from mjhand.config import read_text
 from mjhand.contacts import GeomPair, collision_pairs, pair_distances
 from mjhand.errors import MjhandError, ModelError
 from mjhand.geometry import hand_geometry
 from mjhand.io import atomic_path
-from mjhand.model import build_model
+from mjhand.model import build_model, model_root, xml_text
+from mjhand.names import FINGER_JOINTS, FINGER_LINKS, FINGERS, THUMB_LINKS
+from mjhand.paper import BUCHHOLZ_FRACTIONS, PAPER_BASES
 from mjhand.spec import (
-    FINGER_JOINTS,
-    FINGER_LINKS,
-    FINGER_NAMES,
-    THUMB_LINKS,
     FingerLinks,
     FingerSpec,
     HandSpec,
+    SpecReader,
     ThumbLinks,
     ThumbSpec,
-    _Reader,
     default_spec,
     load_spec,
     parse_spec,
@@ -103,28 +100,6 @@ finger that :func:`mjhand.model.build_model` finds no home pose 1 mm clear of co
 REFERENCE_FINGER = "middle"
 """The finger whose inclination stays at its spec value (0 deg): the centre of the layout."""
 
-PAPER_BASES = {
-    "index": ((59.3, 18.1, -1.8), 7.03),
-    "middle": ((60.5, 0.0, 0.0), 0.0),
-    "ring": ((56.1, -17.2, -2.7), -5.1),
-    "little": ((46.1, -31.1, -6.8), -7.27),
-}
-"""Design-method section 4: finger base (x, y, z) [mm] and orientation about z [deg]."""
-
-BUCHHOLZ_FRACTIONS = {
-    # finger: (middle phalanx, distal phalanx) as fractions of the hand length (design-method
-    # section 3, after Buchholz, Armstrong and Goldstein 1992).
-    "index": (0.143, 0.097),
-    "middle": (0.170, 0.108),
-    "ring": (0.165, 0.107),
-    "little": (0.117, 0.093),
-}
-"""Published middle and distal phalanx lengths as fractions of the hand length.
-
-The proximal phalanx fractions are not given in design-method.md; they are taken from the
-child hand's own table, ``L_prox,i = child L_prox,i * length / child length`` [choice]: the
-proximal links then keep the paper's proportions. (The child table is not itself Buchholz's:
-its distal links are 0.12 to 0.14 of its length, against Buchholz's 0.093 to 0.108.)"""
 
 DEFAULT_SPREAD_DEG = 24.1
 """Default inter-finger angle [deg]: the value, on a 0.1 deg grid, for which
@@ -242,7 +217,7 @@ class Placement:
         for finger in self.fingers:
             if finger.name == name:
                 return finger
-        raise PlacementError(f"finger {name!r} does not exist; accepted: {', '.join(FINGER_NAMES)}")
+        raise PlacementError(f"finger {name!r} does not exist; accepted: {', '.join(FINGERS)}")
 
     def as_dict(self) -> dict[str, Any]:
         """The figures as plain JSON-ready values (for ``--json``)."""
@@ -338,11 +313,11 @@ def _round(value_mm: float) -> float:
 # 1. Link lengths and widths
 
 
-class _LinksReader(_Reader):
+class _LinksReader(SpecReader):
     """Validates an override table, naming the field as ``links SRC: index.length_mm...``."""
 
-    def fail(self, path: str, message: str) -> MjhandError:
-        return PlacementError(f"links {self.source}: {path}{message}")
+    what = "links"
+    error = PlacementError
 
 
 def _read_overrides(links: Mapping | str | Path | None) -> dict[str, dict[str, dict[str, float]]]:
@@ -350,26 +325,17 @@ def _read_overrides(links: Mapping | str | Path | None) -> dict[str, dict[str, d
     if links is None:
         return {}
     if isinstance(links, str | Path):
-        path = Path(links)
-        try:
-            data = tomllib.loads(path.read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            raise PlacementError(f"links {path}: no such file") from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise PlacementError(f"links {path}: cannot be read ({exc})") from None
-        except tomllib.TOMLDecodeError as exc:
-            raise PlacementError(f"links {path}: not valid TOML: {exc}") from None
-        reader = _LinksReader(str(path))
+        reader = _LinksReader(str(links))
+        data = reader.loads(read_text(links, "links", PlacementError))
     else:
         data = links
         reader = _LinksReader("<table>")
     if not isinstance(data, Mapping):
         raise PlacementError(
-            f"links {reader.source}: {data!r}: expected a table of fingers "
-            f"({', '.join(FINGER_NAMES)})"
+            f"links {reader.source}: {data!r}: expected a table of fingers ({', '.join(FINGERS)})"
         )
     data = dict(data)
-    reader.table(data, "", (), FINGER_NAMES)
+    reader.table(data, "", (), FINGERS)
     result: dict[str, dict[str, dict[str, float]]] = {}
     for finger, table in data.items():
         kinds = reader.table(
@@ -401,10 +367,10 @@ def finger_links(
     """Per finger: link lengths, link widths [mm] and where the lengths came from.
 
     Lengths: the child hand's table (design-method section 3) when ``length_mm`` is the
-    child hand's, else the Buchholz fractions of :data:`BUCHHOLZ_FRACTIONS` (proximal: the
-    child table scaled by the length ratio). Widths: the child hand's scaled by the breadth
-    ratio [choice: one scale factor for every width keeps the paper's width steps; the
-    paper's own linear bounds are not published], which is the child table itself at the
+    child hand's, else the Buchholz fractions of :data:`mjhand.paper.BUCHHOLZ_FRACTIONS`
+    (proximal: the child table scaled by the length ratio). Widths: the child hand's scaled
+    by the breadth ratio [choice: one scale factor for every width keeps the paper's width
+    steps; the paper's own linear bounds are not published], which is the child table itself at the
     child's breadth. ``links`` (a mapping or a TOML file, ``{finger: {length_mm: {link: mm},
     width_mm: {link: mm}}}``, every level optional) wins over both.
 
@@ -422,7 +388,7 @@ def finger_links(
     width_ratio = breadth_mm / hand_breadth_mm(child)
     result = {}
     reader = _LinksReader("<table>" if not isinstance(links, str | Path) else str(links))
-    for name in FINGER_NAMES:
+    for name in FINGERS:
         reference = child.finger(name)
         if is_child_length:
             lengths = list(reference.length_mm)
@@ -476,14 +442,14 @@ def base_layout(
         breadth_mm: hand breadth to span [mm].
         spread_deg: inter-finger angle [deg].
     """
-    centre = FINGER_NAMES.index(REFERENCE_FINGER)
+    centre = FINGERS.index(REFERENCE_FINGER)
 
     def layout(gap: float) -> dict[str, tuple[float, float]]:
         points = {REFERENCE_FINGER: (middle_x_mm, 0.0)}
         for side in (-1, 1):  # -1: toward the index (+y), +1: toward the little (-y)
             k = centre + side
-            while 0 <= k < len(FINGER_NAMES):
-                name, inner = FINGER_NAMES[k], FINGER_NAMES[k - side]
+            while 0 <= k < len(FINGERS):
+                name, inner = FINGERS[k], FINGERS[k - side]
                 steps = abs(k - centre)
                 radius = (widths_mm[name] + widths_mm[inner]) / 2.0 + gap
                 lean = rad_from_deg((steps - 0.5) * spread_deg)
@@ -493,8 +459,8 @@ def base_layout(
         return points
 
     def span(points: dict[str, tuple[float, float]]) -> float:
-        highs = [points[n][1] + widths_mm[n] / 2.0 for n in FINGER_NAMES]
-        lows = [points[n][1] - widths_mm[n] / 2.0 for n in FINGER_NAMES]
+        highs = [points[n][1] + widths_mm[n] / 2.0 for n in FINGERS]
+        lows = [points[n][1] - widths_mm[n] / 2.0 for n in FINGERS]
         return max(highs) - min(lows)
 
     span0, span1 = span(layout(0.0)), span(layout(1.0))
@@ -507,7 +473,7 @@ def base_layout(
     if gap <= 0.0:
         raise PlacementError(
             f"place: breadth_mm = {breadth_mm!r}: too narrow for finger widths "
-            f"{', '.join(f'{n} {widths_mm[n]:g}' for n in FINGER_NAMES)} mm; accepted: "
+            f"{', '.join(f'{n} {widths_mm[n]:g}' for n in FINGERS)} mm; accepted: "
             f"> {span0:.1f} mm"
         )
     return {n: (_round(x), _round(y)) for n, (x, y) in layout(gap).items()}, gap
@@ -551,8 +517,8 @@ def _search_model(spec: HandSpec) -> mujoco.MjModel:
     have; the scan sets its own poses and only reads finger-vs-finger distances.
     """
     # The same generator build_model uses (dm_control.mjcf), minus the keyframe.
-    root = _model._hand_root(hand_geometry(spec))
-    return mujoco.MjModel.from_xml_string(_model._xml_text(root))
+    root = model_root(hand_geometry(spec))
+    return mujoco.MjModel.from_xml_string(xml_text(root))
 
 
 class _Scanner:
@@ -677,13 +643,13 @@ def scan_inclinations(
     step = inclination_step_deg
     n_max = math.floor(max_inclination_deg / step + 1e-9)
     geom_name = [model.geom(i).name for i in range(model.ngeom)]
-    centre = FINGER_NAMES.index(REFERENCE_FINGER)
+    centre = FINGERS.index(REFERENCE_FINGER)
     order = []
-    for distance in range(1, len(FINGER_NAMES)):
+    for distance in range(1, len(FINGERS)):
         for k in (centre - distance, centre + distance):
-            if 0 <= k < len(FINGER_NAMES):
-                order.append((FINGER_NAMES[k], FINGER_NAMES[k + (1 if k < centre else -1)]))
-    for name in FINGER_NAMES:
+            if 0 <= k < len(FINGERS):
+                order.append((FINGERS[k], FINGERS[k + (1 if k < centre else -1)]))
+    for name in FINGERS:
         if name != REFERENCE_FINGER:
             scanner.set_inclination(name, 0.0)
     middle_y = spec.finger(REFERENCE_FINGER).base_mm[1]
@@ -843,11 +809,11 @@ def place_fingers(
             f"place: length_mm = {length:g}: shorter than the middle finger "
             f"({middle_length:g} mm); accepted: > {middle_length:g} mm with these links"
         )
-    widths = {n: derived[n][1].proximal for n in FINGER_NAMES}
+    widths = {n: derived[n][1].proximal for n in FINGERS}
     xy, gap = base_layout(middle_x, widths, breadth, spread)
 
     fingers = {}
-    for finger_name in FINGER_NAMES:
+    for finger_name in FINGERS:
         lengths, link_widths, _ = derived[finger_name]
         template = base.finger(finger_name)
         fingers[finger_name] = dataclasses.replace(
@@ -866,7 +832,7 @@ def place_fingers(
         base,
         name=name,
         thumb=_scaled_thumb(base, length, breadth) if thumb == "scaled" else base.thumb,
-        fingers=tuple(fingers[n] for n in FINGER_NAMES),
+        fingers=tuple(fingers[n] for n in FINGERS),
         source="<placement>",
     )
     scans = scan_inclinations(
@@ -895,7 +861,7 @@ def place_fingers(
             links_source=derived[n][2],
             scan=scans.get(n),
         )
-        for n in FINGER_NAMES
+        for n in FINGERS
     )
     description = (
         f"Fingers placed by mjhand.placement for a hand {length:g} mm long and {breadth:g} mm "
@@ -920,7 +886,7 @@ def place_fingers(
     )
     source = f"<placement {length:g} x {breadth:g} mm>"
     spec = parse_spec(text, source=source)
-    _verify(spec, scans, flexion_step, clearance)
+    verify_task(spec, scans, flexion_step, clearance)
     return Placement(
         spec=spec,
         text=text,
@@ -951,7 +917,7 @@ def _scaled_thumb(base: HandSpec, length_mm: float, breadth_mm: float) -> ThumbS
     )
 
 
-def _verify(
+def verify_task(
     spec: HandSpec, scans: dict[str, InclinationScan], flexion_step: float, clearance: float
 ) -> None:
     """The placed spec builds with build_model, and its kept angles are clear there too."""

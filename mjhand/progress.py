@@ -52,6 +52,22 @@ class Progress:
         self.stream.flush()
 
 
+class Silent:
+    """A progress bar that draws nothing: ``Progress``'s interface for callers given none."""
+
+    def __init__(self, *_):
+        pass
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *_):
+        pass
+
+    def advance(self, n: int = 1) -> None:
+        pass
+
+
 def _clock(seconds: float) -> str:
     if seconds != seconds:  # NaN: nothing done yet
         return "--:--"

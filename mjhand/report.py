@@ -46,7 +46,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from mjhand.io import atomic_path, output_errors
+from mjhand.io import atomic_path, output_errors, umask
 
 SUMMARY_FILE = "summary.json"
 REPORT_DIR = "report"
@@ -141,7 +141,7 @@ def write_report(summary: dict, out_dir: str | Path) -> Path:
             images = _copy_images(data, out_dir, staging / IMAGES_DIR)
             (staging / INDEX_FILE).write_text(_render_html(data, images), encoding="utf-8")
             # mkdtemp makes the folder private; give it the permissions a plain mkdir would.
-            os.chmod(staging, 0o777 & ~_umask())
+            os.chmod(staging, 0o777 & ~umask())
             with atomic_path(out_dir / SUMMARY_FILE) as tmp:
                 tmp.write_text(text, encoding="utf-8")
             _replace_dir(staging, final)
@@ -159,12 +159,6 @@ def _json_default(value: Any) -> Any:
     if hasattr(value, "tolist"):  # numpy scalars and arrays
         return value.tolist()
     raise TypeError(f"summary value {value!r} of type {type(value).__name__}: not JSON")
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
 
 
 def _replace_dir(new: Path, final: Path) -> None:

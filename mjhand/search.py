@@ -36,7 +36,6 @@ import hashlib
 import json
 import math
 import time
-import tomllib
 from collections.abc import Callable, Iterator
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, field, replace
@@ -47,26 +46,27 @@ import mujoco
 import numpy as np
 from scipy import ndimage
 
+from mjhand.config import Reader, read_text
 from mjhand.contacts import DistanceProbe
 from mjhand.errors import MjhandError, ModelError
 from mjhand.geometry import HandGeometry, hand_geometry
 from mjhand.io import atomic_path
 from mjhand.journal import Journal
-from mjhand.kapandji import POSITIONS, run_kapandji
+from mjhand.kapandji import run_kapandji
 from mjhand.kinematics import chain_grid, grid_points, link_frames
 from mjhand.model import build_model, move_thumb_base, thumb_probe
-from mjhand.opposability import FINGERS, Opposability
+from mjhand.names import CREASE_JOINTS, FINGERS, POSITIONS, TARGETS
+from mjhand.opposability import Opposability
+from mjhand.paper import CHILD_LENGTH_MM
 from mjhand.placement import hand_length_mm
+from mjhand.progress import Silent
 from mjhand.runner import Done, Runner, local_cores
-from mjhand.spec import HandSpec, _Reader, read_text
-from mjhand.targets import CREASE_JOINTS, chain_target
+from mjhand.spec import HandSpec
+from mjhand.targets import chain_target
 from mjhand.units import m_from_mm, mm_from_m, rad_from_deg
 
 SPACE_DIR = Path(__file__).parent / "spaces"
 DEFAULT_SPACE = SPACE_DIR / "default.toml"
-CHILD_LENGTH_MM = 127.5
-"""Wrist to extended middle fingertip of the child hand the default space was set for."""
-TARGETS = tuple(f"{f}_{p}" for f in FINGERS for p in POSITIONS)
 AXES = ("x_mm", "y_mm", "z_mm", "theta_deg")
 MAX_CANDIDATES = 2_000_000
 STATUSES = ("rejected", "fail", "pass", "not_needed", "unverified")
@@ -136,9 +136,9 @@ class SearchSpace:
         return out
 
 
-class _SpaceReader(_Reader):
-    def fail(self, path: str, message: str) -> SpaceError:
-        return SpaceError(f"space {self.source}: {path}{message}")
+class _SpaceReader(Reader):
+    what = "space"
+    error = SpaceError
 
     def interval(self, value: Any, path: str, bound: float, unit: str) -> Interval:
         table = self.table(value, path, ("min", "max", "step"))
@@ -170,11 +170,8 @@ class _SpaceReader(_Reader):
 
 
 def parse_space(text: str, source: str = "<string>") -> SearchSpace:
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise SpaceError(f"space {source}: not valid TOML: {exc}") from None
-    return _SpaceReader(source).space(data)
+    reader = _SpaceReader(source)
+    return reader.space(reader.loads(text))
 
 
 def load_space(path: str | Path) -> SearchSpace:
@@ -360,7 +357,7 @@ class Row:
         return (self.x_mm, self.y_mm, self.z_mm, self.theta_deg)
 
     def record(self, verification: dict) -> None:
-        """Take a Kapandji verification's figures (see :func:`_verify`)."""
+        """Take a Kapandji verification's figures (see :func:`verify_task`)."""
         self.checked = verification["checked"]
         self.reached = verification["reached"]
         self.passed = verification["passed"]
@@ -503,7 +500,7 @@ def run_search(
         for b, bound in zip(bases, bounds, strict=True)
     ]
     threshold = space.rsd_threshold_percent
-    progress = progress or _silent
+    progress = progress or Silent
     runner = runner or Runner(1)
 
     def verified(ks: list[int], stop: bool) -> Iterator[tuple[int, dict]]:
@@ -512,7 +509,7 @@ def run_search(
         tasks = (
             Done((k, known[k]))
             if k in known
-            else _Check(
+            else VerifyTask(
                 k,
                 spec,
                 rows[k].base,
@@ -524,7 +521,7 @@ def run_search(
             )
             for k in ks
         )
-        for k, result in runner.imap(_verify, tasks):
+        for k, result in runner.imap(verify_task, tasks):
             if store is not None and k not in known:
                 store.put(k, result)
             rows[k].record(result)
@@ -598,7 +595,7 @@ def run_search(
 
 
 @dataclass(frozen=True)
-class _Check:
+class VerifyTask:
     """One candidate's Kapandji verification, as a task a worker process can run."""
 
     k: int
@@ -629,7 +626,7 @@ def _model_on(spec: HandSpec, base: tuple[float, float, float, float]) -> mujoco
     return model
 
 
-def _verify(check: _Check) -> tuple[int, dict]:
+def verify_task(check: VerifyTask) -> tuple[int, dict]:
     try:
         model = _model_on(check.spec, check.base)
     except ModelError:
@@ -652,20 +649,6 @@ def _verify(check: _Check) -> tuple[int, dict]:
         "reached": reached,
         "passed": reached == len(check.targets),
     }
-
-
-class _silent:
-    def __init__(self, *_):
-        pass
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *_):
-        pass
-
-    def advance(self, n: int = 1) -> None:
-        pass
 
 
 # -- outputs -------------------------------------------------------------------------------

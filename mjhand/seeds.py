@@ -123,7 +123,7 @@ class SeedTable:
     Args:
         model: the compiled hand.
         thumb: the thumb's joint ids, root first.
-        couplings: as :func:`mjhand.ik._couplings`.
+        couplings: as :func:`mjhand.ik.joint_couplings`.
     """
 
     def __init__(self, model: mujoco.MjModel, thumb: list[int], couplings):

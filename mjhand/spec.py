@@ -12,22 +12,22 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import re
-import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from typing import Any, NamedTuple
 
+from mjhand.config import Reader, join, read_text
 from mjhand.errors import MjhandError, SpecError
-
-FINGER_NAMES = ("index", "middle", "ring", "little")
-FINGER_LINKS = ("proximal", "middle", "distal")
-FINGER_JOINTS = ("mcp", "pip", "dip")
-THUMB_LINKS = ("metacarpal", "proximal", "distal")
-THUMB_JOINTS = ("cmc_abd", "cmc_flex", "mcp", "ip")
-ACTUATOR_NAMES = ("index", "middle", "ring", "little", "thumb_abd", "thumb_flex", "thumb_curl")
+from mjhand.names import (
+    ACTUATOR_NAMES,
+    FINGER_JOINTS,
+    FINGER_LINKS,
+    FINGERS,
+    THUMB_JOINTS,
+    THUMB_LINKS,
+)
 
 DEFAULT_SPEC = "child_hand"
 
@@ -199,7 +199,7 @@ class HandSpec:
         for finger in self.fingers:
             if finger.name == name:
                 return finger
-        raise SpecError(f"finger {name!r} does not exist; accepted: {', '.join(FINGER_NAMES)}")
+        raise SpecError(f"finger {name!r} does not exist; accepted: {', '.join(FINGERS)}")
 
     def with_thumb_base(
         self, x_mm: float, y_mm: float, z_mm: float, theta_z_deg: float
@@ -339,118 +339,17 @@ def load_spec(path: str | Path) -> HandSpec:
     return parse_spec(read_text(path, "spec", SpecError), source=str(path))
 
 
-MAX_TEXT_BYTES = 1_000_000
-"""The largest data file (spec, space, gesture) read: these are a few kB; anything near this
-is not one, and parsing it would take minutes."""
-
-
-def read_text(path: str | Path, what: str, error: type[MjhandError]) -> str:
-    """The UTF-8 text of a data file, or ``error`` with one line naming ``what`` it is and
-    what is wrong: missing, unreadable, too large, binary, not UTF-8."""
-    path = Path(path)
-    try:
-        with path.open("rb") as f:
-            data = f.read(MAX_TEXT_BYTES + 1)
-    except FileNotFoundError:
-        raise error(f"{what} {path}: no such file") from None
-    except IsADirectoryError:
-        raise error(f"{what} {path}: a folder; accepted: a TOML file") from None
-    except OSError as exc:
-        raise error(f"{what} {path}: cannot be read ({exc.strerror or exc})") from None
-    if len(data) > MAX_TEXT_BYTES:
-        raise error(
-            f"{what} {path}: more than {MAX_TEXT_BYTES // 1000} kB; accepted: a TOML file "
-            f"of at most {MAX_TEXT_BYTES // 1000} kB"
-        )
-    if not data.strip():
-        raise error(f"{what} {path}: an empty file; accepted: a TOML file")
-    if b"\0" in data:
-        raise error(f"{what} {path}: a binary file (NUL bytes); accepted: a UTF-8 TOML file")
-    try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise error(
-            f"{what} {path}: not UTF-8 (byte 0x{data[exc.start]:02x} at offset {exc.start}); "
-            "accepted: a UTF-8 TOML file"
-        ) from None
-
-
 def parse_spec(text: str, source: str = "<string>") -> HandSpec:
     """Validate the TOML ``text`` of a spec; ``source`` names it in error messages."""
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise SpecError(f"spec {source}: not valid TOML: {exc}") from None
-    return _Reader(source).hand(data)
+    reader = SpecReader(source)
+    return reader.hand(reader.loads(text))
 
 
-class _Reader:
-    """Validates the parsed TOML tree, naming each field by its path."""
+class SpecReader(Reader):
+    """Validates the parsed TOML tree of a spec, naming each field by its path."""
 
-    def __init__(self, source: str):
-        self.source = source
-
-    def fail(self, path: str, message: str) -> SpecError:
-        return SpecError(f"spec {self.source}: {path}{message}")
-
-    def table(self, value: Any, path: str, required: tuple, optional: tuple = ()) -> dict:
-        if not isinstance(value, dict):
-            raise self.fail(path, f" = {value!r}: expected a table")
-        accepted = required + optional
-        for key in value:
-            if key not in accepted:
-                raise self.fail(_join(path, key), f": unknown key; accepted: {', '.join(accepted)}")
-        for key in required:
-            if key not in value:
-                raise self.fail(_join(path, key), f": missing; required: {', '.join(required)}")
-        return value
-
-    def number(
-        self,
-        value: Any,
-        path: str,
-        lo: float | None = None,
-        hi: float | None = None,
-        *,
-        lo_open: bool = False,
-        unit: str = "",
-    ) -> float:
-        accepted = self._accepted(lo, hi, lo_open, unit)
-        if isinstance(value, bool) or not isinstance(value, int | float):
-            raise self.fail(path, f" = {value!r}: expected a number; accepted: {accepted}")
-        value = float(value)
-        if (
-            not math.isfinite(value)
-            or (lo is not None and (value <= lo if lo_open else value < lo))
-            or (hi is not None and value > hi)
-        ):
-            raise self.fail(path, f" = {value!r}: out of range; accepted: {accepted}")
-        return value
-
-    @staticmethod
-    def _accepted(lo, hi, lo_open, unit) -> str:
-        unit = f" {unit}" if unit else ""
-        if lo is not None and hi is not None:
-            return f"{'>' if lo_open else '>='} {lo:g} and <= {hi:g}{unit}"
-        if lo is not None:
-            return f"finite {'>' if lo_open else '>='} {lo:g}{unit}"
-        if hi is not None:
-            return f"finite <= {hi:g}{unit}"
-        return f"a finite number{unit}"
-
-    def string(self, value: Any, path: str, pattern: str | None = None) -> str:
-        if not isinstance(value, str):
-            raise self.fail(path, f" = {value!r}: expected a string")
-        if pattern is not None and not re.fullmatch(pattern, value):
-            raise self.fail(path, f" = {value!r}: accepted: strings matching {pattern}")
-        return value
-
-    def vector(self, value: Any, path: str, size: int, bound: float, unit: str) -> tuple:
-        if not isinstance(value, list) or len(value) != size:
-            raise self.fail(path, f" = {value!r}: expected a list of {size} numbers ({unit})")
-        return tuple(
-            self.number(v, f"{path}[{i}]", -bound, bound, unit=unit) for i, v in enumerate(value)
-        )
+    what = "spec"
+    error = SpecError
 
     def joint_range(self, value: Any, path: str) -> Range:
         lo, hi = self.vector(value, path, 2, 180.0, "deg")
@@ -461,7 +360,7 @@ class _Reader:
     def links(self, value: Any, path: str, names: tuple, what: str) -> tuple[float, ...]:
         table = self.table(value, path, names)
         return tuple(
-            self.number(table[n], _join(path, n), 0.0, _MAX_LENGTH_MM, lo_open=True, unit=what)
+            self.number(table[n], join(path, n), 0.0, _MAX_LENGTH_MM, lo_open=True, unit=what)
             for n in names
         )
 
@@ -492,23 +391,23 @@ class _Reader:
             if finger.name in by_name:
                 raise self.fail(
                     f"fingers[{i}].name",
-                    f" = {finger.name!r}: listed twice; each of {', '.join(FINGER_NAMES)} once",
+                    f" = {finger.name!r}: listed twice; each of {', '.join(FINGERS)} once",
                 )
             by_name[finger.name] = finger
-        missing = [name for name in FINGER_NAMES if name not in by_name]
+        missing = [name for name in FINGERS if name not in by_name]
         if missing:
             raise self.fail(
-                "fingers", f": {missing[0]!r} is missing; required: {', '.join(FINGER_NAMES)}"
+                "fingers", f": {missing[0]!r} is missing; required: {', '.join(FINGERS)}"
             )
-        return tuple(by_name[name] for name in FINGER_NAMES)
+        return tuple(by_name[name] for name in FINGERS)
 
     def finger(self, value: Any, path: str) -> FingerSpec:
         required = ("name", "base_mm", "orientation_deg", "length_mm", "width_mm")
         required += ("range_deg", "coupling")
         table = self.table(value, path, required)
         name = self.string(table["name"], f"{path}.name")
-        if name not in FINGER_NAMES:
-            raise self.fail(f"{path}.name", f" = {name!r}: accepted: {', '.join(FINGER_NAMES)}")
+        if name not in FINGERS:
+            raise self.fail(f"{path}.name", f" = {name!r}: accepted: {', '.join(FINGERS)}")
         length = FingerLinks(
             *self.links(table["length_mm"], f"{path}.length_mm", FINGER_LINKS, "mm")
         )
@@ -684,7 +583,3 @@ class _Reader:
                 unit="N m s/rad",
             ),
         )
-
-
-def _join(path: str, key: str) -> str:
-    return f"{path}.{key}" if path else key

@@ -33,9 +33,7 @@ import numpy as np
 
 from mjhand.errors import ModelError
 from mjhand.geometry import Chain
-
-CREASE_JOINTS = ("pip", "dip")
-"""Joints whose target is a crease; ``mcp`` and ``tip`` targets are sites."""
+from mjhand.names import CREASE_JOINTS
 
 _X = np.array([1.0, 0.0, 0.0])
 _H = 1e-6
@@ -212,11 +210,11 @@ def target_point(model: mujoco.MjModel, name: str) -> TargetPoint:
         axis = model.jnt_axis[joint]
         anchor = model.jnt_pos[joint].copy()
         link = _link_direction(model, finger, rest.removesuffix("_target"), body, anchor, axis)
-        palmar = _numeric(model, f"{model.body(body).name}_palmar", 3)
+        palmar = numeric_field(model, f"{model.body(body).name}_palmar", 3)
         if palmar is None:
             palmar = np.cross(axis, link)
         palmar = palmar / np.linalg.norm(palmar)
-        radii = _numeric(model, f"{joint_name}_radii", 2)
+        radii = numeric_field(model, f"{joint_name}_radii", 2)
         if radii is None:
             radii = (link_radius(model, parent), link_radius(model, body))
         radii = tuple(float(r) for r in radii)
@@ -236,7 +234,7 @@ def link_radius(model: mujoco.MjModel, body: int) -> float:
     """A link's radius [m]: the custom numeric ``<body>_radius`` if the model has one (a hand
     description's), else the radius of its collision geom ``<body>_collision``."""
     name = model.body(body).name
-    radius = _numeric(model, f"{name}_radius", 1)
+    radius = numeric_field(model, f"{name}_radius", 1)
     if radius is not None:
         return float(radius[0])
     geom = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_GEOM, f"{name}_collision")
@@ -247,7 +245,7 @@ def link_radius(model: mujoco.MjModel, body: int) -> float:
     return float(model.geom_size[geom, 0])
 
 
-def _numeric(model: mujoco.MjModel, name: str, size: int) -> np.ndarray | None:
+def numeric_field(model: mujoco.MjModel, name: str, size: int) -> np.ndarray | None:
     k = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_NUMERIC, name)
     if k < 0:
         return None

@@ -12,13 +12,13 @@ import numpy as np
 import pytest
 
 from mjhand.build import step_check
-from mjhand.ik import ContactIK, CouplingTask, _couplings
+from mjhand.ik import ContactIK, CouplingTask, joint_couplings
 from mjhand.kapandji import run_kapandji
 from mjhand.kinematics import sample_configurations, site_positions
 from mjhand.model import build_model
+from mjhand.names import FINGERS
 from mjhand.spec import Range, parse_spec, spec_toml
 
-FINGERS = ("index", "middle", "ring", "little")
 PIP, DIP, IP = 0.8, 0.6, 1.2
 
 
@@ -126,11 +126,11 @@ def test_the_simulated_hand_moves_its_followers_at_their_ratios(coupled):
 
 
 def test_the_ik_couples_with_each_ratio_and_its_jacobian(coupled):
-    """``_couplings`` lists (follower, leader, ratio) for all nine; ``couple`` applies them;
+    """``joint_couplings`` lists (follower, leader, ratio) for all nine; ``couple`` applies them;
     the IK's coupling rows are (+1 follower, -ratio leader): -0.8 and -0.6 on the finger
     MCPs, -1.2 on thumb_mcp for the tendon.
 
-    Mutation checked: ``_couplings`` reading the tendon's ratio from the follower's coef
+    Mutation checked: ``joint_couplings`` reading the tendon's ratio from the follower's coef
     (``key=lambda jc: jc[1] > 0``) fails this test.
     """
     _, m = coupled
@@ -139,7 +139,7 @@ def test_the_ik_couples_with_each_ratio_and_its_jacobian(coupled):
         for f in FINGERS
         for j, r in (("pip", PIP), ("dip", DIP))
     } | {(_qadr(m, "thumb_ip"), _qadr(m, "thumb_mcp"), IP)}
-    got = {(int(f), int(ld), round(float(r), 12)) for f, ld, r in _couplings(m)}
+    got = {(int(f), int(ld), round(float(r), 12)) for f, ld, r in joint_couplings(m)}
     assert got == expected
     ik = ContactIK(m)
     q = m.key("home").qpos.copy()
@@ -149,7 +149,7 @@ def test_the_ik_couples_with_each_ratio_and_its_jacobian(coupled):
     assert np.degrees(coupled_q[_qadr(m, "ring_pip")]) == pytest.approx(40.0)
     assert np.degrees(coupled_q[_qadr(m, "ring_dip")]) == pytest.approx(30.0)
     assert np.degrees(coupled_q[_qadr(m, "thumb_ip")]) == pytest.approx(48.0)
-    task = CouplingTask(m, _couplings(m))
+    task = CouplingTask(m, joint_couplings(m))
     jacobian = task.compute_jacobian(mink.Configuration(m, coupled_q))
     assert jacobian.shape == (9, m.nv)
     rows = {}

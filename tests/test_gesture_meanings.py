@@ -7,8 +7,7 @@ import pytest
 
 from mjhand.cli import main
 from mjhand.gestures import GestureSolver, gesture_dir, load_library
-
-FINGERS = ("index", "middle", "ring", "little")
+from mjhand.names import FINGERS
 
 # What each count shows, written from the human gestures (with the README's deviations for
 # a 7-DoF hand: no hooked index, so 9 bends it; no crossing, so 10 is the fist): each

@@ -30,7 +30,7 @@ from mjhand.grasp import (
     simulate,
     static_force_scale,
 )
-from mjhand.spec import ACTUATOR_NAMES
+from mjhand.names import ACTUATOR_NAMES
 
 from conftest import REPO, assert_no_drift
 

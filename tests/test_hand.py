@@ -10,16 +10,10 @@ import pytest
 
 from mjhand.compare import HandFigures, markdown
 from mjhand.geometry import hand_geometry
-from mjhand.hand import (
-    FINGER_JOINTS,
-    FINGERS,
-    description_text,
-    parse_description,
-    prepare,
-    prepared,
-)
+from mjhand.hand import description_text, parse_description, prepare, prepared
 from mjhand.ik import ContactIK
 from mjhand.kapandji import run_kapandji, thumb_base_of
+from mjhand.names import FINGER_JOINTS, FINGERS
 from mjhand.opposability import model_opposability, thumb_opposability
 from mjhand.targets import target_point
 

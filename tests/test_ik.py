@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from mjhand.errors import ModelError
-from mjhand.ik import ContactIK, CouplingTask, _couplings, verify_contact
+from mjhand.ik import ContactIK, CouplingTask, joint_couplings, verify_contact
 from mjhand.kinematics import sample_configurations
 
 from conftest import assert_jacobian_matches_finite_differences
@@ -28,7 +28,7 @@ def test_coupling_rows_are_the_models_equality_rows(hand, scene_model):
     Mutation checked: ``CouplingTask`` writing ``+ratio`` on the leader fails this test.
     """
     model = scene_model
-    task = CouplingTask(model, _couplings(model))
+    task = CouplingTask(model, joint_couplings(model))
     rng = np.random.default_rng(0)
     lo, hi = model.jnt_range.T
     for q in rng.uniform(lo, hi, size=(10, model.nq)):

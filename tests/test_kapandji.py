@@ -8,12 +8,11 @@ import pytest
 
 from mjhand.cli import main
 from mjhand.ik import ContactIK
-from mjhand.kapandji import POSITIONS, run_kapandji, thumb_base_of
+from mjhand.kapandji import run_kapandji, thumb_base_of
 from mjhand.model import build_model
+from mjhand.names import FINGERS, POSITIONS
 
 from conftest import run_cli
-
-FINGERS = ("index", "middle", "ring", "little")
 
 
 @pytest.fixture(scope="module")
@@ -52,7 +51,7 @@ def test_the_paper_base_passes(default_result):
 
 def test_the_screen_bounds_every_solved_error(reach_screen, default_result):
     """The search screen's lower bound on each target's error holds for the IK's answers."""
-    from mjhand.search import TARGETS
+    from mjhand.names import TARGETS
 
     bound = reach_screen.bounds(np.array([[12.0, 2.0, -5.0, 45.0]]))[0]
     solved = {f"{t.finger}_{t.position}": t.error_mm for t in default_result.targets}

@@ -8,9 +8,9 @@ from mjhand.build import step_check
 from mjhand.contacts import collision_pairs, pair_distances
 from mjhand.kinematics import sample_configurations, site_positions
 from mjhand.model import CAMERAS
+from mjhand.names import FINGERS
 from mjhand.units import mm_from_m
 
-FINGERS = ("index", "middle", "ring", "little")
 JOINTS = [f"{f}_{j}" for f in FINGERS for j in ("mcp", "pip", "dip")] + [
     "thumb_cmc_abd",
     "thumb_cmc_flex",

@@ -10,8 +10,8 @@ from mjhand.errors import MjhandError
 from mjhand.grasp import GraspError, build_scene, load_scenario, parse_scenario, simulate
 from mjhand.kinematics import expand_actuated
 from mjhand.model import build_model
+from mjhand.names import ACTUATOR_NAMES
 from mjhand.pinch import MIN_CLEARANCE, PinchError, solve_pinch
-from mjhand.spec import ACTUATOR_NAMES
 
 BEST_BASE = (15.0, -1.0, -12.0, 55.0)
 """The thumb-base search's best on the child hand (README): not the base the pinch

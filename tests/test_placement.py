@@ -12,9 +12,10 @@ from mjhand import placement
 from mjhand.errors import MjhandError
 from mjhand.geometry import MOUNT_POS, MOUNT_ROT
 from mjhand.model import build_model
+from mjhand.names import FINGERS
+from mjhand.paper import PAPER_BASES
 from mjhand.placement import (
     DEFAULT_SPREAD_DEG,
-    PAPER_BASES,
     Placement,
     base_layout,
     finger_links,
@@ -26,7 +27,7 @@ from mjhand.placement import (
     scan_inclinations,
     write_placement,
 )
-from mjhand.spec import FINGER_NAMES, default_spec, load_spec, parse_spec, spec_text, spec_toml
+from mjhand.spec import default_spec, load_spec, parse_spec, spec_text, spec_toml
 from mjhand.units import mm_from_m, rad_from_deg
 
 from conftest import run_cli
@@ -234,8 +235,7 @@ def test_another_hand_size_compiles_and_tips_share_a_plane(adult):
             data.qpos[model.joint(f"{f.name}_{joint}").qposadr[0]] = rad_from_deg(r.hi)
     mujoco.mj_kinematics(model, data)
     tips_z = [
-        mm_from_m(MOUNT_ROT.T @ (data.site(f"{name}_tip").xpos - MOUNT_POS))[2]
-        for name in FINGER_NAMES
+        mm_from_m(MOUNT_ROT.T @ (data.site(f"{name}_tip").xpos - MOUNT_POS))[2] for name in FINGERS
     ]
     assert max(tips_z) - min(tips_z) < 1e-3
     assert tips_z[0] == pytest.approx(adult.tip_plane_mm, abs=1e-3)
@@ -370,7 +370,7 @@ def test_cli_places_and_writes_a_spec_or_refuses_with_one_line(tmp_path, capsys)
 
 
 def test_a_placed_hand_that_does_not_build_is_one_line_saying_why(spec):
-    """``_verify`` turns build_model's ModelError into a PlacementError naming the cause:
+    """``verify_task`` turns build_model's ModelError into a PlacementError naming the cause:
     fingers too close at rest (the pair and its distance), or a thumb with no home pose.
 
     Mutation checked: ``except RuntimeError`` around ``build_model`` (as it was) lets the
@@ -384,10 +384,10 @@ def test_a_placed_hand_that_does_not_build_is_one_line_saying_why(spec):
         ),
     )
     with pytest.raises(placement.PlacementError) as info:
-        placement._verify(crowded, {}, 5.0, 1.0)
+        placement.verify_task(crowded, {}, 5.0, 1.0)
     message = str(info.value)
     assert "\n" not in message and message.startswith("place: the placed hand child_hand")
     assert "index_proximal_collision and middle_proximal_collision are -0.834 mm apart" in message
     # The README's base whose thumb blocks the fist: no home pose.
     with pytest.raises(placement.PlacementError, match="its thumb finds no home pose 1 mm"):
-        placement._verify(spec.with_thumb_base(20, 8, -12, 40), {}, 5.0, 1.0)
+        placement.verify_task(spec.with_thumb_base(20, 8, -12, 40), {}, 5.0, 1.0)

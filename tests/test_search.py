@@ -9,14 +9,9 @@ import pytest
 from mjhand.cli import main
 from mjhand.geometry import hand_geometry
 from mjhand.kinematics import expand_actuated, site_positions
+from mjhand.names import TARGETS
 from mjhand.opposability import Opposability
-from mjhand.search import (
-    TARGETS,
-    default_space,
-    parse_space,
-    run_search,
-    write_search,
-)
+from mjhand.search import default_space, parse_space, run_search, write_search
 from mjhand.targets import target_positions
 
 from conftest import PADS, SMALL_SPACE, run_cli
@@ -255,13 +250,13 @@ def test_a_base_with_no_home_pose_fails_with_the_note(spec):
     model has no home pose, and the verification fails it with the note ``no home pose``
     without running a target (so it spends no budget).
 
-    Mutation checked: ``_verify`` catching ``RuntimeError`` instead of ``ModelError`` lets
+    Mutation checked: ``verify_task`` catching ``RuntimeError`` instead of ``ModelError`` lets
     the error through and fails this test.
     """
-    from mjhand.search import Row, _Check, _verify
+    from mjhand.search import Row, VerifyTask, verify_task
 
-    check = _Check(0, spec, (20.0, 8.0, -12.0, 40.0), 1.0, 0.5, 0, TARGETS, None)
-    k, verification = _verify(check)
+    check = VerifyTask(0, spec, (20.0, 8.0, -12.0, 40.0), 1.0, 0.5, 0, TARGETS, None)
+    k, verification = verify_task(check)
     assert k == 0 and verification == {
         "checked": 0,
         "reached": 0,

@@ -114,7 +114,7 @@ def test_a_dask_worker_killed_mid_search_loses_and_repeats_nothing(spec, tmp_pat
     """
     import threading
 
-    from mjhand.search import _Check
+    from mjhand.search import VerifyTask
 
     with Runner(2, scheduler="local") as runner:
         client = runner._client
@@ -125,7 +125,7 @@ def test_a_dask_worker_killed_mid_search_loses_and_repeats_nothing(spec, tmp_pat
 
         def recording_submit(fn, task):
             future = submit(fn, task)
-            if isinstance(task, _Check):
+            if isinstance(task, VerifyTask):
                 submitted[future.key] = task.k
             return future
 

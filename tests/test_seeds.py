@@ -7,10 +7,11 @@ import pytest
 from mjhand.contacts import DistanceProbe, collision_pairs, pair_distances
 from mjhand.errors import ModelError
 from mjhand.geometry import hand_geometry
-from mjhand.ik import CHAIN_JOINTS, ContactIK, _couplings, verify_contact
+from mjhand.ik import ContactIK, joint_couplings, verify_contact
 from mjhand.kapandji import run_kapandji
 from mjhand.kinematics import chain_grid, grid_points, link_frames
 from mjhand.model import build_model, move_thumb_base, thumb_probe
+from mjhand.names import CHAIN_JOINTS
 from mjhand.seeds import ChainGrid, SeedTable
 
 
@@ -24,7 +25,7 @@ def test_chain_grid_positions_are_mujocos(scene_model):
     Mutation checked: turning the hinge about ``-axis`` fails this test.
     """
     m = scene_model
-    grid = ChainGrid.of(m, _ids(m, "thumb"), _couplings(m), np.radians(15.0))
+    grid = ChainGrid.of(m, _ids(m, "thumb"), joint_couplings(m), np.radians(15.0))
     data = mujoco.MjData(m)
     pulp = m.site("thumb_pulp")
     points = grid.points(int(pulp.bodyid[0]), pulp.pos)
@@ -37,7 +38,7 @@ def test_chain_grid_positions_are_mujocos(scene_model):
         np.testing.assert_allclose(points[k], local, atol=1e-12)
     # The coupled IP follows the MCP in every sample.
     adr = [int(m.jnt_qposadr[j]) for j in grid.joints]
-    (f, ld, ratio), *_ = [c for c in _couplings(m) if c[0] in adr]
+    (f, ld, ratio), *_ = [c for c in joint_couplings(m) if c[0] in adr]
     np.testing.assert_allclose(grid.q[:, adr.index(f)], ratio * grid.q[:, adr.index(ld)])
 
 

@@ -9,9 +9,8 @@ import pytest
 
 from mjhand.cli import main
 from mjhand.errors import SpecError
+from mjhand.names import ACTUATOR_NAMES, FINGERS
 from mjhand.spec import (
-    ACTUATOR_NAMES,
-    FINGER_NAMES,
     builtin_spec_names,
     default_spec,
     load_spec,
@@ -23,7 +22,7 @@ from mjhand.spec import (
 
 def test_default_is_the_papers_child_hand(spec):
     assert spec.name == "child_hand"
-    assert [f.name for f in spec.fingers] == list(FINGER_NAMES)
+    assert [f.name for f in spec.fingers] == list(FINGERS)
     assert spec.thumb.base_mm == (12.0, 2.0, -5.0)
     assert spec.thumb.theta_z_deg == 45.0
     index = spec.finger("index")
