@@ -59,6 +59,7 @@ from mjhand.kinematics import expand_actuated
 from mjhand.model import HandModel, build_model
 from mjhand.names import ACTUATOR_NAMES
 from mjhand.pinch import PADS, TRIPOD, Pinch, PinchError, solve_pinch
+from mjhand.scene import GRASP_BACKDROP, add_backdrop
 from mjhand.spec import HandSpec
 from mjhand.stability import unstable_reason
 from mjhand.trajectory import min_jerk_many
@@ -531,38 +532,9 @@ def build_scene(
     arena.option.integrator = "implicitfast"
     arena.option.cone = "elliptic"
     arena.option.impratio = IMPRATIO
-    arena.visual.headlight.ambient = [0.35, 0.35, 0.35]
-    arena.visual.headlight.diffuse = [0.6, 0.6, 0.6]
-    arena.visual.headlight.specular = [0.0, 0.0, 0.0]
+    add_backdrop(arena, GRASP_BACKDROP)
     arena.visual.map.znear = 0.01
-    arena.asset.add(
-        "texture",
-        name="sky",
-        type="skybox",
-        builtin="gradient",
-        rgb1=[0.3, 0.5, 0.7],
-        rgb2=[0.05, 0.1, 0.15],
-        width=512,
-        height=3072,
-    )
-    arena.asset.add(
-        "texture",
-        name="grid",
-        type="2d",
-        builtin="checker",
-        rgb1=[0.2, 0.3, 0.4],
-        rgb2=[0.1, 0.2, 0.3],
-        width=300,
-        height=300,
-        mark="edge",
-        markrgb=[0.8, 0.8, 0.8],
-    )
-    arena.asset.add("material", name="grid", texture="grid", texrepeat=[8, 8], reflectance=0.1)
     arena.asset.add("material", name="table", rgba=[0.55, 0.42, 0.3, 1.0])
-    arena.worldbody.add(
-        "light", name="key", pos=[0.3, -0.6, 1.0], dir=[-0.3, 0.6, -1.0], directional=True
-    )
-    arena.worldbody.add("geom", name="floor", type="plane", size=[1.0, 1.0, 0.05], material="grid")
 
     # The object's pose at the grasp decides the world placement: its lowest point sits at
     # SUPPORT_HEIGHT, above the world origin.

@@ -13,7 +13,6 @@ actuators ``index, middle, ring, little, thumb_abd, thumb_flex, thumb_curl``, si
 
 from __future__ import annotations
 
-import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 
 import mujoco
@@ -30,6 +29,7 @@ from mjhand.kinematics import (
     sample_configurations,
     site_positions,
 )
+from mjhand.scene import MODEL_BACKDROP, add_backdrop
 from mjhand.spec import HandSpec
 from mjhand.units import m_from_mm, rad_from_deg
 
@@ -503,58 +503,21 @@ def _home_cost(geometry: HandGeometry, q_thumb: np.ndarray) -> np.ndarray:
 
 def scene_xml(model_name: str, hand_file: str = HAND_FILE) -> str:
     """A Menagerie-style scene that includes ``hand_file`` and adds floor, light, skybox."""
-    root = ET.Element("mujoco", model=f"{model_name} scene")
-    ET.SubElement(root, "include", file=hand_file)
-    center = MOUNT_POS + MOUNT_ROT @ np.array([0.06, 0.0, 0.0])
-    ET.SubElement(root, "statistic", center=_vec(center), extent="0.3")
-    visual = ET.SubElement(root, "visual")
-    ET.SubElement(
-        visual, "headlight", diffuse="0.6 0.6 0.6", ambient="0.3 0.3 0.3", specular="0 0 0"
-    )
-    ET.SubElement(visual, "rgba", haze="0.15 0.25 0.35 1")
-    ET.SubElement(
-        visual, "global", azimuth="-90", elevation="-15", offwidth="1920", offheight="1080"
-    )
-    asset = ET.SubElement(root, "asset")
-    ET.SubElement(
-        asset,
-        "texture",
-        type="skybox",
-        builtin="gradient",
-        rgb1="0.3 0.5 0.7",
-        rgb2="0 0 0",
-        width="512",
-        height="3072",
-    )
-    ET.SubElement(
-        asset,
-        "texture",
-        type="2d",
-        name="groundplane",
-        builtin="checker",
-        mark="edge",
-        rgb1="0.2 0.3 0.4",
-        rgb2="0.1 0.2 0.3",
-        markrgb="0.8 0.8 0.8",
-        width="300",
-        height="300",
-    )
-    ET.SubElement(
-        asset,
-        "material",
-        name="groundplane",
-        texture="groundplane",
-        texuniform="true",
-        texrepeat="5 5",
-        reflectance="0.2",
-    )
-    worldbody = ET.SubElement(root, "worldbody")
-    ET.SubElement(worldbody, "light", pos="0 -0.4 1.2", dir="0 0.3 -1", directional="true")
-    ET.SubElement(
-        worldbody, "geom", name="floor", size="0 0 0.05", type="plane", material="groundplane"
-    )
-    ET.indent(root, "  ")
-    return ET.tostring(root, encoding="unicode") + "\n"
+    root = mjcf.RootElement(model=f"{model_name} scene")
+    root.statistic.center = MOUNT_POS + MOUNT_ROT @ np.array([0.06, 0.0, 0.0])
+    root.statistic.extent = 0.3
+    root.visual.rgba.haze = [0.15, 0.25, 0.35, 1.0]
+    root.visual.__getattr__("global").azimuth = -90
+    root.visual.__getattr__("global").elevation = -15
+    root.visual.__getattr__("global").offwidth = 1920
+    root.visual.__getattr__("global").offheight = 1080
+    add_backdrop(root, MODEL_BACKDROP)
+    # mjcf cannot write an <include>; it goes first, where the hand's elements belong. The
+    # root default class mjcf always writes would repeat the included hand's: it goes.
+    text = xml_text(root).replace(' class="/"', "")
+    text = text.replace('  <default>\n    <default/>\n  </default>\n', "")
+    head, rest = text.split("\n", 1)
+    return f'{head}\n  <include file="{hand_file}"/>\n{rest}'
 
 
 def _clean(values: np.ndarray) -> np.ndarray:
