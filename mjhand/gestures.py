@@ -39,6 +39,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from mjhand import data as shipped
 from mjhand.config import read_text
 from mjhand.contacts import pair_distances
 from mjhand.errors import MjhandError
@@ -135,10 +136,8 @@ class GestureCheck:
 
 
 def gesture_dir() -> Path:
-    """The built-in library: the repo's ``gestures/``, installed as ``mjhand/gesture_files``."""
-    package = Path(__file__).resolve().parent
-    installed = package / "gesture_files"
-    return installed if installed.is_dir() else package.parent / "gestures"
+    """The built-in library: the repo's ``gestures/``, installed as ``mjhand/data/gestures``."""
+    return shipped.folder("gestures")
 
 
 def load_library(

@@ -44,7 +44,6 @@ import math
 import tomllib
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -52,6 +51,7 @@ import mujoco
 import numpy as np
 from dm_control import mjcf
 
+from mjhand import data as shipped
 from mjhand import quality
 from mjhand.errors import MjhandError
 from mjhand.geometry import HandGeometry
@@ -259,9 +259,8 @@ def resolve_pinch(s: Scenario, geometry: HandGeometry) -> tuple[Scenario, Pinch 
 
 
 def scenario_names() -> list[str]:
-    """Names of the grasp scenarios shipped in ``mjhand/grasps``."""
-    files = resources.files("mjhand.grasps").iterdir()
-    return sorted(f.name[: -len(".toml")] for f in files if f.name.endswith(".toml"))
+    """Names of the grasp scenarios shipped in ``mjhand/data/grasps``."""
+    return shipped.names("grasps")
 
 
 def load_scenario(name: str) -> Scenario:
@@ -269,7 +268,7 @@ def load_scenario(name: str) -> Scenario:
     names = scenario_names()
     if name not in names:
         raise GraspError(f"grasp scenario {name!r} does not exist; available: {', '.join(names)}")
-    text = resources.files("mjhand.grasps").joinpath(f"{name}.toml").read_text("utf-8")
+    text = shipped.read("grasps", name)
     return parse_scenario(tomllib.loads(text), name)
 
 
@@ -471,13 +470,12 @@ def _moves_pad(actuator: str, pads: list[str]) -> bool:
 
 
 def object_names() -> list[str]:
-    """Object files shipped in ``mjhand/objects``."""
-    files = resources.files("mjhand.objects").iterdir()
-    return sorted(f.name[: -len(".xml")] for f in files if f.name.endswith(".xml"))
+    """Object files shipped in ``mjhand/data/objects``."""
+    return shipped.names("objects")
 
 
 def object_xml(name: str) -> str:
-    return resources.files("mjhand.objects").joinpath(f"{name}.xml").read_text("utf-8")
+    return shipped.read("objects", name)
 
 
 # --------------------------------------------------------------------------------------

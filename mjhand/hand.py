@@ -65,13 +65,13 @@ import logging
 import math
 import warnings
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import mujoco
 import numpy as np
 
+from mjhand import data as shipped
 from mjhand.config import Reader, join, read_text
 from mjhand.errors import MjhandError
 from mjhand.ik import joint_couplings
@@ -308,11 +308,8 @@ def load_description(path: str | Path) -> HandDescription:
 
 
 def builtin_names() -> list[str]:
-    """The descriptions shipped in ``mjhand/hands``."""
-    folder = resources.files("mjhand.hands")
-    return sorted(
-        p.name.removesuffix(".toml") for p in folder.iterdir() if p.name.endswith(".toml")
-    )
+    """The descriptions shipped in ``mjhand/data/hands``."""
+    return shipped.names("hands")
 
 
 def resolve(name_or_path: str | Path) -> HandDescription:
@@ -325,8 +322,7 @@ def resolve(name_or_path: str | Path) -> HandDescription:
         return load_description(path)
     name = str(name_or_path)
     if name in builtin_names():
-        with resources.as_file(resources.files("mjhand.hands") / f"{name}.toml") as p:
-            return load_description(p)
+        return load_description(shipped.path("hands", name))
     accepted = ", ".join([*builtin_names(), "a .toml file", "a folder with hand.toml"])
     raise HandError(f"--hand {name}: no such file or shipped hand; accepted: {accepted}")
 

@@ -515,7 +515,7 @@ def scene_xml(model_name: str, hand_file: str = HAND_FILE) -> str:
     # mjcf cannot write an <include>; it goes first, where the hand's elements belong. The
     # root default class mjcf always writes would repeat the included hand's: it goes.
     text = xml_text(root).replace(' class="/"', "")
-    text = text.replace('  <default>\n    <default/>\n  </default>\n', "")
+    text = text.replace("  <default>\n    <default/>\n  </default>\n", "")
     head, rest = text.split("\n", 1)
     return f'{head}\n  <include file="{hand_file}"/>\n{rest}'
 

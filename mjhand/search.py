@@ -46,6 +46,7 @@ import mujoco
 import numpy as np
 from scipy import ndimage
 
+from mjhand import data as shipped
 from mjhand.config import Reader, read_text
 from mjhand.contacts import DistanceProbe
 from mjhand.errors import MjhandError, ModelError
@@ -65,8 +66,7 @@ from mjhand.spec import HandSpec
 from mjhand.targets import chain_target
 from mjhand.units import m_from_mm, mm_from_m, rad_from_deg
 
-SPACE_DIR = Path(__file__).parent / "spaces"
-DEFAULT_SPACE = SPACE_DIR / "default.toml"
+DEFAULT_SPACE = shipped.path("spaces", "default")
 AXES = ("x_mm", "y_mm", "z_mm", "theta_deg")
 MAX_CANDIDATES = 2_000_000
 STATUSES = ("rejected", "fail", "pass", "not_needed", "unverified")

@@ -14,10 +14,10 @@ import json
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 from typing import Any, NamedTuple
 
+from mjhand import data as shipped
 from mjhand.config import Reader, join, read_text
 from mjhand.errors import MjhandError, SpecError
 from mjhand.names import (
@@ -237,14 +237,13 @@ def builtin_spec(name: str) -> HandSpec:
     available = builtin_spec_names()
     if name not in available:
         raise SpecError(f"built-in spec {name!r} does not exist; available: {', '.join(available)}")
-    text = resources.files("mjhand.specs").joinpath(f"{name}.toml").read_text(encoding="utf-8")
+    text = shipped.read("specs", name)
     return parse_spec(text, source=f"{name} (built-in)")
 
 
 def builtin_spec_names() -> list[str]:
     """Names of the specs shipped inside the package."""
-    files = resources.files("mjhand.specs").iterdir()
-    return sorted(f.name[: -len(".toml")] for f in files if f.name.endswith(".toml"))
+    return shipped.names("specs")
 
 
 def spec_text(spec: HandSpec) -> str:
@@ -253,7 +252,7 @@ def spec_text(spec: HandSpec) -> str:
     try:
         if spec.source.endswith(" (built-in)"):
             name = spec.source[: -len(" (built-in)")]
-            text = resources.files("mjhand.specs").joinpath(f"{name}.toml").read_text("utf-8")
+            text = shipped.read("specs", name)
         else:
             text = Path(spec.source).read_text(encoding="utf-8")
         if parse_spec(text, spec.source) == spec:

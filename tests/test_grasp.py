@@ -4,13 +4,13 @@ import copy
 import json
 import tomllib
 from dataclasses import replace
-from importlib import resources
 
 import imageio.v3 as iio
 import mujoco
 import numpy as np
 import pytest
 
+from mjhand import data as shipped
 from mjhand import quality
 from mjhand.errors import MjhandError
 from mjhand.geometry import rot_z
@@ -86,7 +86,7 @@ def test_scenarios_and_objects_ship_as_data():
     # The grasps the hand is designed for; the rest is the repertoire.
     assert [n for n in scenario_names() if load_scenario(n).design_goal] == ["can", "phone"]
     for name in scenario_names():
-        text = resources.files("mjhand.grasps").joinpath(f"{name}.toml").read_text("utf-8")
+        text = shipped.path("grasps", name).read_text()
         assert tomllib.loads(text)["name"] == name
 
 
@@ -423,7 +423,7 @@ def test_min_torques_of_the_tennis_ball(hand, spec):
 @pytest.mark.parametrize("value", ["yes", 1, [True]])
 def test_bad_design_goal_is_one_line(value):
     """Mutation checked: the bool check dropped lets ``"yes"`` through as a goal."""
-    text = resources.files("mjhand.grasps").joinpath("phone.toml").read_text("utf-8")
+    text = shipped.path("grasps", "phone").read_text()
     data = tomllib.loads(text)
     data["design_goal"] = value
     with pytest.raises(GraspError, match=r"design_goal = .*: accepted: true, false") as info:
@@ -443,7 +443,7 @@ def test_bad_design_goal_is_one_line(value):
 )
 def test_bad_contacts_table_is_one_line_naming_the_field(contacts, match):
     """Mutation checked: the chain names left unchecked lets 'pinky' through."""
-    text = resources.files("mjhand.grasps").joinpath("phone.toml").read_text("utf-8")
+    text = shipped.path("grasps", "phone").read_text()
     data = tomllib.loads(text)
     data["contacts"] = contacts
     with pytest.raises(GraspError, match=match) as info:

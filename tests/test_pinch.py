@@ -6,6 +6,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from mjhand import data as shipped
 from mjhand.errors import MjhandError
 from mjhand.grasp import GraspError, build_scene, load_scenario, parse_scenario, simulate
 from mjhand.kinematics import expand_actuated
@@ -107,9 +108,8 @@ def test_no_pinch_for_an_object_wider_than_the_span(hands):
 
 def _text(**changes) -> dict:
     import tomllib
-    from importlib import resources
 
-    text = resources.files("mjhand.grasps").joinpath("table_tennis_ball.toml").read_text()
+    text = shipped.path("grasps", "table_tennis_ball").read_text()
     data = tomllib.loads(text)
     for path, value in changes.items():
         table, key = path.split(".")
@@ -214,9 +214,8 @@ def test_the_tripod_follows_the_thumb_base(hands, pens):
 
 def _pen(**changes) -> dict:
     import tomllib
-    from importlib import resources
 
-    data = tomllib.loads(resources.files("mjhand.grasps").joinpath("pen.toml").read_text())
+    data = tomllib.loads(shipped.path("grasps", "pen").read_text())
     for path, value in changes.items():
         if "." in path:
             table, key = path.split(".")
