@@ -24,11 +24,11 @@ import mujoco
 import numpy as np
 
 import mjhand  # noqa: F401  (GL back end before mujoco)
-from mjhand.compare import compare_hands, markdown
-from mjhand.hand import prepared
-from mjhand.kapandji import run_kapandji
+from mjhand.hand.compare import compare_hands, markdown
+from mjhand.hand.description import prepared
+from mjhand.metrics.kapandji import run_kapandji
+from mjhand.metrics.targets import target_point
 from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, FINGER_JOINTS
-from mjhand.targets import target_point
 
 
 def _capsule_depth(model, data, point, geoms) -> float:
@@ -110,7 +110,7 @@ def why(hand, missed: list[str]) -> None:
 def replay(hand, kapandji: dict) -> tuple[int, float, float, int]:
     """Every answer of a Kapandji JSON replayed from its joint values in a fresh MjData with
     mj_forward: (answers, largest error and distance differences [mm], verdict mismatches)."""
-    from mjhand.contacts import collision_pairs, pair_distances
+    from mjhand.model.contacts import collision_pairs, pair_distances
 
     model = hand.model
     pairs = collision_pairs(model)

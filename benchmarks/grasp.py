@@ -28,7 +28,7 @@ import mujoco
 import numpy as np
 from mujoco import rollout
 
-from mjhand.grasp import (
+from mjhand.grasp.protocol import (
     FORCE_SCALE_RESOLUTION,
     _controls,
     build_scene,
@@ -38,7 +38,7 @@ from mjhand.grasp import (
     scenario_names,
     simulate,
 )
-from mjhand.model import build_model
+from mjhand.model.mjcf import build_model
 from mjhand.spec import default_spec
 
 REPEATS = 5

@@ -19,8 +19,8 @@ import numpy as np
 from mjhand import __version__
 from mjhand.hand import DESCRIPTION_FILE, description_text
 from mjhand.io import output_errors
-from mjhand.kinematics import site_positions
 from mjhand.model import HAND_FILE, SCENE_FILE, HandModel, build_model
+from mjhand.model.kinematics import site_positions
 from mjhand.names import THUMB_JOINTS
 from mjhand.spec import HandSpec, spec_text
 from mjhand.units import deg_from_rad, mm_from_m

@@ -40,9 +40,9 @@ import mujoco
 import mjhand
 from mjhand.build import build_model_dir, step_check
 from mjhand.errors import MjhandError
-from mjhand.geometry import hand_geometry
 from mjhand.io import atomic_path
 from mjhand.model import CAMERAS, build_model
+from mjhand.model.geometry import hand_geometry
 from mjhand.paper import PAPER
 from mjhand.progress import Progress
 from mjhand.search import SearchSpace, default_space, run_search, write_search
@@ -132,7 +132,7 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
     from mjhand.report import write_report
 
     with stage("search", f"{space.size} bases"):
-        from mjhand.journal import FILE as JOURNAL
+        from mjhand.search.journal import FILE as JOURNAL
 
         began = time.perf_counter()
         found = run_search(
@@ -199,7 +199,7 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
         summary["images"]["cameras"] = _camera_renders(model, out / "model" / "cameras")
 
     with stage("kapandji"):
-        from mjhand.kapandji import render_kapandji, run_kapandji, thumb_base_of
+        from mjhand.metrics.kapandji import render_kapandji, run_kapandji, thumb_base_of
 
         kapandji = run_kapandji(
             model,
@@ -214,7 +214,7 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
         options.log(f"  reached {kapandji.reached}/16, clinical score {kapandji.kapandji_score}")
 
     with stage("opposability"):
-        from mjhand.opposability import thumb_opposability
+        from mjhand.metrics.opposability import thumb_opposability
 
         toi = thumb_opposability(geometry)
         summary["toi"] = toi.as_dict()

@@ -1,4 +1,4 @@
-"""Off-screen rendering through EGL, written to PNG by imageio.
+"""Off-screen rendering through EGL, written by imageio: stills to PNG, videos to MP4 or GIF.
 
 ``MUJOCO_GL`` must be chosen before ``mujoco`` is first imported; ``import mjhand`` does it
 (``egl`` unless the user already set a value). On machines without a GPU, EGL renders on the
@@ -7,7 +7,9 @@ CPU through Mesa.
 
 from __future__ import annotations
 
+import contextlib
 import os
+from collections.abc import Iterator
 from pathlib import Path
 
 import imageio.v3 as iio
@@ -174,3 +176,47 @@ def write_png(image: np.ndarray, path: str | Path) -> Path:
     with atomic_path(path) as tmp:
         iio.imwrite(tmp, image, extension=".png")
     return path
+
+
+def write_video(frames: list[np.ndarray], path: str | Path, fps: int) -> Path:
+    """Write frames as MP4 (H.264) or GIF, by the file's suffix, atomically."""
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in (".mp4", ".gif"):
+        raise RenderError(f"video {path}: accepted: a file name ending in .mp4 or .gif")
+    with atomic_path(path) as tmp:
+        if suffix == ".mp4":
+            iio.imwrite(
+                tmp,
+                np.stack(frames),
+                extension=".mp4",
+                fps=fps,
+                codec="libx264",
+                macro_block_size=8,
+            )
+        else:
+            iio.imwrite(tmp, np.stack(frames), extension=".gif", duration=1000 / fps, loop=0)
+    return path
+
+
+@contextlib.contextmanager
+def video_writer(path: str | Path, fps: int) -> Iterator:
+    """An MP4 (H.264, yuv420p) written frame by frame (``writer.append_data(frame)``), for
+    videos too long to hold in memory; the file appears, whole, when the block ends."""
+    import imageio.v2 as imageio
+
+    with atomic_path(Path(path)) as tmp:
+        writer = imageio.get_writer(
+            tmp,
+            format="FFMPEG",
+            fps=fps,
+            codec="libx264",
+            quality=5,
+            macro_block_size=8,
+            pixelformat="yuv420p",
+            ffmpeg_log_level="error",
+        )
+        try:
+            yield writer
+        finally:
+            writer.close()

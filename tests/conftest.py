@@ -104,7 +104,7 @@ def pads_search(spec: HandSpec):
 def default_kapandji(scene_model):
     """The 16-target Kapandji test of the default hand at the paper's base, seed 0 (about
     7 s): shared by test_kapandji and the README's figures."""
-    from mjhand.kapandji import run_kapandji, thumb_base_of
+    from mjhand.metrics.kapandji import run_kapandji, thumb_base_of
 
     return run_kapandji(scene_model, thumb_base=thumb_base_of(scene_model))
 
@@ -112,7 +112,7 @@ def default_kapandji(scene_model):
 @pytest.fixture(scope="session")
 def reach_screen(spec):
     """The thumb-base search's reach screen of the default hand (several seconds to build)."""
-    from mjhand.geometry import hand_geometry
+    from mjhand.model.geometry import hand_geometry
     from mjhand.search import ReachScreen
 
     return ReachScreen.of(hand_geometry(spec))

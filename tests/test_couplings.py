@@ -12,10 +12,10 @@ import numpy as np
 import pytest
 
 from mjhand.build import step_check
-from mjhand.ik import ContactIK, CouplingTask, joint_couplings
-from mjhand.kapandji import run_kapandji
-from mjhand.kinematics import sample_configurations, site_positions
-from mjhand.model import build_model
+from mjhand.metrics.ik import ContactIK, CouplingTask, joint_couplings
+from mjhand.metrics.kapandji import run_kapandji
+from mjhand.model.kinematics import sample_configurations, site_positions
+from mjhand.model.mjcf import build_model
 from mjhand.names import FINGERS
 from mjhand.spec import Range, parse_spec, spec_toml
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from mjhand.cli import main
-from mjhand.gestures import GestureSolver, gesture_dir, load_library
+from mjhand.gestures.library import GestureSolver, gesture_dir, load_library
 from mjhand.names import FINGERS
 
 # What each count shows, written from the human gestures (with the README's deviations for

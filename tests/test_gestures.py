@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from mjhand.cli import main
-from mjhand.gestures import (
+from mjhand.gestures.library import (
     Gesture,
     GestureError,
     GestureSolver,
@@ -14,8 +14,8 @@ from mjhand.gestures import (
     load_gesture,
     load_library,
     play_sequence,
-    write_video,
 )
+from mjhand.render import write_video
 
 from conftest import REPO, assert_no_drift, run_cli
 
@@ -262,7 +262,7 @@ def test_committed_renders_exist():
 
 @pytest.mark.parametrize("name", ["pointing", "ok"])
 def test_committed_gesture_render_matches_a_fresh_one(solver, library, name):
-    from mjhand.gestures import render_gesture
+    from mjhand.gestures.library import render_gesture
 
     gestures, _ = library
     fresh = render_gesture(solver.model, solver.pose(gestures[name]), gestures[name].camera)

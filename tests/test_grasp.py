@@ -11,10 +11,9 @@ import numpy as np
 import pytest
 
 from mjhand import data as shipped
-from mjhand import quality
 from mjhand.errors import MjhandError
-from mjhand.geometry import rot_z
-from mjhand.grasp import (
+from mjhand.grasp import quality
+from mjhand.grasp.protocol import (
     CHAINS,
     FORCE_SCALE_RESOLUTION,
     THUMB_SIDES,
@@ -30,6 +29,7 @@ from mjhand.grasp import (
     simulate,
     static_force_scale,
 )
+from mjhand.model.geometry import rot_z
 from mjhand.names import ACTUATOR_NAMES
 
 from conftest import REPO, assert_no_drift
@@ -304,7 +304,7 @@ def test_the_static_estimate_is_below_the_minimum(results, hand, name):
 
 def test_committed_grasp_render_matches_a_fresh_one(can_scene):
     """renders/grasps/can.png is what this code draws (the thumb on the can, end of hold)."""
-    from mjhand.grasp import held_image
+    from mjhand.grasp.protocol import held_image
 
     committed = iio.imread(REPO / "renders" / "grasps" / "can.png")
     assert_no_drift(
@@ -517,7 +517,7 @@ def test_new_objects_have_their_stated_size_and_mass(name, mass, inertia, size):
 def test_committed_repertoire_renders_match_fresh_ones(hand, name):
     """renders/grasps/<name>.png is what this code draws (end of the hold): the same guard
     as the can's (a changed scene, pose or camera drifts)."""
-    from mjhand.grasp import held_image
+    from mjhand.grasp.protocol import held_image
 
     committed = iio.imread(REPO / "renders" / "grasps" / f"{name}.png")
     scene = build_scene(hand, load_scenario(name))

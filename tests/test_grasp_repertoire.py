@@ -9,9 +9,9 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjhand.geometry import pulp_direction
-from mjhand.grasp import MAX_SLIP, MAX_SLIP_DEG, TOUCH_FORCE, check_grasp, load_scenario
-from mjhand.kinematics import expand_actuated, link_frames
+from mjhand.grasp.protocol import MAX_SLIP, MAX_SLIP_DEG, TOUCH_FORCE, check_grasp, load_scenario
+from mjhand.model.geometry import pulp_direction
+from mjhand.model.kinematics import expand_actuated, link_frames
 
 GRID_DEG = 3.0
 """The reach grid of the card's comment: the thumb's joints (cmc_abd, cmc_flex, mcp; the ip

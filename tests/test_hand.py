@@ -8,14 +8,14 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjhand.compare import HandFigures, markdown
-from mjhand.geometry import hand_geometry
-from mjhand.hand import description_text, parse_description, prepare, prepared
-from mjhand.ik import ContactIK
-from mjhand.kapandji import run_kapandji, thumb_base_of
+from mjhand.hand.compare import HandFigures, markdown
+from mjhand.hand.description import description_text, parse_description, prepare, prepared
+from mjhand.metrics.ik import ContactIK
+from mjhand.metrics.kapandji import run_kapandji, thumb_base_of
+from mjhand.metrics.opposability import model_opposability, thumb_opposability
+from mjhand.metrics.targets import target_point
+from mjhand.model.geometry import hand_geometry
 from mjhand.names import FINGER_JOINTS, FINGERS
-from mjhand.opposability import model_opposability, thumb_opposability
-from mjhand.targets import target_point
 
 from conftest import REPO, run_cli
 

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from mjhand.errors import ModelError
-from mjhand.ik import ContactIK, CouplingTask, joint_couplings, verify_contact
-from mjhand.kinematics import sample_configurations
+from mjhand.metrics.ik import ContactIK, CouplingTask, joint_couplings, verify_contact
+from mjhand.model.kinematics import sample_configurations
 
 from conftest import assert_jacobian_matches_finite_differences
 

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 
 from mjhand.cli import main
-from mjhand.ik import ContactIK
-from mjhand.kapandji import run_kapandji, thumb_base_of
-from mjhand.model import build_model
+from mjhand.metrics.ik import ContactIK
+from mjhand.metrics.kapandji import run_kapandji, thumb_base_of
+from mjhand.model.mjcf import build_model
 from mjhand.names import FINGERS, POSITIONS
 
 from conftest import run_cli
@@ -191,7 +191,7 @@ def test_committed_kapandji_render_matches_a_fresh_one(scene_model, tmp_path):
 
     import imageio.v3 as iio
 
-    from mjhand.kapandji import render_kapandji
+    from mjhand.metrics.kapandji import render_kapandji
 
     from conftest import REPO, assert_no_drift
 

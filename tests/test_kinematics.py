@@ -3,7 +3,7 @@
 import mujoco
 import numpy as np
 
-from mjhand.kinematics import expand_actuated, sample_configurations, site_positions
+from mjhand.model.kinematics import expand_actuated, sample_configurations, site_positions
 
 N_CONFIGS = 200
 FK_TOL = 1e-6  # [m]

@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from mjhand.build import step_check
-from mjhand.contacts import collision_pairs, pair_distances
-from mjhand.kinematics import sample_configurations, site_positions
-from mjhand.model import CAMERAS
+from mjhand.model.contacts import collision_pairs, pair_distances
+from mjhand.model.kinematics import sample_configurations, site_positions
+from mjhand.model.mjcf import CAMERAS
 from mjhand.names import FINGERS
 from mjhand.units import mm_from_m
 

@@ -12,11 +12,11 @@ import pytest
 
 pytest.importorskip("myo_sim", reason="MyoHand needs the human extra: pip install '.[human]'")
 
-from mjhand.contacts import collision_pairs, pair_distances
-from mjhand.hand import prepared
-from mjhand.ik import ContactIK
-from mjhand.kapandji import run_kapandji
-from mjhand.targets import target_point
+from mjhand.hand.description import prepared
+from mjhand.metrics.ik import ContactIK
+from mjhand.metrics.kapandji import run_kapandji
+from mjhand.metrics.targets import target_point
+from mjhand.model.contacts import collision_pairs, pair_distances
 
 TARGETS = ["index_pip", "index_dip", "index_tip"]
 """One finger (one seed grid: the test stays short): a crease the human model misses (its

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from mjhand.cli import main
-from mjhand.geometry import hand_geometry
-from mjhand.opposability import Opposability, swept_cells, thumb_opposability
+from mjhand.metrics.opposability import Opposability, swept_cells, thumb_opposability
+from mjhand.model.geometry import hand_geometry
 
 from conftest import run_cli
 
@@ -181,7 +181,7 @@ def test_bases_measured_together_equal_each_counted_by_sets(spec):
     Mutation checked: the linear index built with the strides of the swept grid instead of
     the box laid over it fails this test.
     """
-    from mjhand.geometry import rot_z
+    from mjhand.model.geometry import rot_z
 
     measure = Opposability(hand_geometry(spec), thumb_samples=12, finger_samples=46)
     bases = np.array(

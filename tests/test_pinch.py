@@ -8,11 +8,11 @@ import pytest
 
 from mjhand import data as shipped
 from mjhand.errors import MjhandError
-from mjhand.grasp import GraspError, build_scene, load_scenario, parse_scenario, simulate
-from mjhand.kinematics import expand_actuated
+from mjhand.grasp.pinch import MIN_CLEARANCE, PinchError, solve_pinch
+from mjhand.grasp.protocol import GraspError, build_scene, load_scenario, parse_scenario, simulate
 from mjhand.model import build_model
+from mjhand.model.kinematics import expand_actuated
 from mjhand.names import ACTUATOR_NAMES
-from mjhand.pinch import MIN_CLEARANCE, PinchError, solve_pinch
 
 BEST_BASE = (15.0, -1.0, -12.0, 55.0)
 """The thumb-base search's best on the child hand (README): not the base the pinch
@@ -142,7 +142,7 @@ def test_a_pinch_the_hand_cannot_make_is_a_failed_grasp(hands, monkeypatch):
     """On a hand where the pinch has no pose (here: a 150 mm ball), the check fails with the
     reason, simulates nothing and raises nothing, so ``mjhand design`` reports it among the
     grasps. Mutation checked: ``check_grasp`` without its ``PinchError`` handler raises."""
-    import mjhand.grasp as grasp
+    import mjhand.grasp.protocol as grasp
 
     wide = load_scenario("table_tennis_ball")
     wide = replace(wide, pinch=replace(wide.pinch, gap=0.150))

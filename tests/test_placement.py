@@ -8,13 +8,13 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjhand import placement
 from mjhand.errors import MjhandError
-from mjhand.geometry import MOUNT_POS, MOUNT_ROT
 from mjhand.model import build_model
+from mjhand.model.geometry import MOUNT_POS, MOUNT_ROT
 from mjhand.names import FINGERS
 from mjhand.paper import PAPER_BASES
-from mjhand.placement import (
+from mjhand.placement import layout as placement
+from mjhand.placement.layout import (
     DEFAULT_SPREAD_DEG,
     Placement,
     base_layout,

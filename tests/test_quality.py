@@ -10,7 +10,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjhand.quality import (
+from mjhand.grasp.quality import (
     GraspQuality,
     from_mujoco,
     grasp_quality,

@@ -45,8 +45,8 @@ def test_readme_toi_figures_are_the_measured_ones(spec):
     Mutations checked: the cell volume ``cell_mm**2`` in ``Opposability.measure`` and a
     README TOI changed in its last digit (0.2398 -> 0.2397) each fail this test.
     """
-    from mjhand.geometry import hand_geometry
-    from mjhand.opposability import Opposability
+    from mjhand.metrics.opposability import Opposability
+    from mjhand.model.geometry import hand_geometry
 
     measure = Opposability(hand_geometry(spec))
     toi = measure.measure(*spec.thumb.base_mm, spec.thumb.theta_z_deg)

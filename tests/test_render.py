@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from mjhand.errors import RenderError
-from mjhand.kinematics import expand_actuated
+from mjhand.model.kinematics import expand_actuated
 from mjhand.render import Renderer, render_configuration, write_png
 
 

@@ -14,11 +14,11 @@ from mjhand import __version__, report
 from mjhand.build import summarize
 from mjhand.gestures import GestureSolver, load_library
 from mjhand.grasp import GraspResult
-from mjhand.kapandji import run_kapandji, thumb_base_of
+from mjhand.grasp.quality import GraspQuality
+from mjhand.metrics.kapandji import run_kapandji, thumb_base_of
+from mjhand.metrics.opposability import thumb_opposability
 from mjhand.names import ACTUATOR_NAMES
-from mjhand.opposability import thumb_opposability
 from mjhand.paper import PAPER
-from mjhand.quality import GraspQuality
 from mjhand.units import mm_from_m
 
 

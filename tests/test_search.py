@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 
 from mjhand.cli import main
-from mjhand.geometry import hand_geometry
-from mjhand.kinematics import expand_actuated, site_positions
+from mjhand.metrics.opposability import Opposability
+from mjhand.metrics.targets import target_positions
+from mjhand.model.geometry import hand_geometry
+from mjhand.model.kinematics import expand_actuated, site_positions
 from mjhand.names import TARGETS
-from mjhand.opposability import Opposability
-from mjhand.search import default_space, parse_space, run_search, write_search
-from mjhand.targets import target_positions
+from mjhand.search.grid import default_space, parse_space, run_search, write_search
 
 from conftest import PADS, SMALL_SPACE, run_cli
 
@@ -229,7 +229,7 @@ def test_a_spent_budget_leaves_unverified_rows_and_an_incomplete_result(
     Mutations checked: ``run_search`` ignoring the budget (``budget is not None and False``)
     and counting every verification against it (``spent += 1``) both fail this test.
     """
-    import mjhand.search as search
+    import mjhand.search.grid as search
 
     monkeypatch.setattr(search.ReachScreen, "of", classmethod(lambda cls, *a, **k: reach_screen))
     result = run_search(spec, small, budget=1, **PADS)
@@ -253,7 +253,7 @@ def test_a_base_with_no_home_pose_fails_with_the_note(spec):
     Mutation checked: ``verify_task`` catching ``RuntimeError`` instead of ``ModelError`` lets
     the error through and fails this test.
     """
-    from mjhand.search import Row, VerifyTask, verify_task
+    from mjhand.search.grid import Row, VerifyTask, verify_task
 
     check = VerifyTask(0, spec, (20.0, 8.0, -12.0, 40.0), 1.0, 0.5, 0, TARGETS, None)
     k, verification = verify_task(check)

@@ -12,9 +12,9 @@ import pytest
 from test_search import PADS, SMALL_SPACE
 
 from mjhand.cli import main
-from mjhand.journal import FILE as JOURNAL
 from mjhand.runner import Runner
-from mjhand.search import parse_space, run_search, write_search
+from mjhand.search.grid import parse_space, run_search, write_search
+from mjhand.search.journal import FILE as JOURNAL
 
 from conftest import run_cli, same_search_outputs
 
@@ -114,7 +114,7 @@ def test_a_dask_worker_killed_mid_search_loses_and_repeats_nothing(spec, tmp_pat
     """
     import threading
 
-    from mjhand.search import VerifyTask
+    from mjhand.search.grid import VerifyTask
 
     with Runner(2, scheduler="local") as runner:
         client = runner._client
@@ -176,7 +176,7 @@ def test_the_optimisers_best_is_within_1_percent_of_the_grids(spec, reference):
     objective flipped) fails the second assertion; the first alone it passes (the grid of
     the small space is coarse, and a random population already comes within 1 %).
     """
-    from mjhand.optimiser import run_optimiser
+    from mjhand.search.optimiser import run_optimiser
 
     grid = reference[1].best
     population = 5

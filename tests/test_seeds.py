@@ -4,15 +4,15 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjhand.contacts import DistanceProbe, collision_pairs, pair_distances
 from mjhand.errors import ModelError
-from mjhand.geometry import hand_geometry
-from mjhand.ik import ContactIK, joint_couplings, verify_contact
-from mjhand.kapandji import run_kapandji
-from mjhand.kinematics import chain_grid, grid_points, link_frames
-from mjhand.model import build_model, move_thumb_base, thumb_probe
+from mjhand.metrics.ik import ContactIK, joint_couplings, verify_contact
+from mjhand.metrics.kapandji import run_kapandji
+from mjhand.metrics.seeds import ChainGrid, SeedTable
+from mjhand.model.contacts import DistanceProbe, collision_pairs, pair_distances
+from mjhand.model.geometry import hand_geometry
+from mjhand.model.kinematics import chain_grid, grid_points, link_frames
+from mjhand.model.mjcf import build_model, move_thumb_base, thumb_probe
 from mjhand.names import CHAIN_JOINTS
-from mjhand.seeds import ChainGrid, SeedTable
 
 
 def _ids(model, chain):

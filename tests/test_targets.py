@@ -4,8 +4,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjhand.ik import ContactTask
-from mjhand.targets import crease_offset, crease_point, target_point
+from mjhand.metrics.ik import ContactTask
+from mjhand.metrics.targets import crease_offset, crease_point, target_point
 
 from conftest import assert_jacobian_matches_finite_differences
 
@@ -95,9 +95,9 @@ def test_contact_task_jacobian_matches_finite_differences(scene_model, target):
 
 def test_numpy_targets_equal_the_model_targets(hand, scene_model):
     """The search screen's targets (numpy FK) are where the IK's targets (MuJoCo) are."""
-    from mjhand.geometry import MOUNT_POS, MOUNT_ROT
-    from mjhand.kinematics import sample_configurations
-    from mjhand.targets import target_positions
+    from mjhand.metrics.targets import target_positions
+    from mjhand.model.geometry import MOUNT_POS, MOUNT_ROT
+    from mjhand.model.kinematics import sample_configurations
 
     names = tuple(f"{f}_{p}" for f in ("index", "little") for p in ("mcp", "pip", "dip", "tip"))
     q = sample_configurations(hand.geometry, 20, np.random.default_rng(5))

@@ -32,8 +32,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import ndimage
 
-from mjhand.geometry import HandGeometry, rot_z
-from mjhand.kinematics import chain_grid, link_frames
+from mjhand.model.geometry import HandGeometry, rot_z
+from mjhand.model.kinematics import chain_grid, link_frames
 from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, FINGERS, POSITIONS
 from mjhand.units import m_from_mm, mm_from_m, rad_from_deg
 
@@ -318,16 +318,16 @@ def model_opposability(
     The same balls as :func:`thumb_opposability` (see the module docstring), read from the
     model: the thumb's at its distal end cap (the ``thumb_tip`` site one radius back along
     the link), a finger's at its joints' anchors and its end cap; radii from
-    :func:`mjhand.targets.link_radius`. Joints of no chain stay at ``home``; couplings hold.
+    :func:`mjhand.metrics.targets.link_radius`. Joints of no chain stay at ``home``; couplings hold.
     Samples per actuated DoF: mjhand's (48 thumb, 181 finger) when the chain has mjhand's
     DoFs, else :data:`COARSE_THUMB_SAMPLES` / :data:`COARSE_FINGER_SAMPLES`, unless given.
     Positions are taken in the ``palm`` body's frame, where mjhand's hands measure theirs.
     """
     import mujoco
 
-    from mjhand.ik import joint_couplings
-    from mjhand.seeds import body_frames
-    from mjhand.targets import link_radius
+    from mjhand.metrics.ik import joint_couplings
+    from mjhand.metrics.seeds import body_frames
+    from mjhand.metrics.targets import link_radius
 
     cell = m_from_mm(cell_mm)
     couplings = joint_couplings(model)

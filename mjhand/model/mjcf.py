@@ -1,6 +1,6 @@
 """MJCF generator: a :class:`~mjhand.spec.HandSpec` to a MuJoCo hand model.
 
-The model is built with ``dm_control.mjcf`` from :func:`mjhand.geometry.hand_geometry`, in
+The model is built with ``dm_control.mjcf`` from :func:`mjhand.model.geometry.hand_geometry`, in
 metres and radians (``<compiler angle="radian"/>``), laid out like a MuJoCo Menagerie model:
 one top-level default class, visual geoms in group 2 without contacts, primitive collision
 geoms in group 3, sites in hidden group 4, a collision-free ``home`` keyframe, named
@@ -19,17 +19,17 @@ import mujoco
 import numpy as np
 from dm_control import mjcf
 
-from mjhand.contacts import DistanceProbe, collision_pairs, pair_distances
 from mjhand.errors import ModelError
-from mjhand.geometry import MOUNT_POS, MOUNT_ROT, Chain, HandGeometry, hand_geometry
-from mjhand.kinematics import (
+from mjhand.model.contacts import DistanceProbe, collision_pairs, pair_distances
+from mjhand.model.geometry import MOUNT_POS, MOUNT_ROT, Chain, HandGeometry, hand_geometry
+from mjhand.model.kinematics import (
     chain_grid,
     expand_actuated,
     link_frames,
     sample_configurations,
     site_positions,
 )
-from mjhand.scene import MODEL_BACKDROP, add_backdrop
+from mjhand.model.scene import MODEL_BACKDROP, add_backdrop
 from mjhand.spec import HandSpec
 from mjhand.units import m_from_mm, rad_from_deg
 

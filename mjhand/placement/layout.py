@@ -60,11 +60,11 @@ import mujoco
 import numpy as np
 
 from mjhand.config import read_text
-from mjhand.contacts import GeomPair, collision_pairs, pair_distances
 from mjhand.errors import MjhandError, ModelError
-from mjhand.geometry import hand_geometry
 from mjhand.io import atomic_path
 from mjhand.model import build_model, model_root, xml_text
+from mjhand.model.contacts import GeomPair, collision_pairs, pair_distances
+from mjhand.model.geometry import hand_geometry
 from mjhand.names import FINGER_JOINTS, FINGER_LINKS, FINGERS, THUMB_LINKS
 from mjhand.paper import BUCHHOLZ_FRACTIONS, PAPER_BASES
 from mjhand.spec import (

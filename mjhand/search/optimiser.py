@@ -27,12 +27,12 @@ import numpy as np
 from scipy.optimize import differential_evolution
 
 from mjhand.errors import MjhandError
-from mjhand.geometry import hand_geometry
+from mjhand.metrics.opposability import Opposability
+from mjhand.model.geometry import hand_geometry
 from mjhand.names import TARGETS
-from mjhand.opposability import Opposability
 from mjhand.progress import Silent
 from mjhand.runner import Runner
-from mjhand.search import (
+from mjhand.search.grid import (
     AXES,
     ReachScreen,
     Row,

@@ -1,7 +1,7 @@
 """Hands side by side: the same tests on each (``mjhand compare --hand A --hand B``).
 
 For each hand (a description, :mod:`mjhand.hand`): the 16-target Kapandji test and the
-clinical score (:mod:`mjhand.kapandji`), the TOI and sigma_r (:func:`mjhand.opposability.
+clinical score (:mod:`mjhand.kapandji`), the TOI and sigma_r (:func:`mjhand.metrics.opposability.
 model_opposability`), the per-finger volumes, and the hand's length and breadth. Written as
 ``compare.json`` and ``compare.md`` (one column per hand), and per hand its Kapandji renders
 and contact sheet (``<hand>/contact_sheet.png``), its ``kapandji.json`` and ``toi.json``.
@@ -14,7 +14,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from mjhand.hand import PreparedHand, prepared
+from mjhand.hand.description import PreparedHand, prepared
 from mjhand.io import atomic_path, output_errors
 from mjhand.names import FINGERS, POSITIONS
 
@@ -61,8 +61,8 @@ def measure_hand(
     render_dir: Path | None = None,
 ):
     """The figures of one prepared hand; renders its Kapandji poses into ``render_dir``."""
-    from mjhand.kapandji import render_kapandji, run_kapandji
-    from mjhand.opposability import model_opposability
+    from mjhand.metrics.kapandji import render_kapandji, run_kapandji
+    from mjhand.metrics.opposability import model_opposability
 
     began = time.perf_counter()
     result = run_kapandji(hand.model, tol_mm=tol_mm, eps_mm=eps_mm, seed=seed)
@@ -96,7 +96,7 @@ def compare_hands(
     seen = set()
     for hand in hands:
         if hand.name in seen:
-            from mjhand.hand import HandError
+            from mjhand.hand.description import HandError
 
             raise HandError(f"--hand {hand.name}: given twice; accepted: distinct hands")
         seen.add(hand.name)

@@ -41,11 +41,12 @@ import numpy as np
 
 from mjhand import data as shipped
 from mjhand.config import read_text
-from mjhand.contacts import pair_distances
 from mjhand.errors import MjhandError
-from mjhand.ik import ContactIK, IKSettings, palm_bodies
+from mjhand.metrics.ik import ContactIK, IKSettings, palm_bodies
+from mjhand.model.contacts import pair_distances
+from mjhand.model.stability import unstable_reason
 from mjhand.names import FINGERS
-from mjhand.stability import unstable_reason
+from mjhand.render import write_video
 from mjhand.trajectory import min_jerk
 from mjhand.units import deg_from_rad, rad_from_deg
 
@@ -689,31 +690,6 @@ def render_gesture(
     from mjhand.render import render_configuration
 
     return render_configuration(model, q, camera, *size)
-
-
-def write_video(frames: list[np.ndarray], path: Path, fps: int) -> Path:
-    """Write frames as MP4 (H.264) or GIF, by the file's suffix, atomically."""
-    import imageio.v3 as iio
-
-    from mjhand.io import atomic_path
-
-    path = Path(path)
-    suffix = path.suffix.lower()
-    if suffix not in (".mp4", ".gif"):
-        raise GestureError(f"video {path}: accepted: a file name ending in .mp4 or .gif")
-    with atomic_path(path) as tmp:
-        if suffix == ".mp4":
-            iio.imwrite(
-                tmp,
-                np.stack(frames),
-                extension=".mp4",
-                fps=fps,
-                codec="libx264",
-                macro_block_size=8,
-            )
-        else:
-            iio.imwrite(tmp, np.stack(frames), extension=".gif", duration=1000 / fps, loop=0)
-    return path
 
 
 def write_gesture_renders(

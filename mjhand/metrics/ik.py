@@ -23,11 +23,11 @@ import mink
 import mujoco
 import numpy as np
 
-from mjhand.contacts import DistanceProbe, GeomPair, collision_pairs, pair_distances
 from mjhand.errors import ModelError
+from mjhand.metrics.seeds import SeedTable
+from mjhand.metrics.targets import TargetPoint, target_point
+from mjhand.model.contacts import DistanceProbe, GeomPair, collision_pairs, pair_distances
 from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, PULP
-from mjhand.seeds import SeedTable
-from mjhand.targets import TargetPoint, target_point
 
 
 @dataclass(frozen=True)

@@ -5,8 +5,8 @@ sampled once per model on a regular grid of its DoFs (its site positions, by a v
 forward kinematics read from the compiled ``MjModel``), and so is each finger's target over
 its flexion. For a target, the pairs (thumb sample, finger sample) whose site and target lie
 closest are the candidate starts, nearest first: a few millimetres from the answer, on the
-grid's resolution. :class:`~mjhand.ik.ContactIK` checks each candidate with MuJoCo's collision
-detection and walks from the first clear one.
+grid's resolution. :class:`~mjhand.metrics.ik.ContactIK` checks each candidate with MuJoCo's
+collision detection and walks from the first clear one.
 
 Everything here is read from the model (body and joint frames, couplings, sites), so it
 works for any hand whose chains are hinge joints; a test holds the positions equal to
@@ -21,8 +21,8 @@ import mujoco
 import numpy as np
 from scipy.spatial import cKDTree
 
-from mjhand.kinematics import times, turned
-from mjhand.targets import TargetPoint
+from mjhand.metrics.targets import TargetPoint
+from mjhand.model.kinematics import times, turned
 
 THUMB_STEP_DEG = 5.0
 """Grid step of the thumb's DoFs [deg]: the nearest sample is a few mm from any pose."""
@@ -123,7 +123,7 @@ class SeedTable:
     Args:
         model: the compiled hand.
         thumb: the thumb's joint ids, root first.
-        couplings: as :func:`mjhand.ik.joint_couplings`.
+        couplings: as :func:`mjhand.metrics.ik.joint_couplings`.
     """
 
     def __init__(self, model: mujoco.MjModel, thumb: list[int], couplings):

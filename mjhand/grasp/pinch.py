@@ -33,8 +33,8 @@ import numpy as np
 from scipy.optimize import minimize
 
 from mjhand.errors import MjhandError
-from mjhand.geometry import Chain, HandGeometry
-from mjhand.kinematics import chain_grid, expand_actuated, link_frames, times
+from mjhand.model.geometry import Chain, HandGeometry
+from mjhand.model.kinematics import chain_grid, expand_actuated, link_frames, times
 from mjhand.names import ACTUATOR_NAMES
 from mjhand.units import deg_from_rad, mm_from_m, rad_from_deg
 

@@ -400,7 +400,7 @@ def _check_tolerances(args: argparse.Namespace) -> None:
 
 
 def _kapandji(args: argparse.Namespace) -> int:
-    from mjhand.kapandji import render_kapandji, run_kapandji, thumb_base_of
+    from mjhand.metrics.kapandji import render_kapandji, run_kapandji, thumb_base_of
 
     _check_tolerances(args)
     if (args.model is not None or args.hand is not None) and args.thumb_base is not None:
@@ -434,7 +434,7 @@ def _kapandji(args: argparse.Namespace) -> int:
 
 def _kapandji_hand(args: argparse.Namespace) -> int:
     from mjhand.hand import prepared
-    from mjhand.kapandji import render_kapandji, run_kapandji, thumb_base_of
+    from mjhand.metrics.kapandji import render_kapandji, run_kapandji, thumb_base_of
 
     hand = prepared(args.hand)
     model = hand.model
@@ -466,14 +466,14 @@ def _compile_kapandji(args: argparse.Namespace):
 
 
 def _toi(args: argparse.Namespace) -> int:
-    from mjhand.geometry import hand_geometry
-    from mjhand.opposability import thumb_opposability
+    from mjhand.metrics.opposability import thumb_opposability
+    from mjhand.model.geometry import hand_geometry
 
     if not 0.25 <= args.cell <= 10:
         raise MjhandError(f"--cell {args.cell}: accepted: 0.25 .. 10 mm")
     if args.hand is not None:
         from mjhand.hand import prepared
-        from mjhand.opposability import model_opposability
+        from mjhand.metrics.opposability import model_opposability
 
         if args.thumb_base is not None:
             raise MjhandError("--thumb-base: accepted only with --spec (a model fixes its base)")
@@ -498,7 +498,7 @@ def _toi(args: argparse.Namespace) -> int:
 
 
 def _compare(args: argparse.Namespace) -> int:
-    from mjhand.compare import compare_hands, markdown
+    from mjhand.hand.compare import compare_hands, markdown
 
     _check_tolerances(args)
     figures = compare_hands(args.hand, args.out, tol_mm=args.tol, eps_mm=args.eps, seed=args.seed)
@@ -583,11 +583,11 @@ def _search(args: argparse.Namespace) -> int:
 
 
 def _search_in(args: argparse.Namespace, spec, space, out: Path, settings: dict):
-    from mjhand.journal import FILE as JOURNAL
-    from mjhand.optimiser import run_optimiser
     from mjhand.progress import Progress
     from mjhand.runner import Runner
     from mjhand.search import run_search, write_search
+    from mjhand.search.journal import FILE as JOURNAL
+    from mjhand.search.optimiser import run_optimiser
 
     with Runner(args.workers, args.scheduler) as runner:
         if args.method == "de":
@@ -767,7 +767,8 @@ def _gesture_render(args: argparse.Namespace) -> int:
 
 
 def _gesture_play(args: argparse.Namespace) -> int:
-    from mjhand.gestures import play_sequence, write_video
+    from mjhand.gestures import play_sequence
+    from mjhand.render import write_video
 
     solver, gestures, sequences = _gesture_library(args)
     if args.sequence not in sequences:

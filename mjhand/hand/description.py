@@ -74,9 +74,9 @@ import numpy as np
 from mjhand import data as shipped
 from mjhand.config import Reader, join, read_text
 from mjhand.errors import MjhandError
-from mjhand.ik import joint_couplings
+from mjhand.metrics.ik import joint_couplings
+from mjhand.metrics.targets import numeric_field
 from mjhand.names import FINGER_JOINTS, FINGER_LINKS, FINGERS, THUMB_JOINTS, THUMB_LINKS
-from mjhand.targets import numeric_field
 from mjhand.units import deg_from_rad, m_from_mm, mm_from_m, rad_from_deg
 
 MOTIONS = ("coupled", "free")
@@ -733,7 +733,7 @@ def _hand_frame(model, home, d: HandDescription, renames) -> tuple[np.ndarray, n
 
 
 def _radius(model: mujoco.MjModel, body: int) -> float:
-    from mjhand.targets import link_radius
+    from mjhand.metrics.targets import link_radius
 
     return link_radius(model, body)
 
@@ -878,7 +878,7 @@ def _add_targets(spec: mujoco.MjSpec, model: mujoco.MjModel, d: HandDescription,
 
 def _add_palm_crease(spec, model, data, palm: int) -> None:
     """Kapandji position 10 on the palm's palmar surface (see the module docstring)."""
-    from mjhand.ik import palm_bodies
+    from mjhand.metrics.ik import palm_bodies
 
     rot, origin = data.xmat[palm].reshape(3, 3), data.xpos[palm]
     ring = (data.xanchor[model.joint("ring_mcp").id] - origin) @ rot

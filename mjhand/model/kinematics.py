@@ -1,7 +1,7 @@
 """Vectorised forward kinematics of a hand, in numpy.
 
 A batch of joint configurations in, site positions out, in the hand frame or the world.
-It reads the same :class:`~mjhand.geometry.HandGeometry` the MJCF generator reads, and a
+It reads the same :class:`~mjhand.model.geometry.HandGeometry` the MJCF generator reads, and a
 test holds it equal to MuJoCo's ``site_xpos``; the thumb-base search relies on it for speed.
 Joint vectors are in qpos order (:attr:`HandGeometry.joint_names`) [rad]; positions in [m].
 """
@@ -12,7 +12,7 @@ from typing import Literal
 
 import numpy as np
 
-from mjhand.geometry import MOUNT_POS, MOUNT_ROT, Chain, HandGeometry
+from mjhand.model.geometry import MOUNT_POS, MOUNT_ROT, Chain, HandGeometry
 
 
 def axis_angle(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:

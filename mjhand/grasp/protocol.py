@@ -52,16 +52,16 @@ import numpy as np
 from dm_control import mjcf
 
 from mjhand import data as shipped
-from mjhand import quality
 from mjhand.errors import MjhandError
-from mjhand.geometry import HandGeometry
-from mjhand.kinematics import expand_actuated
+from mjhand.grasp import quality
+from mjhand.grasp.pinch import PADS, TRIPOD, Pinch, PinchError, solve_pinch
 from mjhand.model import HandModel, build_model
+from mjhand.model.geometry import HandGeometry
+from mjhand.model.kinematics import expand_actuated
+from mjhand.model.scene import GRASP_BACKDROP, add_backdrop
+from mjhand.model.stability import unstable_reason
 from mjhand.names import ACTUATOR_NAMES
-from mjhand.pinch import PADS, TRIPOD, Pinch, PinchError, solve_pinch
-from mjhand.scene import GRASP_BACKDROP, add_backdrop
 from mjhand.spec import HandSpec
-from mjhand.stability import unstable_reason
 from mjhand.trajectory import min_jerk_many
 from mjhand.units import m_from_mm, mm_from_m, rad_from_deg
 
@@ -220,8 +220,8 @@ class Scenario:
 @dataclass(frozen=True)
 class PinchPlan:
     """A scenario's ``[pinch]``: the object between two pads (a sphere), or a pen on the
-    three of a tripod (:data:`mjhand.pinch.TRIPOD`), solved per hand
-    (:func:`mjhand.pinch.solve_pinch`). Offsets [rad] from the solved pinch, per actuator
+    three of a tripod (:data:`mjhand.grasp.pinch.TRIPOD`), solved per hand
+    (:func:`mjhand.grasp.pinch.solve_pinch`). Offsets [rad] from the solved pinch, per actuator
     that moves a pad: the preshape opens the pinch, the close presses past it."""
 
     pads: tuple[str, ...]
@@ -808,7 +808,7 @@ class GraspResult:
     per_chain_contacts: dict[str, int] = field(default_factory=dict)
     """Hand-object contacts per chain, at the moment of ``per_finger_force_n``."""
     quality: quality.GraspQuality | None = None
-    """Epsilon and volume of the hand's contacts (:func:`mjhand.quality.from_mujoco`, each
+    """Epsilon and volume of the hand's contacts (:func:`mjhand.grasp.quality.from_mujoco`, each
     contact's friction as MuJoCo uses it) at the held pose: the start of the lift, after the
     squeeze (and, with a fixture, after its release and the settle: the hand alone holds the
     object), the contacts of the last step; a table still under the object is left out.
@@ -879,7 +879,7 @@ def contact_side(normal: np.ndarray, R_world_link: np.ndarray, palmar: np.ndarra
     ``normal`` is the outward normal of the link's surface at the contact (from the link into
     the object, world frame); ``R_world_link`` the link body's orientation, whose x axis runs
     along the link; ``palmar`` the link's palmar direction in its body frame
-    (:attr:`mjhand.geometry.Link.palmar`, the side its last joint flexes it toward).
+    (:attr:`mjhand.model.geometry.Link.palmar`, the side its last joint flexes it toward).
 
     The rule, seen along the link's axis: the normal's component across the link is compared
     with the palmar direction. Within :data:`SIDE_CONE_DEG` of it the contact is ``palmar``,
@@ -1440,10 +1440,7 @@ def _rendered(
     held at the end of the hold, or the last moment seen before a failure that comes first
     (5 a second, or the video's frames), and write the ``video`` (if any): ``overview``,
     :data:`VIDEO_SIZE`, :data:`VIDEO_FPS`. Returns the result and the still."""
-    import imageio.v2 as imageio
-
-    from mjhand.io import atomic_path
-    from mjhand.render import Renderer
+    from mjhand.render import Renderer, video_writer
 
     held: list[np.ndarray] = []
     latest: list[mujoco.MjData] = []
@@ -1452,18 +1449,7 @@ def _rendered(
         writer = None
         if video is not None:
             overview = stack.enter_context(Renderer(scene.model, *VIDEO_SIZE, video=True))
-            tmp = stack.enter_context(atomic_path(Path(video)))
-            writer = imageio.get_writer(
-                tmp,
-                format="FFMPEG",
-                fps=VIDEO_FPS,
-                codec="libx264",
-                quality=5,
-                macro_block_size=8,
-                pixelformat="yuv420p",
-                ffmpeg_log_level="error",
-            )
-            stack.callback(writer.close)
+            writer = stack.enter_context(video_writer(video, VIDEO_FPS))
 
         def frame(data: mujoco.MjData, phase: str) -> None:
             if writer is not None:

@@ -32,7 +32,7 @@ import mujoco
 import numpy as np
 
 from mjhand.errors import ModelError
-from mjhand.geometry import Chain
+from mjhand.model.geometry import Chain
 from mjhand.names import CREASE_JOINTS
 
 _X = np.array([1.0, 0.0, 0.0])
@@ -300,7 +300,7 @@ def chain_target(chain: Chain, position: str) -> tuple[int, Callable[[np.ndarray
 def target_positions(geometry, q: np.ndarray, names: tuple[str, ...]) -> dict[str, np.ndarray]:
     """Kapandji targets ``<finger>_<mcp|pip|dip|tip>`` for configurations ``q`` (N, 16) [rad],
     in the hand frame (N, 3) [m]: the numpy counterpart of :func:`target_point`."""
-    from mjhand.kinematics import link_frames
+    from mjhand.model.kinematics import link_frames
 
     q = np.atleast_2d(q)
     out, column = {}, 0

@@ -48,22 +48,22 @@ from scipy import ndimage
 
 from mjhand import data as shipped
 from mjhand.config import Reader, read_text
-from mjhand.contacts import DistanceProbe
 from mjhand.errors import MjhandError, ModelError
-from mjhand.geometry import HandGeometry, hand_geometry
 from mjhand.io import atomic_path
-from mjhand.journal import Journal
-from mjhand.kapandji import run_kapandji
-from mjhand.kinematics import chain_grid, grid_points, link_frames
+from mjhand.metrics.kapandji import run_kapandji
+from mjhand.metrics.opposability import Opposability
+from mjhand.metrics.targets import chain_target
 from mjhand.model import build_model, move_thumb_base, thumb_probe
+from mjhand.model.contacts import DistanceProbe
+from mjhand.model.geometry import HandGeometry, hand_geometry
+from mjhand.model.kinematics import chain_grid, grid_points, link_frames
 from mjhand.names import CREASE_JOINTS, FINGERS, POSITIONS, TARGETS
-from mjhand.opposability import Opposability
 from mjhand.paper import CHILD_LENGTH_MM
 from mjhand.placement import hand_length_mm
 from mjhand.progress import Silent
 from mjhand.runner import Done, Runner, local_cores
+from mjhand.search.journal import Journal
 from mjhand.spec import HandSpec
-from mjhand.targets import chain_target
 from mjhand.units import m_from_mm, mm_from_m, rad_from_deg
 
 DEFAULT_SPACE = shipped.path("spaces", "default")
@@ -675,7 +675,7 @@ def write_search(result: SearchResult, out_dir: str | Path) -> list[Path]:
                 writer.writerow([_cell(getattr(row, c)) for c in CSV_COLUMNS])
     with atomic_path(out_dir / "best.json") as tmp:
         tmp.write_text(json.dumps(result.as_dict(), indent=2) + "\n", encoding="utf-8")
-    from mjhand.search_plots import write_plots
+    from mjhand.search.plots import write_plots
 
     return [out_dir / "candidates.csv", out_dir / "best.json", *write_plots(result, out_dir)]
 

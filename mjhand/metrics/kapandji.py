@@ -27,9 +27,9 @@ import mujoco
 import numpy as np
 
 from mjhand.errors import MjhandError
-from mjhand.ik import ContactIK, IKSettings
+from mjhand.metrics.ik import ContactIK, IKSettings
+from mjhand.metrics.targets import target_point
 from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, FINGERS, POSITIONS
-from mjhand.targets import target_point
 from mjhand.units import deg_from_rad, mm_from_m
 
 CLINICAL_POSITIONS = (

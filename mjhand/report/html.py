@@ -114,8 +114,8 @@ def write_report(summary: dict, out_dir: str | Path) -> Path:
     - ``search``: ``None`` or candidates, statuses (status -> count), exact, tol_mm, eps_mm,
       rsd_threshold_percent, best (``None`` or x_mm, y_mm, z_mm, theta_deg, toi, rsd_percent,
       reached), top (rows like best, best first), seconds;
-    - ``kapandji``: :meth:`mjhand.kapandji.KapandjiResult.as_dict`;
-    - ``toi``: :meth:`mjhand.opposability.OpposabilityResult.as_dict`;
+    - ``kapandji``: :meth:`mjhand.metrics.kapandji.KapandjiResult.as_dict`;
+    - ``toi``: :meth:`mjhand.metrics.opposability.OpposabilityResult.as_dict`;
     - ``gestures``: a list of :meth:`mjhand.gestures.GestureCheck.as_dict`;
     - ``grasps``: a list of :meth:`mjhand.grasp.GraspResult.as_dict`;
     - ``checks``: check name -> passed;
@@ -540,7 +540,7 @@ def _placement(p: _Page) -> str:
 def _kapandji(p: _Page) -> str:
     if (note := p.stage("kapandji", "the Kapandji test")) is not None:
         return note
-    from mjhand.kapandji import CLINICAL_POSITIONS
+    from mjhand.metrics.kapandji import CLINICAL_POSITIONS
 
     k = ("kapandji",)
     out = [

@@ -1,0 +1,1 @@
+from mjhand.cli.main import *  # noqa: F403

@@ -1,0 +1,1 @@
+from mjhand.gestures.library import *  # noqa: F403

@@ -1,0 +1,1 @@
+from mjhand.grasp.protocol import *  # noqa: F403

@@ -1,0 +1,1 @@
+from mjhand.hand.description import *  # noqa: F403

@@ -1,0 +1,1 @@
+from mjhand.model.mjcf import *  # noqa: F403

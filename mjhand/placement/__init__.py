@@ -1,0 +1,1 @@
+from mjhand.placement.layout import *  # noqa: F403

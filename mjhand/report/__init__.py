@@ -1,0 +1,1 @@
+from mjhand.report.html import *  # noqa: F403

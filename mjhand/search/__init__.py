@@ -1,0 +1,1 @@
+from mjhand.search.grid import *  # noqa: F403
