@@ -38,7 +38,7 @@ from mjhand.grasp.protocol import (
     scenario_names,
     simulate,
 )
-from mjhand.model.mjcf import build_model
+from mjhand.model import build_model
 from mjhand.spec import default_spec
 
 REPEATS = 5

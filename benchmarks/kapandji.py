@@ -26,8 +26,8 @@ import mjhand  # noqa: F401  (GL back end before mujoco)
 from mjhand.errors import ModelError
 from mjhand.metrics.ik import ContactIK, verify_contact
 from mjhand.metrics.kapandji import run_kapandji
-from mjhand.model.mjcf import build_model
-from mjhand.search.grid import default_space
+from mjhand.model import build_model
+from mjhand.search import default_space
 from mjhand.spec import default_spec
 
 REFERENCE_SEED = 20261216

@@ -13,8 +13,8 @@ import mujoco
 import numpy as np
 
 import mjhand  # noqa: F401  (GL back end before mujoco)
+from mjhand.model import build_model
 from mjhand.model.kinematics import sample_configurations, site_positions
-from mjhand.model.mjcf import build_model
 from mjhand.spec import default_spec
 
 
