@@ -24,8 +24,8 @@ import mujoco
 import numpy as np
 
 import mjhand  # noqa: F401  (GL back end before mujoco)
+from mjhand.hand import prepared
 from mjhand.hand.compare import compare_hands, markdown
-from mjhand.hand.description import prepared
 from mjhand.metrics.kapandji import run_kapandji
 from mjhand.metrics.targets import target_point
 from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, FINGER_JOINTS

@@ -1,8 +1,9 @@
 """Hands side by side: the same tests on each (``mjhand compare --hand A --hand B``).
 
 For each hand (a description, :mod:`mjhand.hand`): the 16-target Kapandji test and the
-clinical score (:mod:`mjhand.kapandji`), the TOI and sigma_r (:func:`mjhand.metrics.opposability.
-model_opposability`), the per-finger volumes, and the hand's length and breadth. Written as
+clinical score (:mod:`mjhand.metrics.kapandji`), the TOI and sigma_r
+(:func:`mjhand.metrics.opposability.model_opposability`), the per-finger volumes, and the
+hand's length and breadth (:meth:`mjhand.hand.preparation.PreparedHand.sizes_mm`). Written as
 ``compare.json`` and ``compare.md`` (one column per hand), and per hand its Kapandji renders
 and contact sheet (``<hand>/contact_sheet.png``), its ``kapandji.json`` and ``toi.json``.
 """
@@ -14,7 +15,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from mjhand.hand.description import PreparedHand, prepared
+from mjhand.hand.preparation import PreparedHand, prepared
 from mjhand.io import atomic_path, output_errors
 from mjhand.names import FINGERS, POSITIONS
 

@@ -12,7 +12,7 @@ import pytest
 
 pytest.importorskip("myo_sim", reason="MyoHand needs the human extra: pip install '.[human]'")
 
-from mjhand.hand.description import prepared
+from mjhand.hand.preparation import prepared
 from mjhand.metrics.ik import ContactIK
 from mjhand.metrics.kapandji import run_kapandji
 from mjhand.metrics.targets import target_point

@@ -1,0 +1,165 @@
+"""A described hand's names mapped onto mjhand's: the mapping, its checks, the renaming.
+
+The description's joints, bodies and per-link collision geoms take mjhand's names
+(``index_mcp``, ``thumb_distal``, ``index_proximal_collision``, ...); every reference to
+them follows (exclusions, equalities, actuators, fixed tendons, sensors). A name the
+description gives that the model lacks, or a chain out of order, is one line
+(:class:`mjhand.hand.description.HandError`).
+"""
+
+from __future__ import annotations
+
+import mujoco
+
+from mjhand.hand.description import Chain, HandDescription, HandError
+from mjhand.names import FINGER_JOINTS, FINGER_LINKS, THUMB_JOINTS, THUMB_LINKS
+
+
+def name_map(d: HandDescription) -> dict[str, dict[str, str]]:
+    """Source name -> mjhand name, per kind (``"joint"``, ``"body"``, ``"geom"``): the
+    chains' joints and bodies, and their collision geoms as ``<mjhand body>_collision``."""
+    joints, bodies, geoms = {}, {}, {}
+    for finger, chain in d.fingers.items():
+        joints.update(zip(chain.joints, (f"{finger}_{j}" for j in FINGER_JOINTS), strict=True))
+        bodies.update(zip(chain.bodies, (f"{finger}_{b}" for b in FINGER_LINKS), strict=True))
+    joints.update(zip(d.thumb.joints, (f"thumb_{j}" for j in THUMB_JOINTS), strict=True))
+    bodies.update(zip(d.thumb.bodies, (f"thumb_{b}" for b in THUMB_LINKS), strict=True))
+    for chain in (*d.fingers.values(), d.thumb):
+        if chain.collision is not None:
+            for body, geom in zip(chain.bodies, chain.collision, strict=True):
+                geoms[geom] = f"{bodies[body]}_collision"
+    return {"joint": joints, "body": bodies, "geom": geoms}
+
+
+def check_names(spec: mujoco.MjSpec, d: HandDescription, where: str) -> None:
+    """Every name the description gives is the model's, each chain joint mapped once and
+    none fixed, each a hinge moving its link in order; else one line (HandError)."""
+    joints = {j.name for j in spec.joints}
+    bodies = {b.name for b in spec.bodies}
+    geoms = {g.name for g in spec.geoms}
+    sites = {s.name for s in spec.sites}
+
+    def need(names, have, path, what):
+        for k, name in enumerate(names):
+            if name not in have:
+                raise HandError(
+                    f"{where}: {path}[{k}] = {name!r}: the model has no {what} of that name"
+                )
+
+    for finger, chain in d.fingers.items():
+        _check_chain(chain, f"fingers.{finger}", need, joints, bodies, geoms)
+    _check_chain(d.thumb, "thumb", need, joints, bodies, geoms)
+    need(list(d.fixed), joints, "fixed", "joint")
+    need([d.palm], bodies, "palm.body", "body")
+    if d.wrist_joint is not None:
+        need([d.wrist_joint], joints, "palm.wrist_joint", "joint")
+    if d.collision_geoms is not None:
+        need(d.collision_geoms, geoms, "collision.geoms", "geom")
+    for k, e in enumerate(d.exclusions):
+        need(e.bodies, bodies, f"collision.exclude[{k}].bodies", "body")
+    if d.thumb.pulp_site is not None:
+        need([d.thumb.pulp_site], sites, "thumb.pulp_site", "site")
+    mapped = [j for c in (*d.fingers.values(), d.thumb) for j in c.joints]
+    for joint in d.fixed:
+        if joint in mapped:
+            raise HandError(f"{where}: fixed.{joint}: a finger or thumb joint; it cannot be fixed")
+    for k, joint in enumerate(mapped):
+        if mapped.index(joint) != k:
+            raise HandError(f"{where}: joint {joint!r} is mapped twice; each joint once")
+    by_name = {j.name: j for j in spec.joints}
+    for chain, path in [(c, f"fingers.{f}") for f, c in d.fingers.items()] + [(d.thumb, "thumb")]:
+        homes = [by_name[j].parent.name for j in chain.joints]
+        expected = (
+            list(chain.bodies) if len(chain.joints) == 3 else [chain.bodies[0], *chain.bodies]
+        )
+        for k, (joint, body, want) in enumerate(zip(chain.joints, homes, expected, strict=True)):
+            if body != want:
+                raise HandError(
+                    f"{where}: {path}.joints[{k}] = {joint!r} moves body {body!r}; accepted: a "
+                    f"joint of {want!r} ({path}.bodies in order, the thumb's first two on its "
+                    "first body)"
+                )
+            if by_name[joint].type != mujoco.mjtJoint.mjJNT_HINGE:
+                raise HandError(f"{where}: {path}.joints[{k}] = {joint!r}: accepted: hinges")
+
+
+def _check_chain(chain: Chain, path: str, need, joints, bodies, geoms) -> None:
+    need(chain.joints, joints, f"{path}.joints", "joint")
+    need(chain.bodies, bodies, f"{path}.bodies", "body")
+    if chain.collision is not None:
+        need(chain.collision, geoms, f"{path}.collision", "geom")
+
+
+def rename(spec: mujoco.MjSpec, renames: dict[str, dict[str, str]], where: str) -> None:
+    """Rename joints, bodies and geoms, and every reference to them."""
+    changed = {k: {o: n for o, n in m.items() if o != n} for k, m in renames.items()}
+    fixed_tendons = _fixed_tendons(spec, changed["joint"], changed["geom"], where)
+    kinds = {"joint": spec.joints, "body": spec.bodies, "geom": spec.geoms}
+    for kind, mapping in renames.items():
+        elements = {e.name: e for e in kinds[kind]}
+        for old, new in mapping.items():
+            if new != old and new in elements and new not in mapping:
+                raise HandError(
+                    f"{where}: the model already has a {kind} named {new!r} that the "
+                    f"description does not map; mjhand needs that name for {old!r}"
+                )
+        # Through temporary names, so that a mapping may swap two names.
+        moved = {old: new for old, new in mapping.items() if old != new}
+        for k, old in enumerate(moved):
+            elements[old].name = f"__mjhand_{kind}_{k}"
+        for old, new in moved.items():
+            elements[old].name = new
+    joint, body = renames["joint"], renames["body"]
+    for e in spec.excludes:
+        e.bodyname1 = body.get(e.bodyname1, e.bodyname1)
+        e.bodyname2 = body.get(e.bodyname2, e.bodyname2)
+    for e in spec.equalities:
+        mapping = joint if e.type == mujoco.mjtEq.mjEQ_JOINT else body
+        e.name1 = mapping.get(e.name1, e.name1)
+        e.name2 = mapping.get(e.name2, e.name2)
+    for a in spec.actuators:
+        mapping = {mujoco.mjtTrn.mjTRN_JOINT: joint, mujoco.mjtTrn.mjTRN_BODY: body}
+        a.target = mapping.get(a.trntype, {}).get(a.target, a.target)
+    _restore_tendons(spec, fixed_tendons)
+    for s in spec.sensors:
+        for attr, kind in (("objname", "objtype"), ("refname", "reftype")):
+            mapping = {mujoco.mjtObj.mjOBJ_JOINT: joint, mujoco.mjtObj.mjOBJ_BODY: body}.get(
+                getattr(s, kind), {}
+            )
+            setattr(s, attr, mapping.get(getattr(s, attr), getattr(s, attr)))
+
+
+def _fixed_tendons(spec: mujoco.MjSpec, joints: dict, geoms: dict, where: str) -> list:
+    """Fixed tendons over renamed joints, taken out to be rebuilt (a wrap's target has no
+    setter); a spatial tendon over a renamed geom is refused."""
+    out = []
+    for t in list(spec.tendons):
+        wraps = [(w.type, w.target.name if w.target is not None else "", w.coef) for w in t.path]
+        if any(kind != mujoco.mjtWrap.mjWRAP_JOINT for kind, _, _ in wraps):
+            if any(name in geoms for _, name, _ in wraps):
+                raise HandError(f"{where}: tendon {t.name!r} wraps a renamed collision geom")
+            continue
+        if not any(name in joints for _, name, _ in wraps):
+            continue
+        attrs = {
+            a: getattr(t, a)
+            for a in dir(t)
+            if not a.startswith("_")
+            and a not in ("path", "id", "signature", "info", "default", "compiler")
+            and not callable(getattr(t, a))
+        }
+        out.append((attrs, [(joints.get(n, n), c) for _, n, c in wraps]))
+        spec.delete(t)
+    return out
+
+
+def _restore_tendons(spec: mujoco.MjSpec, tendons: list) -> None:
+    for attrs, wraps in tendons:
+        t = spec.add_tendon()
+        for a, v in attrs.items():
+            try:
+                setattr(t, a, v)
+            except (AttributeError, TypeError):
+                pass
+        for name, coef in wraps:
+            t.wrap_joint(name, coef)
