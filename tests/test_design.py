@@ -4,7 +4,7 @@ import sqlite3
 
 import mujoco
 import pytest
-from test_report import check_page
+from report.pages import check_page
 
 import mjhand.design
 from mjhand.design import STAGES, DesignOptions, run_design

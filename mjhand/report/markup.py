@@ -1,0 +1,69 @@
+"""HTML fragments of the report: the one value formatter, escaping, notes, tables, verdicts.
+
+None of these reads the summary (:class:`mjhand.report.page.Page` does); they only build
+markup from text already formatted and escaped.
+"""
+
+from __future__ import annotations
+
+import html
+import math
+import re
+from typing import Any
+
+
+def fmt(value: Any) -> str:
+    """The one formatter of every value on the page.
+
+    Integers as they are, floats to 4 significant digits (without trailing zeros; whole numbers
+    from 10,000 up to the unit, magnitudes below 0.001 in scientific notation), booleans as
+    ``yes`` / ``no``, ``None`` as ``n/a``, strings unchanged.
+    """
+    if value is None:
+        return "n/a"
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if math.isnan(value):
+            return "nan"
+        if math.isinf(value):
+            return "inf" if value > 0 else "-inf"
+        if value == 0:
+            return "0"
+        if abs(value) < 1e-3:
+            return f"{value:.2e}"
+        text = f"{value:.4g}"
+        return f"{value:.0f}" if "e" in text else text
+    return str(value)
+
+
+def esc(text: str) -> str:
+    """``text`` escaped for HTML, quotes included (safe in an attribute)."""
+    return html.escape(text, quote=True)
+
+
+def plain_text(markup: str) -> str:
+    """The text of ``markup``: its tags dropped, its entities decoded."""
+    return html.unescape(re.sub(r"<[^>]+>", "", markup))
+
+
+def note(kind: str, body: str) -> str:
+    """A note paragraph of class ``kind`` (``notrun``, ``failed``, ``error``, ``info``)."""
+    return f'<p class="note {kind}">{body}</p>'
+
+
+def table(header: list[str], rows: list[list[str]], css: str = "") -> str:
+    """A table of the header cells and rows of cells given (markup), of class ``css``."""
+    head = "".join(f"<th>{h}</th>" for h in header)
+    body = "".join("<tr>" + "".join(f"<td>{c}</td>" for c in row) + "</tr>" for row in rows)
+    cls = f' class="{css}"' if css else ""
+    return f"<table{cls}><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+
+
+def verdict(ok: bool | None) -> str:
+    """The page's own yes / no (or n/a, when it cannot be told) on a comparison."""
+    if ok is None:
+        return '<span class="verdict">n/a</span>'
+    return f'<span class="verdict {"yes" if ok else "no"}">{"yes" if ok else "no"}</span>'
