@@ -81,14 +81,13 @@ def opposability_section(p: Page) -> str:
     out = [table(["figure", "this hand", "paper"], rows)]
     if balance is not MISSING:
         out.append(f"<p>Balance check passed: {p.v('checks', 'balance')}.</p>")
-    # The page's words (kept byte for byte): the module is now mjhand/metrics/opposability.py.
     out.append(
         note(
             "info",
             "The paper's TOI is set beside ours for scale only: the paper does not publish its "
             "point clouds, and its d<sub>t</sub> may be measured otherwise. Here d<sub>t</sub> "
             "is the sum of the three thumb link lengths and each cloud is the full ball inside "
-            "the structure at the end-effector (see <code>mjhand/opposability.py</code>).",
+            "the structure at the end-effector (see <code>mjhand/metrics/opposability.py</code>).",
         )
     )
     out.append("<h3>Per finger</h3>")
