@@ -183,7 +183,7 @@ def model_card(hand: HandModel, model: mujoco.MjModel, summary: ModelSummary) ->
         f"The pulp (`thumb_pulp`), the thumb's contact point, sits on the distal end cap "
         f"{spec.thumb.pulp_deg:g} deg from its palmar side toward the tip. The Kapandji PIP "
         "and DIP targets are the joints' palmar creases, computed at each flexion "
-        "(`mjhand.targets`), not sites.",
+        "(`mjhand.metrics.targets`), not sites.",
         "",
         f"Every joint: armature {spec.joints.armature_kg_m2:g} kg m^2, damping "
         f"{spec.joints.damping_nms_per_rad:g} N m s/rad.",

@@ -31,7 +31,7 @@ def test_every_camera_sees_the_hand(scene_model):
     """Each camera shows the hand, and the hand does not touch the image's border.
 
     Mutation checked: the cameras placed at half their distance (``_cameras`` in
-    mjhand.model, ``distance * scale * 0.5``) fail this test: the front view's top row is
+    mjhand.model.mjcf, ``distance * scale * 0.5``) fail this test: the front view's top row is
     then 30 % hand, which the old check (top row under 50 %) let pass.
     """
     data = mujoco.MjData(scene_model)

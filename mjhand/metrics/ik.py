@@ -6,11 +6,12 @@ J_pulp - J_target and the thumb and the opposed finger share the motion. Other f
 frozen where they stand. The model's couplings are hard constraints (:class:`CouplingTask`),
 joint limits and a cap on the joint step per iteration are limits, and a collision-avoidance
 limit keeps every thumb geom at least ``-eps`` from every finger and palm geom (``eps`` is
-the accepted overlap of soft finger surfaces). Each solution is then re-checked by
-:func:`verify_contact` in a fresh ``MjData`` with MuJoCo's own collision detection.
+the accepted overlap of soft finger surfaces); these tasks and limits are in
+:mod:`mjhand.metrics.ik_tasks`. Each solution is then re-checked by :func:`verify_contact` in
+a fresh ``MjData`` with MuJoCo's own collision detection.
 
-Each target starts from the sampled poses nearest it (:mod:`mjhand.seeds`), a few mm away;
-the step cap grows with the distance left, so a near start closes in a few steps. Only
+Each target starts from the sampled poses nearest it (:mod:`mjhand.metrics.seeds`), a few mm
+away; the step cap grows with the distance left, so a near start closes in a few steps. Only
 when no seed converges does the solver walk from the given start and random ones.
 """
 
@@ -24,6 +25,7 @@ import mujoco
 import numpy as np
 
 from mjhand.errors import ModelError
+from mjhand.metrics.ik_tasks import ContactTask, CouplingTask, StepLimit, collision_limit
 from mjhand.metrics.seeds import SeedTable
 from mjhand.metrics.targets import TargetPoint, target_point
 from mjhand.model.contacts import DistanceProbe, GeomPair, collision_pairs, pair_distances
@@ -53,7 +55,7 @@ class IKSettings:
     """A start ends when the error has not dropped by this [m] in ``stall_iterations``."""
     random_starts: int = 4
     seeded: bool = True
-    """Start from the sampled poses nearest the target (:mod:`mjhand.seeds`) before the
+    """Start from the sampled poses nearest the target (:mod:`mjhand.metrics.seeds`) before the
     given and random starts, and end at the first start whose answer is reached. False:
     the given and random starts only, until one converges (the reference solver). Later
     starts can only lower the error of a reached answer, never change the verdict; a
@@ -96,58 +98,6 @@ class ContactCheck(NamedTuple):
             and self.within_limits
             and self.coupling_error < 1e-6
         )
-
-
-class ContactTask(mink.Task):
-    """The thumb site onto a target point: error p_site - p_target, Jacobian J_site - J_target.
-
-    The target may move on its link with the configuration (a crease): its Jacobian
-    includes that motion (:meth:`TargetPoint.jacobian`). Its norm is the Euclidean distance.
-    """
-
-    def __init__(self, model: mujoco.MjModel, site: str, target: TargetPoint):
-        super().__init__(cost=np.ones(3), gain=1.0)
-        self.model, self.site, self.target = model, model.site(site).id, target
-
-    def compute_error(self, configuration: mink.Configuration) -> np.ndarray:
-        data = configuration.data
-        return data.site_xpos[self.site] - self.target.position(self.model, data)
-
-    def compute_jacobian(self, configuration: mink.Configuration) -> np.ndarray:
-        data = configuration.data
-        jac = np.zeros((3, self.model.nv))
-        mujoco.mj_jacSite(self.model, data, jac, None, self.site)
-        return jac - self.target.jacobian(self.model, data)
-
-
-class CouplingTask(mink.Task):
-    """The model's couplings as hard rows: q_follower - ratio * q_leader = 0.
-
-    The rows come from the model's own joint equalities and fixed-tendon equalities
-    (:func:`joint_couplings`); they are linear, so the Jacobian is constant. A test holds them
-    equal, row for row up to sign, to the equality rows ``mj_forward`` puts in ``efc_J``.
-    mink's ``EqualityConstraintTask`` would build the same rows from ``efc_J`` at every
-    step (and, in mink 1.3.0, gets the tendon row wrong: ``Configuration.update`` never
-    calls ``mj_tendon``).
-    """
-
-    def __init__(self, model: mujoco.MjModel, couplings: list[tuple[int, int, float]]):
-        super().__init__(cost=np.ones(len(couplings)), gain=1.0)
-        dof = {int(model.jnt_qposadr[j]): int(model.jnt_dofadr[j]) for j in range(model.njnt)}
-        self._follower = np.array([f for f, _, _ in couplings], dtype=int)
-        self._leader = np.array([ld for _, ld, _ in couplings], dtype=int)
-        self._ratio = np.array([r for _, _, r in couplings])
-        self._jacobian = np.zeros((len(couplings), model.nv))
-        for row, (f, ld, r) in enumerate(couplings):
-            self._jacobian[row, dof[f]] += 1.0
-            self._jacobian[row, dof[ld]] -= r
-
-    def compute_error(self, configuration: mink.Configuration) -> np.ndarray:
-        q = configuration.q
-        return q[self._follower] - self._ratio * q[self._leader]
-
-    def compute_jacobian(self, configuration: mink.Configuration) -> np.ndarray:
-        return self._jacobian
 
 
 def joint_couplings(model: mujoco.MjModel) -> list[tuple[int, int, float]]:
@@ -229,7 +179,8 @@ class ContactIK:
         return q
 
     def target(self, name: str) -> TargetPoint:
-        """The target point called ``name`` (a site, or a crease; see :mod:`mjhand.targets`)."""
+        """The target point called ``name`` (a site, or a crease; see
+        :mod:`mjhand.metrics.targets`)."""
         if name not in self._targets:
             self._targets[name] = target_point(self.model, name)
         return self._targets[name]
@@ -342,23 +293,11 @@ class ContactIK:
     def _collision_limit(self, finger: str | None) -> mink.CollisionAvoidanceLimit:
         """Thumb against the rest of the hand, and the moving finger against the others."""
         if finger not in self._limits:
-            self._limits[finger] = self._make_collision_limit(finger)
+            s = self.settings
+            self._limits[finger] = collision_limit(
+                self.model, self._geoms, finger, s.eps, s.detection_distance
+            )
         return self._limits[finger]
-
-    def _make_collision_limit(self, finger: str | None) -> mink.CollisionAvoidanceLimit:
-        s, model = self.settings, self.model
-        names = {k: [model.geom(g).name for g in gs] for k, gs in self._geoms.items()}
-        pairs = [(names["thumb"], [g for k, gs in names.items() if k != "thumb" for g in gs])]
-        if finger:
-            others = [g for k, gs in names.items() if k not in ("thumb", finger) for g in gs]
-            pairs.append((names[finger], others))
-        return mink.CollisionAvoidanceLimit(
-            model,
-            geom_pairs=pairs,
-            gain=0.85,
-            minimum_distance_from_collisions=-(s.eps - 0.1e-3),
-            collision_detection_distance=s.detection_distance,
-        )
 
     def _solve_from(
         self,
@@ -427,22 +366,6 @@ class ContactIK:
     def _min_distance_at(self, q: np.ndarray) -> float:
         """The smallest distance over all collision pairs at pose ``q`` [m]."""
         return self._probe.measure(q)[0]
-
-
-class StepLimit(mink.Limit):
-    """At most ``cap`` [rad] of change per iteration on each of the given DoFs.
-
-    mink's ``VelocityLimit`` with a cap that can change between iterations (the contact IK
-    adapts it to the distance left) without being rebuilt.
-    """
-
-    def __init__(self, model: mujoco.MjModel, dofs: list[int], cap: float = 0.0):
-        self.cap = cap
-        projection = np.eye(model.nv)[dofs]
-        self._G = np.vstack([projection, -projection])
-
-    def compute_qp_inequalities(self, configuration, dt: float) -> mink.Constraint:
-        return mink.Constraint(G=self._G, h=np.full(len(self._G), dt * self.cap))
 
 
 def verify_contact(

@@ -1,7 +1,7 @@
 """The Kapandji test (design-method.md section 5a): can the thumb touch all 16 targets?
 
 For each opposing finger (index, middle, ring, little) and each position on its palmar
-surface (MCP, PIP, DIP, fingertip pad) the contact IK (:mod:`mjhand.ik`) moves the thumb and
+surface (MCP, PIP, DIP, fingertip pad) the contact IK (:mod:`mjhand.metrics.ik`) moves the thumb and
 that finger together until ``thumb_pulp`` is on ``<finger>_<position>_target``. A target
 counts as reached only when a fresh ``mj_forward`` measures the pulp within ``tol`` of it and
 no thumb-vs-finger or thumb-vs-palm geom pair penetrating deeper than ``eps``.
@@ -14,20 +14,22 @@ targets of the 16-target test; 1 and 2 are the sites ``index_middle_lateral_targ
 ``index_distal_lateral_target`` on the thumb side of those phalanges; 10 is the site
 ``palm_crease_target`` on the palmar face (the thumb moves alone). The score is the highest
 position k such that positions 1..k are all reached.
+
+The results (:class:`~mjhand.metrics.kapandji_results.KapandjiResult` and its parts) are in
+:mod:`mjhand.metrics.kapandji_results`.
 """
 
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
 from pathlib import Path
-from typing import NamedTuple
 
 import mujoco
 import numpy as np
 
 from mjhand.errors import MjhandError
 from mjhand.metrics.ik import ContactIK, IKSettings
+from mjhand.metrics.kapandji_results import KapandjiResult, PaperCriterion, TargetResult, ThumbBase
 from mjhand.metrics.targets import target_point
 from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, FINGERS, POSITIONS
 from mjhand.units import deg_from_rad, mm_from_m
@@ -48,179 +50,6 @@ CLINICAL_POSITIONS = (
 
 START_FINGER_DEG = 45.0
 """The given start: the hand at ``home`` with the opposed finger flexed this much [deg]."""
-
-
-class ThumbBase(NamedTuple):
-    x_mm: float
-    y_mm: float
-    z_mm: float
-    theta_deg: float
-
-
-@dataclass(frozen=True)
-class TargetResult:
-    finger: str
-    position: str
-    """``mcp``, ``pip``, ``dip``, ``tip``, or a clinical site name."""
-    reached: bool
-    error_mm: float
-    min_distance_mm: float
-    closest_pair: tuple[str, str]
-    q: np.ndarray
-    """The whole pose [rad], qpos order."""
-    q_thumb_deg: tuple[float, float, float]
-    """cmc_abd, cmc_flex, mcp (the IP follows the MCP)."""
-    q_finger_deg: float
-    """The opposed finger's MCP (PIP and DIP follow)."""
-    iterations: int
-    seconds: float
-    paper: PaperCriterion | None = None
-    """The paper's own criterion at this pose (None for the clinical-only positions)."""
-    joints_deg: dict[str, float] | None = None
-    """The moving chains' joints (thumb, then the opposed finger) [deg]: with a hand whose
-    joints are free (a described human hand) the fields above do not fix the pose."""
-
-    @property
-    def site(self) -> str:
-        """The target's name (a site, or a crease computed by :mod:`mjhand.targets`)."""
-        if self.position.endswith("_target"):
-            return self.position
-        return f"{self.finger}_{self.position}_target"
-
-    def as_dict(self) -> dict:
-        out = {
-            "finger": self.finger,
-            "position": self.position,
-            "reached": self.reached,
-            "error_mm": round(self.error_mm, 4),
-            "min_distance_mm": round(self.min_distance_mm, 4),
-            "closest_pair": list(self.closest_pair),
-            "q_thumb_deg": [round(v, 4) for v in self.q_thumb_deg],
-            "q_finger_deg": round(self.q_finger_deg, 4),
-            "iterations": self.iterations,
-        }
-        if self.paper is not None:
-            out["paper_criterion"] = self.paper.as_dict()
-        if self.joints_deg is not None:
-            out["joints_deg"] = {j: round(v, 4) for j, v in self.joints_deg.items()}
-        return out
-
-
-class PaperCriterion(NamedTuple):
-    """The paper's check (design-method.md 5a): the pulp on the target and the thumb-tip
-    sphere (r_t) at least r_t + r_f - eps from the finger's sphere (r_f) at the target.
-
-    The thumb-tip sphere is the distal end cap's; a finger's is its distal end cap's at the
-    tip, and at a joint the joint's width (the thicker of the links meeting there) around
-    the joint centre. Lengths in [mm].
-    """
-
-    passed: bool
-    sphere_distance_mm: float
-    required_mm: float
-
-    def as_dict(self) -> dict:
-        return {
-            "passed": self.passed,
-            "sphere_distance_mm": round(self.sphere_distance_mm, 4),
-            "required_mm": round(self.required_mm, 4),
-        }
-
-
-@dataclass(frozen=True)
-class KapandjiResult:
-    thumb_base: ThumbBase | None
-    targets: tuple[TargetResult, ...]
-    clinical: tuple[tuple[int, TargetResult], ...]
-    """(Kapandji position, its result) for positions 1..10."""
-    tol_mm: float
-    eps_mm: float
-    seed: int
-
-    @property
-    def reached(self) -> int:
-        return sum(t.reached for t in self.targets)
-
-    @property
-    def paper_reached(self) -> int:
-        """Targets that pass the paper's own (sphere) criterion."""
-        return sum(t.paper is not None and t.paper.passed for t in self.targets)
-
-    @property
-    def passed(self) -> bool:
-        return self.reached == len(self.targets) > 0
-
-    @property
-    def kapandji_score(self) -> int:
-        score = 0
-        for position, result in self.clinical:
-            if not result.reached:
-                break
-            score = position
-        return score
-
-    def as_dict(self) -> dict:
-        base = self.thumb_base
-        return {
-            "thumb_base": None
-            if base is None
-            else {
-                "x_mm": base.x_mm,
-                "y_mm": base.y_mm,
-                "z_mm": base.z_mm,
-                "theta_deg": base.theta_deg,
-            },
-            "tol_mm": self.tol_mm,
-            "eps_mm": self.eps_mm,
-            "seed": self.seed,
-            "targets": [t.as_dict() for t in self.targets],
-            "reached": self.reached,
-            "passed": self.passed,
-            "kapandji_score": self.kapandji_score,
-            "paper_criterion_reached": self.paper_reached,
-            "clinical_positions": [
-                {
-                    "position": p,
-                    "site": r.site,
-                    "reached": r.reached,
-                    "error_mm": round(r.error_mm, 4),
-                    "min_distance_mm": round(r.min_distance_mm, 4),
-                }
-                for p, r in self.clinical
-            ],
-        }
-
-    def table(self) -> str:
-        """The 16-row table a person reads, then the clinical positions."""
-        lines = [
-            f"{'finger':7s} {'target':6s} {'reached':7s} {'error mm':>9s} {'min dist mm':>11s} "
-            f"{'paper':>5s} {'thumb abd/flex/mcp deg':>23s} {'finger deg':>10s} {'iters':>5s}"
-        ]
-        for t in self.targets:
-            thumb = "/".join(f"{v:.1f}" for v in t.q_thumb_deg)
-            paper = "-" if t.paper is None else ("yes" if t.paper.passed else "NO")
-            lines.append(
-                f"{t.finger:7s} {t.position:6s} {'yes' if t.reached else 'NO':7s} "
-                f"{t.error_mm:9.2f} {t.min_distance_mm:11.2f} {paper:>5s} {thumb:>23s} "
-                f"{t.q_finger_deg:10.1f} {t.iterations:5d}"
-            )
-        lines.append(
-            f"reached {self.reached}/{len(self.targets)} (error <= {self.tol_mm:g} mm, "
-            f"min distance >= -{self.eps_mm:g} mm): {'PASSED' if self.passed else 'FAILED'}; "
-            f"paper criterion {self.paper_reached}/{len(self.targets)}"
-        )
-        unreached = [f"{t.site} ({t.error_mm:.2f} mm)" for t in self.targets if not t.reached]
-        if unreached:
-            lines.append("not reached: " + ", ".join(unreached))
-        if self.clinical:
-            cells = [
-                f"{p} {'yes' if r.reached else 'NO'} ({r.error_mm:.2f} mm)"
-                for p, r in self.clinical
-            ]
-            lines.append(
-                f"clinical Kapandji score {self.kapandji_score}/10; positions: " + ", ".join(cells)
-            )
-        return "\n".join(lines)
 
 
 def run_kapandji(
@@ -252,7 +81,7 @@ def run_kapandji(
             result does not depend on the order).
         stop_on_failure: stop at the first target not reached; the result then holds only
             the targets tried (the test is failed either way).
-        seeded: start each target from the nearest sampled pose (:mod:`mjhand.seeds`);
+        seeded: start each target from the nearest sampled pose (:mod:`mjhand.metrics.seeds`);
             False runs the given and random starts only, the reference solver.
         ik: a contact IK of ``model`` with these settings to reuse (its seed tables are
             built once per model); by default a new one.

@@ -14,9 +14,10 @@ thumb's half width around the centre of its distal capsule's end cap; a finger's
 the ball of the larger half width of the two links meeting there around the joint centre,
 and at the tip the ball of the distal half width around the end-cap centre. A ball's swept
 volume is computed exactly on the grid as the dilation, by its radius, of the cells its
-centre visits; the centre is sampled on a regular grid of the joint space
-(``samples`` per actuated DoF, the couplings applied), fine enough that successive centres
-are closer than a cell (a test doubles the sampling and bounds the change in TOI).
+centre visits (:mod:`mjhand.metrics.cells`); the centre is sampled on a regular grid of the
+joint space (``samples`` per actuated DoF, the couplings applied), fine enough that
+successive centres are closer than a cell (a test doubles the sampling and bounds the change
+in TOI).
 
 Balance: v_i = sum_j v_ij per finger, and the relative standard deviation
 sigma / v_bar * 100 over the four fingers. (The paper prints sigma^2 / v_bar * 100, which has
@@ -30,8 +31,8 @@ from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import ndimage
 
+from mjhand.metrics.cells import dilate, dilated_cells, shared_cells, swept_cells
 from mjhand.model.geometry import HandGeometry, rot_z
 from mjhand.model.kinematics import chain_grid, link_frames
 from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, FINGERS, POSITIONS
@@ -72,35 +73,6 @@ class OpposabilityResult:
             "thumb_samples": self.thumb_samples,
             "finger_samples": self.finger_samples,
         }
-
-
-def swept_cells(centres: np.ndarray, radius: float, cell: float) -> np.ndarray:
-    """Cells (integer coordinates, K x 3) within ``radius`` of any of ``centres`` [m].
-
-    The centres' cells are marked on a dense grid; a cell counts when its centre lies within
-    the radius of a marked cell's centre (the grid dilation by a ball of ``radius``).
-    """
-    return dilated_cells(np.floor(centres / cell).astype(np.int64), radius / cell)
-
-
-def dilated_cells(index: np.ndarray, radius_cells: float) -> np.ndarray:
-    """Cells (K x 3) within ``radius_cells`` of any of the marked cells ``index`` (M x 3)."""
-    pad = int(np.ceil(radius_cells)) + 1
-    origin = index.min(axis=0) - pad
-    shape = index.max(axis=0) - origin + pad + 1
-    return np.argwhere(_dilate(index - origin, shape, radius_cells)) + origin
-
-
-def _dilate(marked: np.ndarray, shape, radius_cells: float) -> np.ndarray:
-    """Which cells of a grid of ``shape`` lie within ``radius_cells`` of a ``marked`` cell.
-
-    The exact Euclidean distance transform gives each cell's distance to the nearest marked
-    cell; its square is an integer, recovered exactly by rounding.
-    """
-    grid = np.ones(shape, dtype=bool)
-    grid[marked[:, 0], marked[:, 1], marked[:, 2]] = False
-    squared = np.rint(ndimage.distance_transform_edt(grid) ** 2)
-    return squared <= radius_cells * radius_cells
 
 
 def _centre_points(geometry: HandGeometry, chain_name: str):
@@ -198,7 +170,7 @@ class Opposability:
         origin = index.min(axis=0) - self._pad
         shape = index.max(axis=0) - origin + self._pad + 1
         # One layer of empty cells around the grid: cells outside it are clipped onto it.
-        entry = (origin, np.pad(_dilate(index - origin, shape, self._radius_cells), 1))
+        entry = (origin, np.pad(dilate(index - origin, shape, self._radius_cells), 1))
         with self._lock:
             self._swept_cache[key] = entry
             if len(self._swept_cache) > self._CACHE:
@@ -313,7 +285,8 @@ def model_opposability(
     weights: dict[str, dict[str, float]] | None = None,
 ) -> OpposabilityResult:
     """The TOI of a compiled hand that follows mjhand's names (built, or described by
-    :mod:`mjhand.hand`), by forward kinematics of the model itself (:func:`seeds.body_frames`).
+    :mod:`mjhand.hand`), by forward kinematics of the model itself
+    (:func:`~mjhand.metrics.seeds.body_frames`).
 
     The same balls as :func:`thumb_opposability` (see the module docstring), read from the
     model: the thumb's at its distal end cap (the ``thumb_tip`` site one radius back along
@@ -415,7 +388,7 @@ def model_opposability(
         cells = cells_of(
             finger, points, DEFAULT_FINGER_SAMPLES, COARSE_FINGER_SAMPLES, finger_samples
         )
-        volumes[finger] = {p: _shared(thumb_cells, c) * cell_mm**3 for p, c in cells.items()}
+        volumes[finger] = {p: shared_cells(thumb_cells, c) * cell_mm**3 for p, c in cells.items()}
     lengths = _thumb_lengths(model)
     thumb_length = float(mm_from_m(sum(lengths)))
     weighted = sum(weights[f][p] * v for f, vs in volumes.items() for p, v in vs.items())
@@ -430,14 +403,6 @@ def model_opposability(
         thumb_samples=used["thumb"],
         finger_samples=used["finger"],
     )
-
-
-def _shared(a: np.ndarray, b: np.ndarray) -> int:
-    """How many cells (rows) two cell sets have in common."""
-    lo = np.minimum(a.min(axis=0), b.min(axis=0))
-    span = np.maximum(a.max(axis=0), b.max(axis=0)) - lo + 1
-    strides = np.array([span[1] * span[2], span[2], 1])
-    return len(np.intersect1d((a - lo) @ strides, (b - lo) @ strides, assume_unique=True))
 
 
 def _thumb_lengths(model) -> list[float]:

@@ -1,7 +1,7 @@
 """The hand's geometry in SI units, derived once from a :class:`~mjhand.spec.HandSpec`.
 
-Both the MJCF generator (:mod:`mjhand.model`) and the analytic kinematics
-(:mod:`mjhand.kinematics`) read this description, so the model and the numpy forward
+Both the MJCF generator (:mod:`mjhand.model.mjcf`) and the analytic kinematics
+(:mod:`mjhand.model.kinematics`) read this description, so the model and the numpy forward
 kinematics cannot disagree about where a joint or a site is. Lengths in [m], angles in [rad].
 
 Each finger is a chain of three bodies (proximal, middle, distal) whose hinge sits at the
@@ -236,7 +236,7 @@ def _finger_chain(finger: FingerSpec) -> Chain:
         ranges = tuple(rad_from_deg(np.array(finger.range_deg[k])))
         joints.append((Joint(f"{finger.name}_{joint}", FINGER_AXIS.copy(), ranges),))
     # The MCP target: the palmar surface over the MCP axis. The PIP and DIP targets are the
-    # joints' creases, which move with the flexion: mjhand.targets computes them.
+    # joints' creases, which move with the flexion: mjhand.metrics.targets computes them.
     sites: list[list[Site]] = [[Site(f"{finger.name}_mcp_target", palmar * radii[0])], [], []]
     pad = np.array([lengths[2] - radii[2], 0.0, 0.0])
     sites[2].append(Site(f"{finger.name}_tip_target", pad + palmar * radii[2]))

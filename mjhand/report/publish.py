@@ -46,7 +46,7 @@ def write_report(summary: dict, out_dir: str | Path) -> Path:
     - ``search``: ``None`` or candidates, statuses (status -> count), exact, tol_mm, eps_mm,
       rsd_threshold_percent, best (``None`` or x_mm, y_mm, z_mm, theta_deg, toi, rsd_percent,
       reached), top (rows like best, best first), seconds;
-    - ``kapandji``: :meth:`mjhand.metrics.kapandji.KapandjiResult.as_dict`;
+    - ``kapandji``: :meth:`mjhand.metrics.kapandji_results.KapandjiResult.as_dict`;
     - ``toi``: :meth:`mjhand.metrics.opposability.OpposabilityResult.as_dict`;
     - ``gestures``: a list of :meth:`mjhand.gestures.GestureCheck.as_dict`;
     - ``grasps``: a list of :meth:`mjhand.grasp.GraspResult.as_dict`;

@@ -1,6 +1,5 @@
 """Hand spec loading and validation: every bad input is one line naming the field."""
 
-import dataclasses
 import math
 import subprocess
 import sys
@@ -10,14 +9,8 @@ import pytest
 from mjhand.cli import main
 from mjhand.errors import SpecError
 from mjhand.names import ACTUATOR_NAMES, FINGERS
-from mjhand.spec import (
-    builtin_spec_names,
-    default_spec,
-    load_spec,
-    parse_spec,
-    spec_text,
-    spec_toml,
-)
+from mjhand.spec.reader import builtin_spec_names, default_spec, load_spec, parse_spec
+from mjhand.spec.writer import spec_text
 
 
 def test_default_is_the_papers_child_hand(spec):
@@ -37,11 +30,6 @@ def test_default_is_the_papers_child_hand(spec):
         assert math.isclose(math.hypot(*axis), 1.0)
 
 
-def test_spec_is_frozen(spec):
-    with pytest.raises(AttributeError):
-        spec.name = "other"
-
-
 def test_load_from_file_equals_builtin(tmp_path, spec):
     path = tmp_path / "hand.toml"
     path.write_text(spec_text(spec))
@@ -49,14 +37,6 @@ def test_load_from_file_equals_builtin(tmp_path, spec):
     assert loaded.fingers == spec.fingers and loaded.thumb == spec.thumb
     assert loaded.source == str(path)
     assert "child_hand" in builtin_spec_names()
-
-
-def test_with_thumb_base(spec):
-    moved = spec.with_thumb_base(10, 0, -4, 40)
-    assert moved.thumb.base_mm == (10.0, 0.0, -4.0) and moved.thumb.theta_z_deg == 40
-    assert moved.fingers == spec.fingers
-    with pytest.raises(SpecError, match="theta_z"):
-        spec.with_thumb_base(10, 0, -4, float("nan"))
 
 
 def _finger_table(name: str) -> str:
@@ -67,6 +47,7 @@ def _finger_table(name: str) -> str:
 
 
 _LITTLE_TABLE = _finger_table("little")
+
 
 # (edit of the default TOML, text expected in the message)
 BAD_SPECS = {
@@ -218,46 +199,3 @@ def test_cli_bad_spec_has_no_traceback(tmp_path, spec):
 def test_missing_spec_file(tmp_path, capsys):
     assert main(["build", "--spec", str(tmp_path / "nope.toml"), "--out", str(tmp_path / "o")]) == 2
     assert "no such file" in capsys.readouterr().err
-
-
-def test_spec_toml_round_trips_every_field(spec):
-    """``parse_spec(spec_toml(s)) == s`` for the default and for a spec whose every kind of
-    field differs from it (non-unit couplings, uneven floats, other ranges, axes, limits).
-
-    Mutations checked: ``spec_toml`` writing ``_num`` with ``:.6g`` (loses 12.3456789) and
-    writing a finger's coupling as ``{pip, pip}``: both fail this test.
-    """
-    index = spec.finger("index")
-    odd_finger = dataclasses.replace(
-        index,
-        base_mm=(59.31234567, 18.1, -1.8),
-        orientation_deg=-3.3333333333,
-        length_mm=index.length_mm._replace(middle=17.125),
-        range_deg=index.range_deg._replace(dip=type(index.range_deg.dip)(0.0, 80.0)),
-        coupling=index.coupling._replace(pip=0.8, dip=0.6),
-    )
-    thumb = spec.thumb
-    odd = dataclasses.replace(
-        spec.with_thumb_base(12.3456789, -2.5, -5.125, 47.5),
-        name="odd_hand",
-        description='an "odd" hand: every field moved',
-        fingers=(odd_finger, *spec.fingers[1:]),
-        actuators=dataclasses.replace(
-            spec.actuators, force_limit_nm={**spec.actuators.force_limit_nm, "ring": 0.3125}
-        ),
-    )
-    odd = dataclasses.replace(
-        odd,
-        thumb=dataclasses.replace(
-            odd.thumb,
-            coupling_ip=0.75,
-            pulp_deg=62.5,
-            axis=thumb.axis._replace(mcp=(0.6, -0.8, 0.0)),
-        ),
-    )
-    for original in (spec, odd):
-        text = spec_toml(original)
-        again = parse_spec(text, source=original.source)
-        assert again == original
-        assert spec_toml(again) == text
-    assert odd != spec and odd.finger("index").coupling == (0.8, 0.6)

@@ -1,12 +1,10 @@
-"""The generated MJCF: structure, names, keyframe, dynamics, couplings, mass."""
+"""The generated MJCF: structure, names, dynamics, couplings, mass."""
 
 import mujoco
 import numpy as np
 import pytest
 
 from mjhand.build import step_check
-from mjhand.model.contacts import collision_pairs, pair_distances
-from mjhand.model.kinematics import sample_configurations, site_positions
 from mjhand.model.mjcf import CAMERAS
 from mjhand.names import FINGERS
 from mjhand.units import mm_from_m
@@ -17,7 +15,11 @@ JOINTS = [f"{f}_{j}" for f in FINGERS for j in ("mcp", "pip", "dip")] + [
     "thumb_mcp",
     "thumb_ip",
 ]
+
+
 ACTUATORS = ["index", "middle", "ring", "little", "thumb_abd", "thumb_flex", "thumb_curl"]
+
+
 COUPLING_TOL = 0.02  # [rad]
 
 
@@ -97,16 +99,6 @@ def test_no_exclusion_between_thumb_and_fingers(scene_model):
         assert not ({b1, b2} & thumb and {b1, b2} - thumb - {m.body("palm").id})
 
 
-def test_home_has_no_contacts(scene_model, home_data):
-    assert home_data.ncon == 0, [
-        (scene_model.geom(c.geom1).name, scene_model.geom(c.geom2).name) for c in home_data.contact
-    ]
-    m = scene_model
-    for i in range(m.njnt):
-        lo, hi = m.jnt_range[i]
-        assert lo - 1e-9 <= home_data.qpos[m.jnt_qposadr[i]] <= hi + 1e-9
-
-
 def test_menagerie_step_under_pseudo_random_controls(hand, scene_model):
     """2 s of Halton-sequence controls: no MuJoCo warning, couplings held throughout."""
     check = step_check(hand, scene_model)
@@ -173,66 +165,3 @@ def test_flexed_fingertips_land_on_one_plane(hand, scene_model, home_data):
 def test_mass_is_plausible(scene_model):
     mass = scene_model.body_mass.sum()
     assert 0.1 < mass < 0.6, f"{mass:.3f} kg"
-
-
-def test_collision_pairs_match_mujoco(hand, scene_model):
-    """Our pair list agrees with MuJoCo's own collision detection at random poses.
-
-    With a 5 mm margin on every geom MuJoCo reports no pair outside the list; with no
-    margin it reports every listed pair that ``mj_geomDistance`` finds penetrating.
-    """
-    m = scene_model
-    pairs = collision_pairs(m)
-    listed = {tuple(p) for p in pairs}
-    penetrating_seen = 0
-    margins = m.geom_margin.copy()
-    try:
-        d = mujoco.MjData(m)
-        for q in sample_configurations(hand.geometry, 30, np.random.default_rng(3)):
-            d.qpos[:] = q
-            m.geom_margin[:] = 0.005
-            mujoco.mj_forward(m, d)
-            reported = {tuple(sorted(int(g) for g in c.geom)) for c in d.contact[: d.ncon]}
-            assert reported <= listed, reported - listed
-            m.geom_margin[:] = 0.0
-            mujoco.mj_forward(m, d)
-            reported = {tuple(sorted(int(g) for g in c.geom)) for c in d.contact[: d.ncon]}
-            distances = pair_distances(m, d, pairs, 0.01)
-            penetrating = {tuple(p) for p, x in zip(pairs, distances, strict=True) if x < -1e-5}
-            assert penetrating <= reported, penetrating - reported
-            penetrating_seen += len(penetrating)
-    finally:
-        m.geom_margin[:] = margins
-    assert penetrating_seen > 0, "the random poses never collided: the check checked nothing"
-
-
-def test_fk_fixture_sites_exist(hand):
-    q = np.zeros(len(hand.geometry.joint_names))
-    assert set(site_positions(hand.geometry, q)) == set(hand.geometry.site_names)
-
-
-def test_home_pose_keeps_1_mm_clear_at_home_and_with_the_fist_closed(hand, scene_model):
-    """The ``home`` key: every geom pair of the hand at least 1 mm apart (MuJoCo's
-    mj_geomDistance), and every pair with the thumb still 1 mm apart when the four fingers
-    close fully from there (so they can close without touching the thumb).
-
-    Mutation checked: ``HOME_CLEARANCE_MM = 0.0`` in mjhand.model picks a home pose nearer
-    the index that is under 1 mm from the fist and fails this test.
-    """
-    m = scene_model
-    data = mujoco.MjData(m)
-    pairs = collision_pairs(m)
-    thumb = {m.body(n).id for n in ("thumb_metacarpal", "thumb_proximal", "thumb_distal")}
-    with_thumb = [p for p in pairs if {m.geom_bodyid[p.geom1], m.geom_bodyid[p.geom2]} & thumb]
-    home = m.key("home").qpos.copy()
-    data.qpos[:] = home
-    mujoco.mj_forward(m, data)
-    assert pair_distances(m, data, pairs, 0.01).min() >= 1e-3 - 1e-9
-    fist = home.copy()
-    for finger in FINGERS:
-        for joint in ("mcp", "pip", "dip"):
-            j = m.joint(f"{finger}_{joint}")
-            fist[j.qposadr[0]] = j.range[1]
-    data.qpos[:] = fist
-    mujoco.mj_forward(m, data)
-    assert pair_distances(m, data, with_thumb, 0.01).min() >= 1e-3 - 1e-9

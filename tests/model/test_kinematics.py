@@ -1,11 +1,21 @@
-"""Analytic forward kinematics against MuJoCo, and the configuration sampler."""
+"""Analytic forward kinematics against MuJoCo, the configuration sampler, and the joint-space
+grid of a chain."""
 
 import mujoco
 import numpy as np
 
-from mjhand.model.kinematics import expand_actuated, sample_configurations, site_positions
+from mjhand.model.kinematics import (
+    chain_grid,
+    expand_actuated,
+    grid_points,
+    link_frames,
+    sample_configurations,
+    site_positions,
+)
 
 N_CONFIGS = 200
+
+
 FK_TOL = 1e-6  # [m]
 
 
@@ -64,3 +74,23 @@ def test_expand_actuated_applies_couplings(hand):
     assert np.isclose(q[names.index("ring_dip")], np.radians(30))
     assert np.isclose(q[names.index("thumb_ip")], np.radians(70))
     assert np.isclose(q[names.index("thumb_cmc_flex")], np.radians(60))
+
+
+def test_fk_fixture_sites_exist(hand):
+    q = np.zeros(len(hand.geometry.joint_names))
+    assert set(site_positions(hand.geometry, q)) == set(hand.geometry.site_names)
+
+
+def test_grid_points_equal_the_full_forward_kinematics(hand):
+    """The product FK of the screen equals link_frames over the whole grid.
+
+    Mutation checked: combining the two parts in the wrong order (``abi`` as ``bai``) fails.
+    """
+    geometry = hand.geometry
+    thumb = geometry.chain("thumb").in_base_frame()
+    link, pulp = thumb.site("thumb_pulp")
+    points, samples = grid_points(geometry, thumb, np.radians(7.0), link, pulp)
+    q, expected_samples = chain_grid(geometry, thumb, np.radians(7.0))
+    rot, pos = link_frames(thumb, q)[link]
+    np.testing.assert_allclose(points, pos + rot @ pulp, atol=1e-15)
+    np.testing.assert_array_equal(samples, expected_samples)

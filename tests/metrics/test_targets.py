@@ -4,7 +4,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjhand.metrics.ik import ContactTask
+from mjhand.metrics.ik_tasks import ContactTask
 from mjhand.metrics.targets import crease_offset, crease_point, target_point
 
 from conftest import assert_jacobian_matches_finite_differences

@@ -1,25 +1,15 @@
-"""Hand specification: the proportions a designer gives mjhand, in the paper's units.
-
-A spec is a TOML file (see ``mjhand/specs/child_hand.toml``, the built-in default) that
-:func:`load_spec` reads into a frozen :class:`HandSpec`. Lengths are in [mm], angles in
-[deg], densities in [kg/m^3], masses in [g], torques in [N m]; :mod:`mjhand.units` turns them
-into SI where the model is built. Every validation error is a :class:`SpecError` whose one-line
-message names the file, the field path, the value and what is accepted.
-"""
+"""Reading specs: the TOML reader :class:`SpecReader` (on :class:`mjhand.config.Reader`), and
+the specs it loads: from a file, from text, shipped inside the package, the default."""
 
 from __future__ import annotations
 
-import dataclasses
-import json
 import math
-from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import Any
 
 from mjhand import data as shipped
 from mjhand.config import Reader, join, read_text
-from mjhand.errors import MjhandError, SpecError
+from mjhand.errors import SpecError
 from mjhand.names import (
     ACTUATOR_NAMES,
     FINGER_JOINTS,
@@ -28,203 +18,28 @@ from mjhand.names import (
     THUMB_JOINTS,
     THUMB_LINKS,
 )
+from mjhand.spec.types import (
+    MAX_LENGTH_MM,
+    ActuatorSpec,
+    FingerCoupling,
+    FingerLinks,
+    FingerRanges,
+    FingerSpec,
+    HandSpec,
+    JointSpec,
+    MaterialSpec,
+    PalmSpec,
+    Range,
+    ThumbAxes,
+    ThumbLinks,
+    ThumbRanges,
+    ThumbSpec,
+)
 
 DEFAULT_SPEC = "child_hand"
 
-# Sanity bounds: they catch unit slips (metres typed as millimetres) and typos, not designs.
-_MAX_LENGTH_MM = 1000.0
+# A sanity bound like MAX_LENGTH_MM: it catches unit slips and typos, not designs.
 _MAX_DENSITY = 25000.0
-
-
-class Range(NamedTuple):
-    """A closed joint range in [deg]."""
-
-    lo: float
-    hi: float
-
-
-class FingerLinks(NamedTuple):
-    proximal: float
-    middle: float
-    distal: float
-
-
-class FingerRanges(NamedTuple):
-    mcp: Range
-    pip: Range
-    dip: Range
-
-
-class FingerCoupling(NamedTuple):
-    """Transmission ratios: q_pip = pip * q_mcp, q_dip = dip * q_mcp."""
-
-    pip: float
-    dip: float
-
-
-class ThumbLinks(NamedTuple):
-    metacarpal: float
-    proximal: float
-    distal: float
-
-
-class ThumbRanges(NamedTuple):
-    cmc_abd: Range
-    cmc_flex: Range
-    mcp: Range
-    ip: Range
-
-
-class ThumbAxes(NamedTuple):
-    """Unit joint axes in the thumb base frame at the zero pose."""
-
-    cmc_abd: tuple[float, float, float]
-    cmc_flex: tuple[float, float, float]
-    mcp: tuple[float, float, float]
-    ip: tuple[float, float, float]
-
-
-@dataclass(frozen=True)
-class FingerSpec:
-    """One finger: 3 parallel hinges (MCP, PIP, DIP) coupled to the MCP.
-
-    Attributes:
-        name: one of ``index, middle, ring, little``.
-        base_mm: MCP joint position in the hand frame [mm].
-        orientation_deg: rotation of the finger base about the hand z axis [deg].
-        length_mm: link lengths joint to joint; the distal one joint to fingertip [mm].
-        width_mm: link widths, the diameters of their collision capsules [mm].
-        range_deg: joint ranges [deg].
-        coupling: PIP and DIP transmission ratios to the MCP.
-    """
-
-    name: str
-    base_mm: tuple[float, float, float]
-    orientation_deg: float
-    length_mm: FingerLinks
-    width_mm: FingerLinks
-    range_deg: FingerRanges
-    coupling: FingerCoupling
-
-
-@dataclass(frozen=True)
-class ThumbSpec:
-    """The thumb: 4 joints, 3 DoFs (CMC abduction and flexion, MCP with the IP coupled).
-
-    Attributes:
-        base_mm: CMC joint position in the hand frame [mm].
-        theta_z_deg: rotation of the thumb base about the hand z axis [deg].
-        length_mm: metacarpal, proximal and distal lengths (distal: joint to tip) [mm].
-        width_mm: link widths [mm].
-        range_deg: joint ranges [deg].
-        coupling_ip: IP transmission ratio to the MCP (through a tendon).
-        axis: joint axes in the thumb base frame at the zero pose (unit vectors).
-        pulp_deg: where the thumb's contact point (its pulp) sits on the distal end cap:
-            the angle from the cap's palmar side toward the tip [deg] (0: the middle of the
-            pad's side, 90: the very tip).
-    """
-
-    base_mm: tuple[float, float, float]
-    theta_z_deg: float
-    length_mm: ThumbLinks
-    width_mm: ThumbLinks
-    range_deg: ThumbRanges
-    coupling_ip: float
-    axis: ThumbAxes
-    pulp_deg: float
-
-
-@dataclass(frozen=True)
-class PalmSpec:
-    """Palm shape.
-
-    Attributes:
-        clearance_mm: gap between the palmar face and the plane where the fully flexed
-            fingertips land [mm].
-        dorsal_mm: height of the dorsal face above the finger base plane z = 0 [mm].
-    """
-
-    clearance_mm: float
-    dorsal_mm: float
-
-
-@dataclass(frozen=True)
-class MaterialSpec:
-    """Densities [kg/m^3] and lumped masses [g]."""
-
-    link_density_kg_m3: float
-    palm_density_kg_m3: float
-    electronics_mass_g: float
-
-
-@dataclass(frozen=True)
-class ActuatorSpec:
-    """Motors: one per DoF, carried in the palm.
-
-    Attributes:
-        mass_g: mass of one motor [g].
-        force_limit_nm: torque limit per actuator [N m], keyed by actuator name.
-        kp_nm_per_rad: position servo stiffness [N m / rad].
-    """
-
-    mass_g: float
-    force_limit_nm: Mapping[str, float]
-    kp_nm_per_rad: float
-
-
-@dataclass(frozen=True)
-class JointSpec:
-    """Joint dynamics shared by all 16 hinges."""
-
-    armature_kg_m2: float
-    damping_nms_per_rad: float
-
-
-@dataclass(frozen=True)
-class HandSpec:
-    """A whole hand. ``source`` says where it was read from (a path or the built-in name)."""
-
-    name: str
-    description: str
-    fingers: tuple[FingerSpec, ...]
-    thumb: ThumbSpec
-    palm: PalmSpec
-    materials: MaterialSpec
-    actuators: ActuatorSpec
-    joints: JointSpec
-    source: str
-
-    def finger(self, name: str) -> FingerSpec:
-        """The finger called ``name``."""
-        for finger in self.fingers:
-            if finger.name == name:
-                return finger
-        raise SpecError(f"finger {name!r} does not exist; accepted: {', '.join(FINGERS)}")
-
-    def with_thumb_base(
-        self, x_mm: float, y_mm: float, z_mm: float, theta_z_deg: float
-    ) -> HandSpec:
-        """The same hand with another thumb base [mm] and orientation [deg]."""
-        values = {"x": x_mm, "y": y_mm, "z": z_mm, "theta_z": theta_z_deg}
-        for key, value in values.items():
-            if not (isinstance(value, int | float) and math.isfinite(value)):
-                raise SpecError(f"thumb base {key} = {value!r}: expected a finite number")
-        if abs(theta_z_deg) > 180.0:
-            raise SpecError(f"thumb base theta_z = {theta_z_deg!r}: accepted -180..180 deg")
-        for key in ("x", "y", "z"):
-            if abs(values[key]) > _MAX_LENGTH_MM:
-                raise SpecError(
-                    f"thumb base {key} = {values[key]!r}: accepted -{_MAX_LENGTH_MM:g}.."
-                    f"{_MAX_LENGTH_MM:g} mm"
-                )
-        thumb = dataclasses.replace(
-            self.thumb, base_mm=(float(x_mm), float(y_mm), float(z_mm)), theta_z_deg=theta_z_deg
-        )
-        return dataclasses.replace(self, thumb=thumb)
-
-
-# --------------------------------------------------------------------------------------
-# Loading
 
 
 def default_spec() -> HandSpec:
@@ -244,93 +59,6 @@ def builtin_spec(name: str) -> HandSpec:
 def builtin_spec_names() -> list[str]:
     """Names of the specs shipped inside the package."""
     return shipped.names("specs")
-
-
-def spec_text(spec: HandSpec) -> str:
-    """TOML that reads back to ``spec``: the text it was read from (comments and all) when
-    it is still that file's spec, else :func:`spec_toml` (e.g. after ``with_thumb_base``)."""
-    try:
-        if spec.source.endswith(" (built-in)"):
-            name = spec.source[: -len(" (built-in)")]
-            text = shipped.read("specs", name)
-        else:
-            text = Path(spec.source).read_text(encoding="utf-8")
-        if parse_spec(text, spec.source) == spec:
-            return text
-    except (OSError, MjhandError):
-        pass
-    return spec_toml(spec, [f"Derived from {spec.source}."])
-
-
-def _num(value: float) -> str:
-    value = float(value)
-    if value == int(value) and abs(value) < 1e15:
-        return f"{value:.1f}"
-    return repr(value)
-
-
-def _str(value: str) -> str:
-    return json.dumps(value, ensure_ascii=False)
-
-
-def _inline(table: Mapping[str, Any]) -> str:
-    items = []
-    for key, value in table.items():
-        if isinstance(value, tuple | list):
-            items.append(f"{key} = [{', '.join(_num(v) for v in value)}]")
-        else:
-            items.append(f"{key} = {_num(value)}")
-    return "{ " + ", ".join(items) + " }"
-
-
-def spec_toml(spec: HandSpec, comments: Sequence[str] = ()) -> str:
-    """A spec file ``parse_spec`` reads back to ``spec``."""
-    out = [f"# {line}".rstrip() for line in comments]
-    out += ["", f"name = {_str(spec.name)}", f"description = {_str(spec.description)}", ""]
-    for f in spec.fingers:
-        out += [
-            "[[fingers]]",
-            f"name = {_str(f.name)}",
-            f"base_mm = [{', '.join(_num(v) for v in f.base_mm)}]",
-            f"orientation_deg = {_num(f.orientation_deg)}",
-            f"length_mm = {_inline(f.length_mm._asdict())}",
-            f"width_mm = {_inline(f.width_mm._asdict())}",
-            f"range_deg = {_inline({j: tuple(r) for j, r in f.range_deg._asdict().items()})}",
-            f"coupling = {_inline(f.coupling._asdict())}",
-            "",
-        ]
-    t = spec.thumb
-    out += [
-        "[thumb]",
-        f"base_mm = [{', '.join(_num(v) for v in t.base_mm)}]",
-        f"theta_z_deg = {_num(t.theta_z_deg)}",
-        f"length_mm = {_inline(dict(zip(THUMB_LINKS, t.length_mm, strict=True)))}",
-        f"width_mm = {_inline(dict(zip(THUMB_LINKS, t.width_mm, strict=True)))}",
-        "range_deg = "
-        + _inline({j: tuple(r) for j, r in zip(THUMB_JOINTS, t.range_deg, strict=True)}),
-        f"coupling = {_inline({'ip': t.coupling_ip})}",
-        f"axis = {_inline(dict(zip(THUMB_JOINTS, t.axis, strict=True)))}",
-        f"pulp_deg = {_num(t.pulp_deg)}",
-        "",
-        "[palm]",
-        f"clearance_mm = {_num(spec.palm.clearance_mm)}",
-        f"dorsal_mm = {_num(spec.palm.dorsal_mm)}",
-        "",
-        "[materials]",
-        f"link_density_kg_m3 = {_num(spec.materials.link_density_kg_m3)}",
-        f"palm_density_kg_m3 = {_num(spec.materials.palm_density_kg_m3)}",
-        f"electronics_mass_g = {_num(spec.materials.electronics_mass_g)}",
-        "",
-        "[actuators]",
-        f"mass_g = {_num(spec.actuators.mass_g)}",
-        f"force_limit_nm = {_inline(dict(spec.actuators.force_limit_nm))}",
-        f"kp_nm_per_rad = {_num(spec.actuators.kp_nm_per_rad)}",
-        "",
-        "[joints]",
-        f"armature_kg_m2 = {_num(spec.joints.armature_kg_m2)}",
-        f"damping_nms_per_rad = {_num(spec.joints.damping_nms_per_rad)}",
-    ]
-    return "\n".join(out) + "\n"
 
 
 def load_spec(path: str | Path) -> HandSpec:
@@ -359,7 +87,7 @@ class SpecReader(Reader):
     def links(self, value: Any, path: str, names: tuple, what: str) -> tuple[float, ...]:
         table = self.table(value, path, names)
         return tuple(
-            self.number(table[n], join(path, n), 0.0, _MAX_LENGTH_MM, lo_open=True, unit=what)
+            self.number(table[n], join(path, n), 0.0, MAX_LENGTH_MM, lo_open=True, unit=what)
             for n in names
         )
 
@@ -425,7 +153,7 @@ class SpecReader(Reader):
         )
         return FingerSpec(
             name=name,
-            base_mm=self.vector(table["base_mm"], f"{path}.base_mm", 3, _MAX_LENGTH_MM, "mm"),
+            base_mm=self.vector(table["base_mm"], f"{path}.base_mm", 3, MAX_LENGTH_MM, "mm"),
             orientation_deg=self.number(
                 table["orientation_deg"], f"{path}.orientation_deg", -90.0, 90.0, unit="deg"
             ),
@@ -472,7 +200,7 @@ class SpecReader(Reader):
         axis_table = self.table(table["axis"], "thumb.axis", THUMB_JOINTS)
         axes = ThumbAxes(*(self.axis(axis_table[j], f"thumb.axis.{j}", j) for j in THUMB_JOINTS))
         return ThumbSpec(
-            base_mm=self.vector(table["base_mm"], "thumb.base_mm", 3, _MAX_LENGTH_MM, "mm"),
+            base_mm=self.vector(table["base_mm"], "thumb.base_mm", 3, MAX_LENGTH_MM, "mm"),
             theta_z_deg=self.number(
                 table["theta_z_deg"], "thumb.theta_z_deg", -180.0, 180.0, unit="deg"
             ),
@@ -513,23 +241,15 @@ class SpecReader(Reader):
     def materials(self, value: Any) -> MaterialSpec:
         keys = ("link_density_kg_m3", "palm_density_kg_m3", "electronics_mass_g")
         table = self.table(value, "materials", keys)
+
+        def density(key: str) -> float:
+            return self.number(
+                table[key], f"materials.{key}", 0.0, _MAX_DENSITY, lo_open=True, unit="kg/m^3"
+            )
+
         return MaterialSpec(
-            link_density_kg_m3=self.number(
-                table[keys[0]],
-                f"materials.{keys[0]}",
-                0.0,
-                _MAX_DENSITY,
-                lo_open=True,
-                unit="kg/m^3",
-            ),
-            palm_density_kg_m3=self.number(
-                table[keys[1]],
-                f"materials.{keys[1]}",
-                0.0,
-                _MAX_DENSITY,
-                lo_open=True,
-                unit="kg/m^3",
-            ),
+            link_density_kg_m3=density(keys[0]),
+            palm_density_kg_m3=density(keys[1]),
             electronics_mass_g=self.number(
                 table[keys[2]], f"materials.{keys[2]}", 0.0, 10000.0, unit="g"
             ),

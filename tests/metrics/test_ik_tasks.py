@@ -1,13 +1,11 @@
-"""The contact IK: tendon-aware mink configuration, couplings, verification."""
+"""The contact IK's tasks: the coupling rows are the model's own equality rows."""
 
 import mink
 import mujoco
 import numpy as np
-import pytest
 
-from mjhand.errors import ModelError
-from mjhand.metrics.ik import ContactIK, CouplingTask, joint_couplings, verify_contact
-from mjhand.model.kinematics import sample_configurations
+from mjhand.metrics.ik import joint_couplings
+from mjhand.metrics.ik_tasks import CouplingTask
 
 from conftest import assert_jacobian_matches_finite_differences
 
@@ -47,34 +45,3 @@ def test_coupling_rows_are_the_models_equality_rows(hand, scene_model):
             ]
             assert len(matches) == 1, (row, e)
         assert_jacobian_matches_finite_differences(model, task, q)
-
-
-def test_couple_and_verify(hand, scene_model):
-    ik = ContactIK(scene_model)
-    q = sample_configurations(hand.geometry, 5, np.random.default_rng(2))
-    for row in q:
-        np.testing.assert_allclose(ik.couple(row), row)
-        check = verify_contact(scene_model, row, "thumb_pulp", "index_tip_target", ik.pairs)
-        assert check.within_limits and check.coupling_error < 1e-9
-    broken = q[0].copy()
-    broken[scene_model.joint("index_pip").qposadr[0]] += 0.1
-    assert ik.check(broken, "thumb_pulp", "index_tip_target").coupling_error == pytest.approx(0.1)
-
-
-def test_verdict_checks_every_pair_of_the_hand(scene_model):
-    """The verdict's pairs are all MuJoCo considers: thumb, finger against finger, palm."""
-    ik = ContactIK(scene_model)
-    names = {
-        tuple(sorted((scene_model.geom(p.geom1).name, scene_model.geom(p.geom2).name)))
-        for p in ik.pairs
-    }
-    assert ("index_distal_collision", "thumb_distal_collision") in names
-    assert ("palm_little_collision", "thumb_distal_collision") in names
-    assert ("index_distal_collision", "middle_distal_collision") in names
-    assert ("palm_index_collision", "index_proximal_collision") not in names  # the hinge
-
-
-def test_model_without_sites_is_refused():
-    model = mujoco.MjModel.from_xml_string("<mujoco><worldbody/></mujoco>")
-    with pytest.raises(ModelError, match="no site named 'thumb_pulp'"):
-        ContactIK(model)

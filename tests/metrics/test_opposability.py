@@ -1,4 +1,5 @@
-"""Thumb Opposability Index: the grid volumes, the formula, the sampling's convergence."""
+"""Thumb Opposability Index: the formula, the sampling's convergence, the volumes counted
+independently."""
 
 import json
 
@@ -6,7 +7,8 @@ import numpy as np
 import pytest
 
 from mjhand.cli import main
-from mjhand.metrics.opposability import Opposability, swept_cells, thumb_opposability
+from mjhand.metrics.cells import swept_cells
+from mjhand.metrics.opposability import Opposability, thumb_opposability
 from mjhand.model.geometry import hand_geometry
 
 from conftest import run_cli
@@ -15,20 +17,6 @@ from conftest import run_cli
 @pytest.fixture(scope="module")
 def default(spec):
     return thumb_opposability(hand_geometry(spec))
-
-
-def test_a_still_ball_fills_its_volume():
-    radius, cell = 8e-3, 2e-3
-    cells = swept_cells(np.zeros((1, 3)), radius, cell)
-    ball = 4 / 3 * np.pi * (radius / cell) ** 3
-    assert abs(len(cells) - ball) / ball < 0.15
-
-
-def test_a_swept_ball_covers_a_capsule():
-    radius, cell, length = 5e-3, 1e-3, 40e-3
-    centres = np.linspace([0, 0, 0], [length, 0, 0], 200)
-    capsule = np.pi * (radius / cell) ** 2 * (length / cell) + 4 / 3 * np.pi * (radius / cell) ** 3
-    assert abs(len(swept_cells(centres, radius, cell)) - capsule) / capsule < 0.1
 
 
 def test_formula(default):

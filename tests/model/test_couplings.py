@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 
 from mjhand.build import step_check
-from mjhand.metrics.ik import ContactIK, CouplingTask, joint_couplings
+from mjhand.metrics.ik import ContactIK, joint_couplings
+from mjhand.metrics.ik_tasks import CouplingTask
 from mjhand.metrics.kapandji import run_kapandji
 from mjhand.model.kinematics import sample_configurations, site_positions
 from mjhand.model.mjcf import build_model
@@ -55,7 +56,7 @@ def test_the_mjcf_holds_each_ratio_on_the_right_joints(coupled):
     the thumb tendon: coef 1.2 on thumb_mcp and -1 on thumb_ip, held at zero length.
 
     Mutations checked: ``polycoef=[0.0, 1.0, ...]`` (ratio dropped) and joint1/joint2
-    swapped in ``mjhand.model``, and ``coef=-coupling.ratio`` on the tendon's leader: each
+    swapped in ``mjhand.model.mjcf``, and ``coef=-coupling.ratio`` on the tendon's leader: each
     fails this test.
     """
     _, m = coupled

@@ -1,0 +1,150 @@
+"""The ``home`` pose of a hand: the search of the thumb's joint space for the collision-free
+pose beside the index that :func:`mjhand.model.mjcf.build_model` writes as the ``home``
+keyframe (:func:`home_configuration`), and a compiled model's thumb moved to another base
+with its home pose (:func:`move_thumb_base`, :func:`thumb_probe`), as the thumb-base search
+does without rebuilding the model.
+"""
+
+from __future__ import annotations
+
+import mujoco
+import numpy as np
+
+from mjhand.errors import ModelError
+from mjhand.model.contacts import DistanceProbe, collision_pairs, pair_distances
+from mjhand.model.geometry import HandGeometry
+from mjhand.model.kinematics import chain_grid, expand_actuated, link_frames
+from mjhand.units import m_from_mm, rad_from_deg
+
+HOME_STEP_DEG = 10.0
+"""Grid step of the home pose search over the thumb's three DoFs [deg]."""
+HOME_CLEARANCE_MM = 1.0
+_HOME_OFFSET_MM = 5.0
+"""How far beside the index's radial surface the home pose aims the pulp [mm]."""
+
+
+def home_configuration(
+    geometry: HandGeometry, model: mujoco.MjModel, probe: DistanceProbe | None = None
+) -> np.ndarray:
+    """Actuated joint angles of the ``home`` pose [rad], on the compiled hand (or scene).
+
+    Fingers extended (0 deg). The thumb as near as it can be to resting beside the index,
+    its pad toward the index's radial side, while at least 1 mm from every other geom both
+    at home and with the four fingers fully flexed (so from home every finger can close
+    without touching it). Found by a search of the thumb's joint space, whatever its axes:
+    on a grid of its three DoFs, configurations are ranked by how far the pulp is from a
+    point 5 mm beside the middle of the index's proximal phalanx plus how far the pad turns
+    away from that point, and the best one MuJoCo finds clear is kept. A thumb base where no
+    configuration clears the fist has no home pose (:class:`ModelError`): that hand cannot
+    close its fingers whatever its thumb does, and the thumb-base search fails the base.
+    Only the hand's geoms count (a scene's floor does not). ``probe``: a
+    :func:`thumb_probe` of this model, kept to save making one.
+    """
+    data = mujoco.MjData(model)
+    thumb = geometry.chain("thumb")
+    pairs, in_thumb = _hand_pairs(geometry, model)
+    probe = probe or thumb_probe(geometry, model)
+    names = [a.name for a in geometry.actuators]
+    thumb_dofs = [names.index(n) for n in ("thumb_abd", "thumb_flex", "thumb_curl")]
+    fingers = [names.index(f.name) for f in geometry.spec.fingers]
+    margin = probe.distmax
+    home = np.array([a.range[0] for a in geometry.actuators])
+    fist = home.copy()
+    fist[fingers] = [geometry.actuators[i].range[1] for i in fingers]
+    # The pairs without the thumb do not depend on it: check them once, at home.
+    data.qpos[:] = expand_actuated(geometry, home)[0]
+    mujoco.mj_kinematics(model, data)
+    others = [p for p in pairs if in_thumb[p.geom1] == in_thumb[p.geom2]]
+    fingers_clear = not others or pair_distances(model, data, others, margin).min() >= margin
+    q_thumb, _ = chain_grid(geometry, thumb, rad_from_deg(HOME_STEP_DEG))
+    joints = [j.name for j in thumb.joints]
+    leaders = [joints.index(joint) for joint in _actuated_joints(geometry)]
+    order = np.argsort(_home_cost(geometry, q_thumb), kind="stable") if fingers_clear else []
+    poses = {}
+    for name, u in (("fist", fist), ("home", home)):
+        batch = np.repeat(u[None], len(order), axis=0)
+        batch[:, thumb_dofs] = q_thumb[order][:, leaders]
+        poses[name] = (batch, expand_actuated(geometry, batch))
+    # The fist rules out most configurations: check it first.
+    for k in range(len(order)):
+        if all(probe.measure(poses[n][1][k])[0] >= margin for n in ("fist", "home")):
+            return poses["home"][0][k].copy()
+    base = ", ".join(f"{v:g}" for v in geometry.spec.thumb.base_mm)
+    raise ModelError(
+        f"hand {geometry.spec.name!r}: no home pose with the thumb base ({base}) mm, "
+        f"{geometry.spec.thumb.theta_z_deg:g} deg: at every thumb configuration (a "
+        f"{HOME_STEP_DEG:g} deg grid) the thumb comes within 1 mm of the palm or a finger, or "
+        "the fingers of each other"
+    )
+
+
+def _hand_pairs(geometry: HandGeometry, model: mujoco.MjModel):
+    """The collision pairs of the hand's own geoms, and per geom whether it is the thumb's."""
+    thumb_bodies = {model.body(link.body).id for link in geometry.chain("thumb").links}
+    hand = {g for g in range(model.ngeom) if model.geom_bodyid[g] != 0}
+    pairs = [p for p in collision_pairs(model) if p.geom1 in hand and p.geom2 in hand]
+    return pairs, [bool(model.geom_bodyid[g] in thumb_bodies) for g in range(model.ngeom)]
+
+
+def thumb_probe(geometry: HandGeometry, model: mujoco.MjModel) -> DistanceProbe:
+    """Distances between the thumb's geoms and the rest of the hand, within the home
+    clearance (:data:`HOME_CLEARANCE_MM`)."""
+    pairs, in_thumb = _hand_pairs(geometry, model)
+    colliding = sorted({g for p in pairs for g in p})
+    return DistanceProbe(
+        model,
+        m_from_mm(HOME_CLEARANCE_MM),
+        between=([g for g in colliding if in_thumb[g]], [g for g in colliding if not in_thumb[g]]),
+    )
+
+
+def move_thumb_base(
+    model: mujoco.MjModel, geometry: HandGeometry, probe: DistanceProbe | None = None
+) -> None:
+    """Put a compiled hand's (or scene's) thumb on ``geometry``'s base, and its home pose.
+
+    Sets the thumb root body's position and orientation and the ``home`` keyframe, as
+    :func:`~mjhand.model.mjcf.build_model` of that spec would compile them (a test compares
+    the two); nothing else of the model depends on the thumb base except quantities MuJoCo
+    derives at compile time for dynamics (``dof_invweight0``, ``actuator_acc0``...), which
+    kinematics, contacts and the contact IK do not read. Raises :class:`ModelError` (no home
+    pose) like :func:`~mjhand.model.mjcf.build_model`, with the model's thumb already moved.
+    ``probe``: a :func:`thumb_probe` of this model, moved with it.
+    """
+    link = geometry.chain("thumb").links[0]
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, link.rot.flatten())
+    for m in (model,) if probe is None else (model, probe.model):
+        body = m.body(link.body)
+        body.pos[:] = link.pos
+        body.quat[:] = quat
+    home = home_configuration(geometry, model, probe)
+    key = model.key("home")
+    key.qpos[:] = expand_actuated(geometry, home)[0]
+    key.ctrl[:] = home
+
+
+def _actuated_joints(geometry: HandGeometry) -> list[str]:
+    """The thumb joints its three actuators drive, in actuator order."""
+    by_name = {a.name: a.joint for a in geometry.actuators}
+    return [by_name[n] for n in ("thumb_abd", "thumb_flex", "thumb_curl")]
+
+
+def _home_cost(geometry: HandGeometry, q_thumb: np.ndarray) -> np.ndarray:
+    """Per thumb configuration: pulp-to-goal distance [m] plus 10 mm per unit of pad turn."""
+    thumb, index = geometry.chain("thumb"), geometry.chain("index")
+    k, pulp = thumb.site("thumb_pulp")
+    distal = thumb.links[k]
+    cap = np.array([distal.capsule_end, 0.0, 0.0])
+    rot, pos = link_frames(thumb, q_thumb)[k]
+    p_pulp = pos + rot @ pulp
+    n_pulp = rot @ ((pulp - cap) / np.linalg.norm(pulp - cap))
+    proximal = index.links[0]
+    side = np.array([0.0, 1.0, 0.0])  # radial, toward the thumb, in the finger frame
+    local = proximal.length / 2 * np.array([1.0, 0.0, 0.0])
+    local = local + (proximal.radius + m_from_mm(_HOME_OFFSET_MM)) * side
+    goal = proximal.pos + proximal.rot @ local
+    to_goal = goal - p_pulp
+    distance = np.linalg.norm(to_goal, axis=1)
+    facing = np.einsum("ni,ni->n", n_pulp, to_goal) / np.maximum(distance, 1e-9)
+    return distance + m_from_mm(10.0) * (1.0 - facing)
