@@ -22,8 +22,8 @@ theta_deg = { min = 45.0, max = 45.0, step = 5.0 }
 
 
 def _options(lines):
-    # The grasps' torque bisections and the videos are tested in test_grasp and
-    # test_gestures; here they would only cost time.
+    # The grasps' torque bisections and the videos are tested in tests/grasp/ and
+    # tests/gestures/; here they would only cost time.
     return DesignOptions(
         space=parse_space(TINY),
         budget=2,

@@ -1,47 +1,24 @@
-"""Every gesture file is reachable, kinematically and through the actuators; bad files fail."""
+"""Every gesture file is reachable, kinematically and through the actuators; the counting
+gestures mean what they say, read from the simulated hand, not from their files; and
+``gesture check`` exits 1 on an unreachable gesture."""
 
-import imageio.v3 as iio
+import json
+
 import mujoco
 import numpy as np
 import pytest
 
 from mjhand.cli import main
-from mjhand.gestures.library import (
-    Gesture,
-    GestureError,
-    GestureSolver,
-    gesture_dir,
-    load_gesture,
-    load_library,
-    play_sequence,
-)
-from mjhand.render import write_video
+from mjhand.gestures.library import Gesture, gesture_dir, load_gesture, load_library
+from mjhand.gestures.solver import GestureSolver
+from mjhand.names import FINGERS
 
-from conftest import REPO, assert_no_drift, run_cli
+import gesture_fixtures
+from gesture_fixtures import GESTURE_FILES
 
-GESTURE_FILES = sorted((REPO / "gestures").glob("*.toml"))
-REQUIRED = (
-    {"pointing", "thumb_up", "ok"}
-    | {f"count_eu_{i}" for i in range(1, 6)}
-    | {f"count_cn_{i}" for i in range(1, 11)}
-)
-
-
-@pytest.fixture(scope="module")
-def solver(scene_model):
-    return GestureSolver(scene_model)
-
-
-@pytest.fixture(scope="module")
-def library(scene_model):
-    return load_library(scene_model)
-
-
-def test_library_is_complete(library):
-    gestures, sequences = library
-    assert REQUIRED <= set(gestures)
-    assert {"count_eu", "count_cn", "greeting"} <= set(sequences)
-    assert gesture_dir() == REPO / "gestures"
+# The shared fixtures (gesture_fixtures.py).
+library = gesture_fixtures.library
+solver = gesture_fixtures.solver
 
 
 @pytest.mark.parametrize("path", GESTURE_FILES, ids=[p.stem for p in GESTURE_FILES])
@@ -152,122 +129,12 @@ def test_folded_thumb_lies_across_the_palm_pad_toward_it(solver, library):
     assert _palm_frame(data, data.site("thumb_pulp").xpos)[1] < -20.0
 
 
-@pytest.mark.parametrize("name", ["count_eu", "count_cn", "greeting"])
-def test_every_sequence_reaches_and_holds_each_gesture(solver, library, name):
-    """The actuators alone get through every transition: no step is blocked by a collision."""
-    gestures, sequences = library
-    sequence = sequences[name]
-    poses = {s.gesture: solver.pose(gestures[s.gesture]) for s in sequence.steps}
-    _, figures = play_sequence(solver, sequence, poses)
-    errors = figures["end_of_hold_error_deg"]
-    assert len(errors) == len(sequence.steps)
-    blocked = {
-        f"{k}:{s.gesture}": e
-        for k, (s, e) in enumerate(zip(sequence.steps, errors, strict=True))
-        if e >= 3.0
-    }
-    assert not blocked, f"{name}: steps not reached (deg): {blocked}"
-    assert figures["warnings"] == 0
-
-
-def test_sequence_video_has_the_stated_length(solver, library, tmp_path):
-    gestures, sequences = library
-    sequence = sequences["count_eu"]
-    poses = {s.gesture: solver.pose(gestures[s.gesture]) for s in sequence.steps}
-    frames, figures = play_sequence(solver, sequence, poses, render=True, size=(160, 120))
-    assert len(frames) == round(sequence.duration_s * sequence.fps)
-    assert figures["warnings"] == 0
-    assert max(figures["end_of_hold_error_deg"]) < 3.0
-    path = write_video(frames, tmp_path / "count.mp4", sequence.fps)
-    meta = iio.immeta(path, plugin="FFMPEG")
-    assert meta["fps"] == sequence.fps
-    assert meta["duration"] == pytest.approx(sequence.duration_s, abs=1.5 / sequence.fps)
-
-
-BAD = {
-    "unknown finger": (
-        'index = "contact"',
-        'thumbling = "extended"\nindex = "contact"',
-        "fingers.thumbling: unknown key",
-    ),
-    "bad state": ('middle = "extended"', 'middle = "curled"', "fingers.middle = 'curled'"),
-    "angle out of range": (
-        'middle = "extended"',
-        "middle = 120.0",
-        "fingers.middle = 120.0: outside the joint range; accepted: 0..90",
-    ),
-    "unknown site": ('"middle_tip"', '"middle_knuckle"', "= 'middle_knuckle': no such site"),
-    "contact that cannot touch": (
-        'touch = [["thumb_pulp", "index_tip_target"]]',
-        'touch = [["index_tip", "index_mcp_target"]]',
-        "both sites are on the index, which cannot touch itself",
-    ),
-}
-
-
-@pytest.mark.parametrize("case", sorted(BAD))
-def test_bad_gesture_file(scene_model, tmp_path, case):
-    old, new, expected = BAD[case]
-    text = (REPO / "gestures" / "ok.toml").read_text()
-    assert old in text
-    path = tmp_path / "bad.toml"
-    path.write_text(text.replace(old, new, 1))
-    with pytest.raises(GestureError) as info:
-        load_gesture(path, scene_model)
-    assert expected in str(info.value) and "\n" not in str(info.value)
-    assert str(path) in str(info.value)
-
-
-def test_cli_bad_gesture_file_exits_2(tmp_path, capsys):
-    text = (REPO / "gestures" / "ok.toml").read_text().replace('ring = "extended"', "ring = 95.0")
-    (tmp_path / "bad.toml").write_text(text)
-    status, err = run_cli(["gesture", "--library", str(tmp_path), "check", "--all"], capsys)
-    assert status == 2 and err.count("\n") == 1
-    assert "bad.toml: fingers.ring = 95.0: outside the joint range; accepted: 0..90 deg" in err
-
-
-def test_duplicate_gesture_names(scene_model, tmp_path):
-    for name in ("a", "b"):
-        (tmp_path / f"{name}.toml").write_text((REPO / "gestures" / "ok.toml").read_text())
-    with pytest.raises(GestureError, match="already defined in"):
-        load_library(scene_model, tmp_path)
-
-
-def test_cli_bad_gesture_name(capsys):
-    assert main(["gesture", "check", "wink"]) == 2
-    err = capsys.readouterr().err
-    assert "gesture 'wink' does not exist" in err and err.count("\n") == 1
-
-
 def test_cli_check_json(capsys):
     assert main(["gesture", "check", "pointing", "--json"]) == 0
-    import json
-
     (result,) = json.loads(capsys.readouterr().out)
     assert set(result) == {"name", "reachable", "joints_deg", "kinematic", "dynamic", "failures"}
     assert len(result["joints_deg"]) == 16
     assert set(result["dynamic"]) >= {"max_error_deg", "settle_s"}
-
-
-def test_committed_renders_exist():
-    renders = REPO / "renders" / "gestures"
-    for path in GESTURE_FILES:
-        assert (renders / f"{path.stem}.png").is_file(), path.stem
-    assert (renders / "gallery.png").is_file()
-    for name in ("count_eu", "count_cn", "greeting"):
-        assert (renders / f"{name}.mp4").is_file() and (renders / f"{name}.gif").is_file()
-    image = iio.imread(renders / "pointing.png")
-    assert image.std() > 20
-
-
-@pytest.mark.parametrize("name", ["pointing", "ok"])
-def test_committed_gesture_render_matches_a_fresh_one(solver, library, name):
-    from mjhand.gestures.library import render_gesture
-
-    gestures, _ = library
-    fresh = render_gesture(solver.model, solver.pose(gestures[name]), gestures[name].camera)
-    committed = iio.imread(REPO / "renders" / "gestures" / f"{name}.png")
-    assert_no_drift(committed, fresh, "renders/gestures drifted: run `mjhand gesture render --all`")
 
 
 def test_file_thumb_angles_are_kept_where_they_are_clear(solver, library):
@@ -296,3 +163,125 @@ def test_a_colliding_thumb_moves_to_the_nearest_clear_pose(solver, library):
     thumb = [np.degrees(q[solver.model.joint(f"thumb_{d}").qposadr[0]]) for d in bad.thumb_deg]
     assert thumb != [0.0, 0.0, 0.0]
     assert all(abs(v / 10.0 - round(v / 10.0)) < 1e-6 for v in thumb)
+
+
+# What each count shows, written from the human gestures (with the README's deviations for
+# a 7-DoF hand: no hooked index, so 9 bends it; no crossing, so 10 is the fist): each
+# finger extended (E), flexed (F) or bent (B), and where the thumb is: "out" (clear of the
+# hand), "over" (closed on the curled fingers), "palm" (folded across the palm) or "touch"
+# (its pulp on a fingertip pad).
+MEANINGS = {
+    "count_eu_1": ("FFFF", "out"),
+    "count_eu_2": ("EFFF", "out"),
+    "count_eu_3": ("EEFF", "out"),
+    "count_eu_4": ("EEEF", "out"),
+    "count_eu_5": ("EEEE", "out"),
+    "count_cn_1": ("EFFF", "over"),
+    "count_cn_2": ("EEFF", "over"),
+    "count_cn_3": ("BEEE", "touch"),
+    "count_cn_4": ("EEEE", "palm"),
+    "count_cn_5": ("EEEE", "out"),
+    "count_cn_6": ("FFFE", "out"),
+    "count_cn_7": ("BBFF", "touch"),
+    "count_cn_8": ("EFFF", "out"),
+    "count_cn_9": ("BFFF", "over"),
+    "count_cn_10": ("FFFF", "over"),
+}
+
+
+def _collision_geoms(model, prefix: str) -> list[int]:
+    return [
+        g
+        for g in range(model.ngeom)
+        if model.geom(g).name.startswith(prefix) and model.geom(g).name.endswith("_collision")
+    ]
+
+
+def _shown(solver: GestureSolver, gesture) -> tuple[str, str]:
+    """(finger states, thumb place) of the hand driven from home to the gesture by its
+    actuators for 1 s under gravity. Finger: its MCP under 5 deg is E, over 85 deg F, else B.
+    Thumb: pulp within 1 mm of a fingertip pad is "touch"; its distal link within 5 mm of
+    the palm "palm", within 5 mm of a finger "over"; 10 mm clear of both "out"."""
+    m = solver.model
+    data = mujoco.MjData(m)
+    data.qpos[:] = solver.home
+    data.ctrl[:] = solver.actuator_targets(solver.pose(gesture))
+    for _ in range(round(1.0 / m.opt.timestep)):
+        mujoco.mj_step(m, data)
+    states = ""
+    for finger in FINGERS:
+        angle = np.degrees(data.qpos[m.joint(f"{finger}_mcp").qposadr[0]])
+        states += "E" if angle < 5.0 else "F" if angle > 85.0 else "B"
+    thumb = _collision_geoms(m, "thumb_distal")
+
+    def gap(others: list[int]) -> float:
+        return 1e3 * min(
+            mujoco.mj_geomDistance(m, data, a, b, 0.05, None) for a in thumb for b in others
+        )
+
+    pulp = data.site("thumb_pulp").xpos
+    pad = min(np.linalg.norm(pulp - data.site(f"{f}_tip_target").xpos) for f in FINGERS) * 1e3
+    palm = gap(_collision_geoms(m, "palm"))
+    fingers = gap([g for f in FINGERS for g in _collision_geoms(m, f)])
+    if pad <= 1.0:
+        place = "touch"
+    elif palm <= 5.0:
+        place = "palm"
+    elif fingers <= 5.0:
+        place = "over"
+    elif min(palm, fingers) >= 10.0:
+        place = "out"
+    else:
+        place = f"unclear (palm {palm:.1f} mm, fingers {fingers:.1f} mm, pad {pad:.1f} mm)"
+    return states, place
+
+
+@pytest.mark.parametrize("name", sorted(MEANINGS))
+def test_each_count_shows_its_meaning(solver, scene_model, name):
+    """Mutations checked (on copies of the files, loaded as a library): count_eu_3 with its
+    middle finger ``flexed``, and count_cn_4 with the thumb of count_cn_5 (out instead of
+    across the palm), each fail this test."""
+    gestures, _ = load_library(scene_model)
+    assert _shown(solver, gestures[name]) == MEANINGS[name]
+
+
+def test_the_counting_library_is_the_one_described():
+    names = {p.stem for p in gesture_dir().glob("count_*.toml")}
+    assert names == set(MEANINGS)
+
+
+UNREACHABLE = """
+name = "fist_pointing"
+description = "A fist that claims its index is out: its check cannot hold."
+
+[fingers]
+index = "flexed"
+middle = "flexed"
+ring = "flexed"
+little = "flexed"
+
+[thumb]
+cmc_abd = 90.0
+cmc_flex = 90.0
+mcp = 40.0
+
+[checks]
+far_from_palm = ["index_tip"]
+near_palm = []
+touch = []
+"""
+
+
+def test_gesture_check_exits_1_on_an_unreachable_gesture(tmp_path, capsys):
+    """A library with a reachable gesture (count_cn_10, copied) and one whose check fails:
+    ``check`` of the reachable one exits 0, ``check --all`` exits 1 and names the failure.
+
+    Mutation checked: ``_gesture_check`` returning ``EXIT_OK`` unconditionally fails it.
+    """
+    (tmp_path / "count_cn_10.toml").write_text((gesture_dir() / "count_cn_10.toml").read_text())
+    (tmp_path / "fist_pointing.toml").write_text(UNREACHABLE)
+    base = ["gesture", "--library", str(tmp_path), "check"]
+    assert main([*base, "count_cn_10"]) == 0
+    capsys.readouterr()
+    assert main([*base, "--all"]) == 1
+    assert "far_from_palm: index_tip" in capsys.readouterr().out

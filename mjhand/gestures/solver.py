@@ -1,0 +1,298 @@
+"""Gestures solved to poses and checked reachable on one compiled hand model.
+
+Reachable means, kinematically, joints inside their ranges, couplings exact, no hand geom pair
+penetrating deeper than ``eps`` (MuJoCo's collision detection) and every check of the gesture
+file true (:mod:`mjhand.gestures.library`); and, dynamically, that from ``home`` the 7
+position actuators alone bring the hand to the pose (within :data:`DYNAMIC_TOL_DEG` on each
+actuated joint within 1 s) and hold it 1 s under gravity, with no MuJoCo warning.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from mjhand.gestures.library import THUMB_DOFS, Gesture, GestureError
+from mjhand.metrics.ik import ContactIK, IKSettings, palm_bodies
+from mjhand.model.contacts import pair_distances
+from mjhand.model.stability import unstable_reason
+from mjhand.names import FINGERS
+from mjhand.units import deg_from_rad, rad_from_deg
+
+FAR_MM = 30.0
+"""A site ``far_from_palm`` is at least this far from every palm geom [mm]."""
+NEAR_MM = 8.0
+"""A site ``near_palm`` is at most this far from the nearest palm geom [mm]."""
+THUMB_GRID_DEG = 10.0
+"""Grid step of the search for the nearest clear thumb pose [deg]."""
+THUMB_CLEARANCE_MM = 1.0
+"""Clearance a fixed-angle thumb pose keeps from the rest of the hand [mm]."""
+DYNAMIC_TOL_DEG = 3.0
+REACH_S = 1.0
+HOLD_S = 1.0
+
+
+@dataclass
+class GestureCheck:
+    """The verdict on one gesture, with its figures."""
+
+    name: str
+    joints_deg: dict[str, float]
+    kinematic: dict
+    dynamic: dict
+    failures: list[str] = field(default_factory=list)
+
+    @property
+    def reachable(self) -> bool:
+        return not self.failures
+
+    def as_dict(self) -> dict:
+        return {
+            "name": self.name,
+            "reachable": self.reachable,
+            "joints_deg": {k: round(v, 3) for k, v in self.joints_deg.items()},
+            "kinematic": self.kinematic,
+            "dynamic": self.dynamic,
+            "failures": self.failures,
+        }
+
+
+class GestureSolver:
+    """Solves and checks gestures on one compiled hand model."""
+
+    def __init__(
+        self,
+        model: mujoco.MjModel,
+        tol_mm: float = 1.0,
+        eps_mm: float = 0.5,
+        dynamic: bool = True,
+        ik: ContactIK | None = None,
+    ):
+        """``dynamic=False``: the pose checks only (a described hand, whose actuators are not
+        mjhand's position actuators). ``ik``: a contact IK of ``model`` with these
+        tolerances to reuse (its seed tables)."""
+        self.model = model
+        self.tol, self.eps = tol_mm * 1e-3, eps_mm * 1e-3
+        self.dynamic = dynamic
+        settings = IKSettings(tol=self.tol, eps=self.eps)
+        if ik is not None and (ik.model is not model or ik.settings != settings):
+            raise GestureError("ik: accepted only a ContactIK of this model with these tolerances")
+        self.ik = ContactIK(model, settings) if ik is None else ik
+        self.pairs = self.ik.pairs
+        palm = palm_bodies(model)
+        self.palm_geoms = [
+            g for g in range(model.ngeom) if model.geom_bodyid[g] in palm and model.geom_contype[g]
+        ]
+        key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, "home")
+        self.home = model.key_qpos[key].copy()
+        self.home_ctrl = model.key_ctrl[key].copy()
+        followers = {f for f, _, _ in self.ik.couplings}
+        self.free_fingers = {f for f in FINGERS if self._qadr(f"{f}_pip") not in followers}
+        """Fingers whose PIP and DIP do not follow the MCP: a gesture's finger state (one
+        flexion) is given to all three joints, 1:1 as on mjhand's fingers."""
+
+    def _qadr(self, joint: str) -> int:
+        return int(self.model.jnt_qposadr[self.model.joint(joint).id])
+
+    def pose(self, gesture: Gesture, seed: int = 0) -> np.ndarray:
+        """The gesture's joint angles [rad], qpos order (contact goals solved by the IK)."""
+        q = self.home.copy()
+        for finger, state in gesture.fingers.items():
+            joints = ["mcp", "pip", "dip"] if finger in self.free_fingers else ["mcp"]
+            for joint in joints:
+                lo, hi = self.model.joint(f"{finger}_{joint}").range
+                angle = {"extended": lo, "flexed": hi, "contact": (lo + hi) / 2}.get(state)
+                angle = angle if angle is not None else rad_from_deg(state)
+                q[self._qadr(f"{finger}_{joint}")] = float(np.clip(angle, lo, hi))
+        if gesture.thumb_deg is not None:
+            for dof, value in gesture.thumb_deg.items():
+                q[self._qadr(f"thumb_{dof}")] = rad_from_deg(value)
+            return self._nearest_clear_thumb(gesture, self.ik.couple(q))
+        contact_finger = next((f for f, s in gesture.fingers.items() if s == "contact"), None)
+        solution, _ = self.ik.solve(
+            gesture.thumb_contact,
+            contact_finger,
+            self.ik.couple(q),
+            np.random.default_rng(seed),
+            thumb_site=gesture.thumb_site,
+        )
+        return solution.q
+
+    def _nearest_clear_thumb(self, gesture: Gesture, q: np.ndarray) -> np.ndarray:
+        """``q``, or, when its thumb collides or fails a check on this hand, the thumb
+        configuration nearest to the file's angles (in joint space, on a grid of
+        :data:`THUMB_GRID_DEG` over the thumb's three DoFs) that passes every kinematic check
+        with :data:`THUMB_CLEARANCE_MM` to spare (a candidate's margin for the motion there).
+
+        A gesture file's thumb angles are the pose on the hand it was written for; another
+        thumb base or hand keeps the gesture's meaning (its checks) with the nearest pose it
+        can take. The check reports the thumb angles used.
+        """
+        if self._clear(gesture, q, -self.eps * 1e3):
+            return q
+        adr = [self._qadr(f"thumb_{dof}") for dof in THUMB_DOFS]
+        ranges = [self.model.jnt_range[self.model.joint(f"thumb_{dof}").id] for dof in THUMB_DOFS]
+        axes = [np.arange(lo, hi + 1e-9, rad_from_deg(THUMB_GRID_DEG)) for lo, hi in ranges]
+        grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+        order = np.argsort(np.linalg.norm(grid - q[adr], axis=1), kind="stable")
+        for k in order:
+            candidate = q.copy()
+            candidate[adr] = grid[k]
+            candidate = self.ik.couple(candidate)
+            if self._clear(gesture, candidate, THUMB_CLEARANCE_MM):
+                return candidate
+        return q
+
+    def _clear(self, gesture: Gesture, q: np.ndarray, margin_mm: float) -> bool:
+        """Every kinematic check passes at ``q`` with ``margin_mm`` between all geoms."""
+        failures: list[str] = []
+        figures = self._kinematic(gesture, q, failures)
+        return not failures and figures["min_distance_mm"] >= margin_mm
+
+    def check(self, gesture: Gesture, q: np.ndarray | None = None) -> GestureCheck:
+        """Kinematic and dynamic reachability of ``gesture`` (at pose ``q`` if given)."""
+        q = self.pose(gesture) if q is None else q
+        failures: list[str] = []
+        joints = {
+            self.model.joint(j).name: float(deg_from_rad(q[self.model.jnt_qposadr[j]]))
+            for j in range(self.model.njnt)
+        }
+        kinematic = self._kinematic(gesture, q, failures)
+        dynamic = self._dynamic(q, failures) if self.dynamic else {"skipped": True}
+        return GestureCheck(gesture.name, joints, kinematic, dynamic, failures)
+
+    def _kinematic(self, gesture: Gesture, q: np.ndarray, failures: list[str]) -> dict:
+        m = self.model
+        data = mujoco.MjData(m)
+        data.qpos[:] = q
+        mujoco.mj_forward(m, data)
+        lo, hi = m.jnt_range.T
+        outside = [
+            f"{m.joint(j).name} = {np.degrees(q[m.jnt_qposadr[j]]):.1f} deg outside "
+            f"[{np.degrees(lo[j]):g}, {np.degrees(hi[j]):g}]"
+            for j in range(m.njnt)
+            if not lo[j] - 1e-9 <= q[m.jnt_qposadr[j]] <= hi[j] + 1e-9
+        ]
+        failures += [f"joint limits: {o}" for o in outside]
+        coupling = max((abs(q[f] - r * q[ld]) for f, ld, r in self.ik.couplings), default=0.0)
+        if coupling > 1e-6:
+            failures.append(f"couplings: error {coupling:.2e} rad")
+        distances = pair_distances(m, data, self.pairs, 0.05)
+        k = int(np.argmin(distances))
+        pair = (m.geom(self.pairs[k].geom1).name, m.geom(self.pairs[k].geom2).name)
+        if distances[k] < -self.eps:
+            failures.append(
+                f"collision: {pair[0]} / {pair[1]} penetrate {-distances[k] * 1e3:.2f} mm "
+                f"(accepted {self.eps * 1e3:g} mm)"
+            )
+        palm_distance = {
+            site: self._palm_distance(data, site)
+            for site in (*gesture.far_from_palm, *gesture.near_palm)
+        }
+        for site in gesture.far_from_palm:
+            if palm_distance[site] < FAR_MM:
+                failures.append(
+                    f"far_from_palm: {site} is {palm_distance[site]:.1f} mm from the palm "
+                    f"(needs >= {FAR_MM:g})"
+                )
+        for site in gesture.near_palm:
+            if palm_distance[site] > NEAR_MM:
+                failures.append(
+                    f"near_palm: {site} is {palm_distance[site]:.1f} mm from the palm "
+                    f"(needs <= {NEAR_MM:g})"
+                )
+        touch = {}
+        for a, b in gesture.touch:
+            gap = float(np.linalg.norm(data.site(a).xpos - data.site(b).xpos)) * 1e3
+            touch[f"{a}/{b}"] = round(gap, 3)
+            if gap > self.tol * 1e3:
+                failures.append(
+                    f"touch: {a} is {gap:.2f} mm from {b} (needs <= {self.tol * 1e3:g})"
+                )
+        return {
+            "min_distance_mm": round(float(distances[k]) * 1e3, 3),
+            "closest_pair": list(pair),
+            "palm_distance_mm": {s: round(d, 2) for s, d in palm_distance.items()},
+            "touch_mm": touch,
+        }
+
+    def _palm_distance(self, data: mujoco.MjData, site: str) -> float:
+        """Distance [mm] from a site to the nearest palm collision geom."""
+        point = data.site(site).xpos
+        best = np.inf
+        for g in self.palm_geoms:
+            rot = data.geom_xmat[g].reshape(3, 3)
+            local = rot.T @ (point - data.geom_xpos[g])
+            size = self.model.geom_size[g]
+            kind = self.model.geom_type[g]
+            if kind == mujoco.mjtGeom.mjGEOM_CAPSULE:  # a described hand's palm
+                axis = np.array([0.0, 0.0, np.clip(local[2], -size[1], size[1])])
+                distance = max(float(np.linalg.norm(local - axis)) - size[0], 0.0)
+            elif kind == mujoco.mjtGeom.mjGEOM_SPHERE:
+                distance = max(float(np.linalg.norm(local)) - size[0], 0.0)
+            else:
+                distance = float(np.linalg.norm(np.maximum(np.abs(local) - size, 0.0)))
+            best = min(best, distance)
+        return best * 1e3
+
+    def actuator_targets(self, q: np.ndarray) -> np.ndarray:
+        """The controls that command pose ``q``: each actuator's joint angle [rad]."""
+        return np.array(
+            [
+                q[self.model.jnt_qposadr[self.model.actuator_trnid[a, 0]]]
+                for a in range(self.model.nu)
+            ]
+        )
+
+    def _dynamic(self, q: np.ndarray, failures: list[str]) -> dict:
+        """From home, command the pose; reach it within REACH_S, hold it HOLD_S."""
+        m = self.model
+        data = mujoco.MjData(m)
+        data.qpos[:] = self.home
+        data.ctrl[:] = self.home_ctrl
+        mujoco.mj_forward(m, data)
+        target = self.actuator_targets(q)
+        joints = m.actuator_trnid[:, 0]
+        adr = m.jnt_qposadr[joints]
+        tol = np.radians(DYNAMIC_TOL_DEG)
+        data.ctrl[:] = target
+        steps = round((REACH_S + HOLD_S) / m.opt.timestep)
+        settle = None
+        worst_hold = 0.0
+        unstable = None
+        for step in range(steps):
+            mujoco.mj_step(m, data)
+            t = (step + 1) * m.opt.timestep
+            unstable = unstable_reason(data)
+            if unstable is not None:
+                # MuJoCo resets a diverging simulation (and its warning counts): stop here.
+                failures.append(
+                    f"dynamic: the simulation went unstable at t = {t:.3f} s: {unstable}"
+                )
+                settle = None
+                break
+            error = np.abs(data.qpos[adr] - target)
+            if settle is None and np.all(error <= tol):
+                settle = t
+            if settle is not None and not np.all(error <= tol):
+                settle = None  # left the band: settling starts over
+            if t > REACH_S:
+                worst_hold = max(worst_hold, float(error.max()))
+        warnings = int(sum(w.number for w in data.warning))
+        final = np.degrees(np.abs(data.qpos[adr] - target))
+        if unstable is None and (settle is None or settle > REACH_S):
+            worst = int(np.argmax(final))
+            failures.append(
+                f"dynamic: {m.actuator(worst).name} ends {final[worst]:.1f} deg from its target "
+                f"(needs <= {DYNAMIC_TOL_DEG:g} within {REACH_S:g} s and held {HOLD_S:g} s)"
+            )
+        if warnings:
+            failures.append(f"dynamic: {warnings} MuJoCo warnings")
+        return {
+            "max_error_deg": round(float(np.degrees(worst_hold)), 3),
+            "settle_s": None if settle is None else round(settle, 3),
+            "warnings": warnings,
+            "unstable": unstable,
+        }
