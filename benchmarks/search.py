@@ -26,7 +26,7 @@ from typing import ClassVar
 
 import mjhand  # noqa: F401  (GL back end before mujoco)
 from mjhand.runner import Runner
-from mjhand.search.grid import default_space, parse_space, run_search
+from mjhand.search import default_space, parse_space, run_search
 from mjhand.search.optimiser import evaluations_to_reach, run_optimiser
 from mjhand.spec import default_spec
 

@@ -2,6 +2,7 @@
 are first imported, as ``import mjhand`` does for the command line."""
 
 import os
+import sqlite3
 
 os.environ.setdefault("MUJOCO_GL", "egl")
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
@@ -161,3 +162,35 @@ def assert_jacobian_matches_finite_differences(model, task, q, atol: float = 1e-
             - task.compute_error(mink.Configuration(model, minus))
         ) / (2 * h)
         np.testing.assert_allclose(jacobian[:, k], fd, atol=atol)
+
+
+# -- shared by the fault tests (test_faults, test_lock, test_lifecycle, search/test_journal) --
+
+PADS_ARGS = ["--target", "index_tip", "--target", "middle_tip", "--tol", "2", "--eps", "2"]
+ENV = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
+
+
+def tree(root: Path) -> set[str]:
+    """Every path below ``root``, relative to it."""
+    return {str(p.relative_to(root)) for p in root.rglob("*")}
+
+
+def one_line(err: str) -> None:
+    """Assert that ``err`` is a single line, with no traceback."""
+    assert err.count("\n") == 1 and err.endswith("\n"), err
+    assert "Traceback" not in err, err
+
+
+def fake_journal(folder: Path, kind: str) -> bytes:
+    """A ``journal.sqlite`` in a new ``folder`` that mjhand must refuse: ``corrupt`` (an SQLite
+    header, then noise) or ``foreign`` (another program's database); its bytes."""
+    folder.mkdir()
+    path = folder / "journal.sqlite"
+    if kind == "corrupt":
+        path.write_bytes(b"SQLite format 3\x00" + bytes(range(256)) * 16)
+    elif kind == "foreign":
+        with sqlite3.connect(path) as db:
+            db.execute("CREATE TABLE photos (id INTEGER PRIMARY KEY, name TEXT)")
+            db.execute("INSERT INTO photos VALUES (1, 'holiday.jpg')")
+        sqlite3.connect(path).close()
+    return path.read_bytes()

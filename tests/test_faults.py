@@ -1,27 +1,22 @@
 """Faults never leave a mess or a traceback (issue 14).
 
-Table-driven: every subcommand with every kind of bad flag value, broken input files, output
-places that cannot be written, a broken journal and a busy folder; each case checks the exit
-status, a single stderr line without "Traceback", and that nothing new is left behind. Then
-the process lifecycle on real searches: SIGTERM, SIGKILL of the parent alone, two searches
-into one folder.
+Table-driven: every subcommand with every kind of bad flag value, broken input files and
+output places that cannot be written; each case checks the exit status, a single stderr line
+without "Traceback", and that nothing new is left behind. Then simulations that go unstable.
+The other fault tests: a broken journal (tests/search/test_journal.py), a busy folder and
+two searches into one folder (test_lock.py), the process lifecycle on real searches
+(test_lifecycle.py: SIGTERM, SIGKILL of the parent alone) and the runner (test_runner.py);
+the helpers they share are in conftest.py.
 """
 
-import os
 import resource
-import signal
-import sqlite3
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
 
-from conftest import SMALL_SPACE, run_cli, same_search_outputs
-
-PADS_ARGS = ["--target", "index_tip", "--target", "middle_tip", "--tol", "2", "--eps", "2"]
-ENV = {**os.environ, "MUJOCO_GL": os.environ.get("MUJOCO_GL", "egl")}
+from conftest import ENV, one_line, run_cli, tree
 
 
 @pytest.fixture()
@@ -37,17 +32,7 @@ def place(tmp_path, monkeypatch):
     library = tmp_path / "library"
     library.mkdir()
     (library / "wave.toml").write_bytes('name = "w\xe4ve"\n'.encode("latin-1"))
-    (tmp_path / "space.toml").write_text(SMALL_SPACE)
     return tmp_path
-
-
-def _tree(root: Path) -> set[str]:
-    return {str(p.relative_to(root)) for p in root.rglob("*")}
-
-
-def _one_line(err: str) -> None:
-    assert err.count("\n") == 1 and err.endswith("\n"), err
-    assert "Traceback" not in err, err
 
 
 NAN16 = ["nan"] * 16
@@ -125,23 +110,25 @@ UNWRITABLE = {
 }
 
 
+def exits_cleanly(place: Path, capsys, argv: list[str], status: int, message: str = "") -> None:
+    """``mjhand argv`` exits ``status`` with one stderr line holding ``message`` and leaves
+    nothing new in ``place``."""
+    before = tree(place)
+    got, err = run_cli(argv, capsys)
+    assert got == status, err
+    one_line(err)
+    assert message in err
+    assert tree(place) == before
+
+
 @pytest.mark.parametrize("argv", BAD_FLAGS.values(), ids=BAD_FLAGS.keys())
 def test_a_bad_flag_value_exits_2_with_one_line_and_leaves_nothing(place, capsys, argv):
-    before = _tree(place)
-    status, err = run_cli(argv, capsys)
-    assert status == 2, err
-    _one_line(err)
-    assert _tree(place) == before
+    exits_cleanly(place, capsys, argv, 2)
 
 
 @pytest.mark.parametrize(("argv", "message"), BAD_FILES.values(), ids=BAD_FILES.keys())
 def test_a_broken_input_file_is_named_with_what_is_wrong(place, capsys, argv, message):
-    before = _tree(place)
-    status, err = run_cli(argv, capsys)
-    assert status == 2, err
-    _one_line(err)
-    assert message in err
-    assert _tree(place) == before
+    exits_cleanly(place, capsys, argv, 2, message)
 
 
 @pytest.mark.parametrize(("argv", "message"), UNWRITABLE.values(), ids=UNWRITABLE.keys())
@@ -149,12 +136,7 @@ def test_an_output_that_cannot_be_written_exits_1_naming_path_and_reason(
     place, capsys, argv, message
 ):
     """Mutation: output_errors() in mjhand/io.py re-raising the OSError -> tracebacks."""
-    before = _tree(place)
-    status, err = run_cli(argv, capsys)
-    assert status == 1, err
-    _one_line(err)
-    assert message in err
-    assert _tree(place) == before
+    exits_cleanly(place, capsys, argv, 1, message)
 
 
 def test_a_full_disk_exits_1_and_leaves_nothing_half_written(tmp_path):
@@ -169,82 +151,9 @@ def test_a_full_disk_exits_1_and_leaves_nothing_half_written(tmp_path):
         argv, env=ENV, capture_output=True, text=True, preexec_fn=limit, timeout=120
     )
     assert done.returncode == 1, done.stderr
-    _one_line(done.stderr)
+    one_line(done.stderr)
     assert f"{tmp_path / 'm'}: cannot write: File too large" in done.stderr
     assert list(tmp_path.iterdir()) == []
-
-
-def _fake_journal(folder: Path, kind: str) -> bytes:
-    folder.mkdir()
-    path = folder / "journal.sqlite"
-    if kind == "corrupt":
-        path.write_bytes(b"SQLite format 3\x00" + bytes(range(256)) * 16)
-    elif kind == "foreign":
-        with sqlite3.connect(path) as db:
-            db.execute("CREATE TABLE photos (id INTEGER PRIMARY KEY, name TEXT)")
-            db.execute("INSERT INTO photos VALUES (1, 'holiday.jpg')")
-        sqlite3.connect(path).close()
-    return path.read_bytes()
-
-
-@pytest.mark.parametrize("kind", ["corrupt", "foreign"])
-def test_a_broken_journal_is_refused_and_never_overwritten(place, capsys, kind):
-    """Mutation: Journal._open() without the sqlite_master check -> the foreign database
-    gets the journal's tables written into it and the search runs."""
-    out = place / "out"
-    before = _fake_journal(out, kind)
-    names = _tree(place)
-    status, err = run_cli(["search", "--space", "space.toml", "--out", "out", *PADS_ARGS], capsys)
-    assert status == 2, err
-    _one_line(err)
-    assert "out/journal.sqlite: not a journal mjhand can resume" in err and "--fresh" in err
-    assert (out / "journal.sqlite").read_bytes() == before
-    assert _tree(place) == names
-
-
-def test_fresh_moves_the_old_folder_aside(place, capsys):
-    """--fresh keeps the broken journal, moved to out.old-1. Mutation: hold() ignoring
-    ``fresh`` -> the corrupt journal is met again and the run exits with its error."""
-    before = _fake_journal(place / "out", "corrupt")
-    argv = ["search", "--space", "space.toml", "--out", "out", "--fresh", "--method", "de"]
-    status, err = run_cli([*argv, "--generations", "0"], capsys)  # bad input after the move
-    assert status == 2 and "generations 0" in err.splitlines()[-1]
-    assert "moved the previous out aside to out.old-1" in err
-    assert (place / "out.old-1" / "journal.sqlite").read_bytes() == before
-    assert not (place / "out").exists() and not (place / "out.old-1" / ".mjhand.lock").exists()
-
-
-def test_a_busy_folder_is_refused_at_once_naming_the_holder(place, capsys):
-    """Mutation: LOCK_NB dropped from the flock -> the second run waits instead."""
-    holder = subprocess.Popen(
-        [
-            sys.executable,
-            "-c",
-            "import sys, time; from mjhand.lock import hold\n"
-            "with hold('out'):\n print('held', flush=True); time.sleep(60)",
-        ],
-        stdout=subprocess.PIPE,
-        text=True,
-        env=ENV,
-    )
-    try:
-        assert holder.stdout.readline() == "held\n"
-        began = time.monotonic()
-        status, err = run_cli(["search", "--out", "out"], capsys)
-        assert time.monotonic() - began < 1.0
-        assert status == 2
-        _one_line(err)
-        assert f"out: busy: another mjhand run (PID {holder.pid})" in err
-    finally:
-        holder.kill()
-        holder.wait()
-    # Killed: the OS released its flock; the stale lock file does not block.
-    assert (place / "out" / ".mjhand.lock").exists()
-    from mjhand.lock import hold
-
-    with hold(place / "out"):
-        pass
-    assert not (place / "out" / ".mjhand.lock").exists()
 
 
 # -- simulations that go unstable ------------------------------------------------------------
@@ -281,177 +190,3 @@ def test_an_unstable_gesture_is_a_failed_check_with_the_reason(hand):
     assert not check.reachable
     assert check.dynamic["unstable"] is not None
     assert any("the simulation went unstable" in f for f in check.failures)
-
-
-# -- process lifecycle ---------------------------------------------------------------------
-
-
-def _search_argv(space: Path, out: Path) -> list[str]:
-    argv = [sys.executable, "-m", "mjhand", "search", "--space", str(space), "--out", str(out)]
-    return [*argv, "--workers", "2", *PADS_ARGS]
-
-
-def _start(space: Path, out: Path) -> subprocess.Popen:
-    return subprocess.Popen(
-        _search_argv(space, out),
-        env=ENV,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
-        text=True,
-        start_new_session=True,  # its own process group, to look for what is left of it
-    )
-
-
-def _busy(process: subprocess.Popen, out: Path, results: int = 2) -> None:
-    """Wait until the workers have written ``results`` verifications to the journal."""
-    deadline = time.monotonic() + 180
-    while time.monotonic() < deadline and process.poll() is None:
-        try:
-            with sqlite3.connect(out / "journal.sqlite") as db:
-                if db.execute("SELECT COUNT(*) FROM results").fetchone()[0] >= results:
-                    return
-        except sqlite3.Error:
-            pass
-        time.sleep(0.02)
-    if process.poll() is not None:
-        raise AssertionError(f"the search ended before the signal: {process.stderr.read()!r}")
-    raise AssertionError("the search never got busy")
-
-
-def _group(pgid: int) -> list[int]:
-    left = []
-    for entry in Path("/proc").iterdir():
-        if entry.name.isdigit():
-            try:
-                fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
-            except OSError:
-                continue
-            if int(fields[2]) == pgid and fields[0] != "Z":
-                left.append(int(entry.name))
-    return left
-
-
-def _children(pid: int) -> list[int]:
-    return [int(p) for p in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
-
-
-def _wait_gone(pids, seconds: float) -> float:
-    began = time.monotonic()
-    while time.monotonic() - began < seconds:
-        if not any(Path(f"/proc/{p}").exists() and _alive(p) for p in pids):
-            return time.monotonic() - began
-        time.sleep(0.05)
-    raise AssertionError(f"still running after {seconds} s: {pids}")
-
-
-def _alive(pid: int) -> bool:
-    try:
-        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] != "Z"
-    except OSError:
-        return False
-
-
-def test_sigterm_stops_the_whole_group_and_the_rerun_resumes(tmp_path, space_file, pads_search_dir):
-    """SIGTERM to the parent of ``search --workers 2``: exit 143, one line, no process of
-    its group left within 5 s; a truncated candidates.csv left in the folder is rewritten
-    whole by the rerun, which resumes from the journal and matches the lone run.
-    Mutation: cli.main() without signals() -> SIGTERM kills the parent at once and the two
-    workers go on (until their parent-death watchdog ends them, which takes more than the
-    test's first check of the exit status: -15, not 143)."""
-    out = tmp_path / "out"
-    process = _start(space_file, out)
-    _busy(process, out)
-    process.send_signal(signal.SIGTERM)
-    began = time.monotonic()
-    _, err = process.communicate(timeout=30)
-    assert process.returncode == 143
-    _one_line(err)
-    assert "interrupted (SIGTERM)" in err
-    _wait_gone([process.pid, *_group(process.pid)], 5.0 - (time.monotonic() - began))
-    assert _group(process.pid) == []
-    assert not (out / "best.json").exists() and not (out / ".mjhand.lock").exists()
-    (out / "candidates.csv").write_text("x_mm,y_mm,z_mm,theta_deg,status,re")
-    with sqlite3.connect(out / "journal.sqlite") as db:
-        kept = db.execute("SELECT COUNT(*) FROM results").fetchone()[0]
-    assert kept >= 2
-    done = subprocess.run(_search_argv(space_file, out), env=ENV, capture_output=True, text=True)
-    assert done.returncode == 0, done.stderr
-    assert same_search_outputs(pads_search_dir, out)
-    with sqlite3.connect(out / "journal.sqlite") as db:
-        computed = db.execute("SELECT COUNT(*) FROM computed").fetchone()[0]
-        distinct = db.execute("SELECT COUNT(DISTINCT k) FROM computed").fetchone()[0]
-    assert computed == distinct  # resumed: nothing computed twice
-
-
-def test_workers_end_by_themselves_when_the_parent_is_killed(tmp_path, space_file):
-    """SIGKILL to the parent alone: no clean-up runs in it, yet its workers are gone within
-    10 s (measured: about 1 s, the watchdog polls every 0.5 s). Mutation: Runner without
-    initializer=watch_parent -> the workers go on at full CPU, reparented to init."""
-    out = tmp_path / "out"
-    process = _start(space_file, out)
-    _busy(process, out, results=1)
-    workers = _children(process.pid)
-    assert len(workers) >= 2
-    process.kill()
-    process.wait()
-    seconds = _wait_gone(workers, 10.0)
-    print(f"workers gone {seconds:.2f} s after the SIGKILL")
-
-
-def test_a_second_search_into_a_busy_folder_is_refused_and_the_first_is_unharmed(
-    tmp_path, space_file, pads_search_dir
-):
-    """The lock's mutation (no LOCK_NB: the second run waits) is checked by the cheaper
-    test_a_busy_folder_is_refused_at_once_naming_the_holder."""
-    out = tmp_path / "out"
-    first = _start(space_file, out)
-    deadline = time.monotonic() + 60
-    while not (out / ".mjhand.lock").exists() and time.monotonic() < deadline:
-        time.sleep(0.05)
-    began = time.monotonic()
-    second = subprocess.run(
-        _search_argv(space_file, out), env=ENV, capture_output=True, text=True, timeout=30
-    )
-    assert time.monotonic() - began < 1.0 + 0.5  # + the interpreter's start under load
-    assert second.returncode == 2
-    _one_line(second.stderr)
-    assert f"busy: another mjhand run (PID {first.pid})" in second.stderr
-    _, err = first.communicate(timeout=300)
-    assert first.returncode == 0, err
-    assert same_search_outputs(pads_search_dir, out)
-
-
-def test_the_runner_stops_its_workers_at_once_when_interrupted():
-    """Leaving the Runner by an exception terminates running tasks instead of waiting for
-    them. Mutation: Runner.__exit__ ignoring the exception -> waits 30 s for the tasks."""
-    from mjhand.runner import Runner
-
-    with pytest.raises(KeyboardInterrupt):
-        with Runner(2) as runner:
-            futures = [runner._submit(time.sleep, 30) for _ in range(2)]
-            pids = [p.pid for p in runner._pool._processes.values()]
-            time.sleep(1.0)
-            began = time.monotonic()
-            raise KeyboardInterrupt
-    assert time.monotonic() - began < 5
-    assert all(f.done() for f in futures)
-    assert not any(_alive(p) for p in pids)
-
-
-def test_started_tasks_run_while_the_caller_works():
-    """``Runner.start`` submits every task at once (``mjhand design`` runs its grasps beside
-    its other stages): two 0.5 s tasks on 2 workers are done by the time the caller has
-    worked 3 s, and come back in task order; in process they run when asked. Mutation:
-    ``start`` handing a pool lazy handles (nothing submitted) makes the wait 1 s."""
-    from mjhand.runner import Runner
-
-    with Runner(2) as runner:
-        handles = runner.start(time.sleep, [0.5, 0.5])
-        time.sleep(3.0)
-        began = time.monotonic()
-        assert [h.result() for h in handles] == [None, None]
-        assert time.monotonic() - began < 0.3
-        assert [h.result() for h in runner.start(abs, [-3, -1, -2])] == [3, 1, 2]
-    with Runner(1) as runner:
-        handles = runner.start(abs, [-3, -1])
-        assert [h.result() for h in handles] == [3, 1]

@@ -32,15 +32,10 @@ from mjhand.model.geometry import hand_geometry
 from mjhand.names import TARGETS
 from mjhand.progress import Silent
 from mjhand.runner import Runner
-from mjhand.search.grid import (
-    AXES,
-    ReachScreen,
-    Row,
-    SearchResult,
-    SearchSpace,
-    VerifyTask,
-    verify_task,
-)
+from mjhand.search.results import Row, SearchResult
+from mjhand.search.screen import ReachScreen
+from mjhand.search.space import AXES, SearchSpace
+from mjhand.search.task import VerifyTask, hardest_first, verify_task
 from mjhand.spec import HandSpec
 
 METHODS = ("grid", "de")
@@ -94,7 +89,7 @@ def run_optimiser(
                 row = Row(*b, screen_mm=round(float(lb.max()), 4))
                 rows.append(row)
                 new.append(row)
-                hardest[b] = tuple(targets[j] for j in np.argsort(-lb, kind="stable"))
+                hardest[b] = hardest_first(targets, lb)
                 if row.screen_mm > tol_mm:
                     row.status, row.passed = "rejected", False
                     penalty[b] = 3.0 + (row.screen_mm - tol_mm) / 100.0
@@ -143,16 +138,16 @@ def run_optimiser(
                 stop_at_toi is not None and any(r.kept and r.toi >= stop_at_toi for r in rows)
             ),
         )
-    return SearchResult(
-        spec_name=spec.name,
-        space=space,
+    return SearchResult.of(
+        spec,
+        space,
+        rows,
+        began,
         exact=False,
         tol_mm=tol_mm,
         eps_mm=eps_mm,
         seed=seed,
-        top_count=top,
-        rows=rows,
-        seconds=time.perf_counter() - began,
+        top=top,
         method="de",
     )
 

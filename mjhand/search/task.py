@@ -1,0 +1,87 @@
+"""One candidate's Kapandji verification, as a task a worker process can run.
+
+The grid (:mod:`mjhand.search.grid`) and the optimiser (:mod:`mjhand.search.optimiser`)
+both hand :class:`VerifyTask` objects to a :class:`~mjhand.runner.Runner` that maps
+:func:`verify_task` over them; each worker compiles a hand's scene once and moves its thumb
+from base to base.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from mjhand.errors import ModelError
+from mjhand.metrics.kapandji import run_kapandji
+from mjhand.model import build_model, move_thumb_base, thumb_probe
+from mjhand.model.contacts import DistanceProbe
+from mjhand.model.geometry import hand_geometry
+from mjhand.spec import HandSpec
+
+
+@dataclass(frozen=True)
+class VerifyTask:
+    """One candidate's Kapandji verification, as a task a worker process can run."""
+
+    k: int
+    spec: HandSpec
+    base: tuple[float, float, float, float]
+    tol_mm: float
+    eps_mm: float
+    seed: int
+    targets: tuple[str, ...]
+    order: tuple[str, ...] | None
+    """Hardest first, stopping at the first failure; None: all targets, in their order."""
+
+
+_WORKER_MODELS: dict[str, tuple[mujoco.MjModel, DistanceProbe]] = {}
+"""Per process: one compiled scene per hand (by spec), whose thumb each check moves."""
+
+
+def _model_on(spec: HandSpec, base: tuple[float, float, float, float]) -> mujoco.MjModel:
+    """The compiled scene of ``spec`` with its thumb on ``base``: compiled once per process
+    and hand, then moved (:func:`~mjhand.model.move_thumb_base`), not recompiled."""
+    key = hashlib.sha256(repr(spec.with_thumb_base(0.0, 0.0, 0.0, 0.0)).encode()).hexdigest()
+    if key not in _WORKER_MODELS:
+        model = build_model(spec, home=False).compile(scene=True)
+        _WORKER_MODELS.clear()
+        _WORKER_MODELS[key] = (model, thumb_probe(hand_geometry(spec), model))
+    model, probe = _WORKER_MODELS[key]
+    move_thumb_base(model, hand_geometry(spec.with_thumb_base(*base)), probe)
+    return model
+
+
+def verify_task(check: VerifyTask) -> tuple[int, dict]:
+    """Run ``check``: its ``k`` and the figures a :class:`~mjhand.search.results.Row` records
+    (``checked``, ``reached``, ``passed``, and a ``note`` when the test could not start)."""
+    try:
+        model = _model_on(check.spec, check.base)
+    except ModelError:
+        # No home pose: the thumb on this base collides with the hand at rest; the test
+        # cannot start, so the base fails it.
+        return check.k, {"checked": 0, "reached": 0, "passed": False, "note": "no home pose"}
+    result = run_kapandji(
+        model,
+        tol_mm=check.tol_mm,
+        eps_mm=check.eps_mm,
+        seed=check.seed,
+        targets=list(check.targets),
+        clinical=False,
+        order=None if check.order is None else list(check.order),
+        stop_on_failure=check.order is not None,
+    )
+    reached = result.reached
+    return check.k, {
+        "checked": len(result.targets),
+        "reached": reached,
+        "passed": reached == len(check.targets),
+    }
+
+
+def hardest_first(targets: tuple[str, ...], bound: np.ndarray) -> tuple[str, ...]:
+    """``targets`` ordered by the screen's lower bound on their error (``bound``, one per
+    target [mm]), largest first (ties: in their order): a :attr:`VerifyTask.order`."""
+    return tuple(targets[j] for j in np.argsort(-bound, kind="stable"))

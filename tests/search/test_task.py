@@ -1,0 +1,25 @@
+"""The Kapandji verification task: a base with no home pose fails it with a note."""
+
+from mjhand.names import TARGETS
+from mjhand.search import Row, VerifyTask, verify_task
+
+
+def test_a_base_with_no_home_pose_fails_with_the_note(spec):
+    """The README's base (20, 8, -12) mm, 40 deg: the thumb's metacarpal blocks the fist, the
+    model has no home pose, and the verification fails it with the note ``no home pose``
+    without running a target (so it spends no budget).
+
+    Mutation checked: ``verify_task`` catching ``RuntimeError`` instead of ``ModelError`` lets
+    the error through and fails this test.
+    """
+    check = VerifyTask(0, spec, (20.0, 8.0, -12.0, 40.0), 1.0, 0.5, 0, TARGETS, None)
+    k, verification = verify_task(check)
+    assert k == 0 and verification == {
+        "checked": 0,
+        "reached": 0,
+        "passed": False,
+        "note": "no home pose",
+    }
+    row = Row(20.0, 8.0, -12.0, 40.0)
+    row.record(verification)
+    assert (row.status, row.note) == ("fail", "no home pose")
