@@ -28,16 +28,12 @@ import mujoco
 import numpy as np
 from mujoco import rollout
 
-from mjhand.grasp.protocol import (
-    FORCE_SCALE_RESOLUTION,
-    _controls,
-    build_scene,
-    check_grasp,
-    load_scenario,
-    phases,
-    scenario_names,
-    simulate,
-)
+from mjhand.grasp.check import check_grasp
+from mjhand.grasp.protocol import controls, simulate
+from mjhand.grasp.result import FORCE_SCALE_RESOLUTION
+from mjhand.grasp.scenario import load_scenario, scenario_names
+from mjhand.grasp.scene import build_scene
+from mjhand.grasp.timeline import phases
 from mjhand.model import build_model
 from mjhand.spec import default_spec
 
@@ -67,7 +63,7 @@ def _replay(scene) -> tuple[np.ndarray, np.ndarray]:
     dt = model.opt.timestep
     timeline = {p.name: p for p in phases(scene.scenario)}
     steps = round(max(p.end for p in timeline.values()) / dt)
-    ctrl, wrist = _controls(scene, np.arange(steps) * dt)
+    ctrl, wrist = controls(scene, np.arange(steps) * dt)
     eq = np.tile(model.eq_active0.astype(float), (steps, 1))
     if scene.fixture is not None:
         eq[round(timeline["settle"].start / dt) :, scene.fixture] = 0.0

@@ -1,1 +1,56 @@
-from mjhand.grasp.protocol import *  # noqa: F403
+"""Grasp checks with contact physics: will the hand hold a full soda can and a smartphone?
+
+A grasp is a scenario (:mod:`~mjhand.grasp.scenario`, shipped TOML) holding an object
+(:mod:`~mjhand.grasp.objects`). A pinch or a tripod is solved on each hand
+(:mod:`~mjhand.grasp.pinch`, :mod:`~mjhand.grasp.tripod`). :mod:`~mjhand.grasp.scene` composes
+the hand, the object, its support and the mocap wrist. :mod:`~mjhand.grasp.protocol` runs the
+approach, close, lift, hold and shake, and gives the verdict
+(:class:`~mjhand.grasp.result.GraspResult`). :mod:`~mjhand.grasp.margins` bisects the force
+limits for the torque margin. :mod:`~mjhand.grasp.check` is the entry point, and
+:mod:`~mjhand.grasp.renders` writes the images and videos. :mod:`~mjhand.grasp.quality`
+gives the grasp's epsilon and volume.
+"""
+
+from mjhand.grasp.check import check_grasp, run_grasps
+from mjhand.grasp.contacts import contact_side
+from mjhand.grasp.margins import min_torques, static_force_scale
+from mjhand.grasp.pads import Pinch, PinchError
+from mjhand.grasp.pinch import solve_pinch
+from mjhand.grasp.protocol import simulate
+from mjhand.grasp.renders import held_image, write_grasp_renders
+from mjhand.grasp.result import FORCE_SCALE_RESOLUTION, GraspResult
+from mjhand.grasp.scenario import (
+    CHAINS,
+    GraspError,
+    Scenario,
+    load_scenario,
+    parse_scenario,
+    scenario_names,
+)
+from mjhand.grasp.scene import Scene, build_scene
+from mjhand.grasp.tripod import solve_tripod
+
+__all__ = [
+    "CHAINS",
+    "FORCE_SCALE_RESOLUTION",
+    "GraspError",
+    "GraspResult",
+    "Pinch",
+    "PinchError",
+    "Scenario",
+    "Scene",
+    "build_scene",
+    "check_grasp",
+    "contact_side",
+    "held_image",
+    "load_scenario",
+    "min_torques",
+    "parse_scenario",
+    "run_grasps",
+    "scenario_names",
+    "simulate",
+    "solve_pinch",
+    "solve_tripod",
+    "static_force_scale",
+    "write_grasp_renders",
+]

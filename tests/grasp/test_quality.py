@@ -1,6 +1,6 @@
 """Grasp quality: Ferrari-Canny epsilon (L1, L-infinity), the L1 GWS volume, MuJoCo contacts.
 
-Each test's docstring names the mistake in ``mjhand/quality.py`` it catches.
+Each test's docstring names the mistake in ``mjhand/grasp/quality.py`` it catches.
 """
 
 import json

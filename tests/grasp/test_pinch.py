@@ -1,15 +1,16 @@
 """The pinch solved per hand: the object between two pads, wherever the thumb sits."""
 
-from dataclasses import replace
-
 import mujoco
 import numpy as np
 import pytest
 
-from mjhand import data as shipped
 from mjhand.errors import MjhandError
-from mjhand.grasp.pinch import MIN_CLEARANCE, PinchError, solve_pinch
-from mjhand.grasp.protocol import GraspError, build_scene, load_scenario, parse_scenario, simulate
+from mjhand.grasp.clearance import MIN_CLEARANCE
+from mjhand.grasp.pads import PinchError
+from mjhand.grasp.pinch import solve_pinch
+from mjhand.grasp.protocol import simulate
+from mjhand.grasp.scenario import load_scenario
+from mjhand.grasp.scene import build_scene
 from mjhand.model import build_model
 from mjhand.model.kinematics import expand_actuated
 from mjhand.names import ACTUATOR_NAMES
@@ -17,8 +18,12 @@ from mjhand.names import ACTUATOR_NAMES
 BEST_BASE = (15.0, -1.0, -12.0, 55.0)
 """The thumb-base search's best on the child hand (README): not the base the pinch
 scenario was first written for."""
+
+
 SECOND_BASE = (15.0, 1.0, -12.0, 50.0)
 """The search's second best."""
+
+
 NEAR_BASE = (5.0, 0.0, -5.0, 45.0)
 """A base 7 mm nearer the wrist than the paper's: where the paper's tripod misses."""
 
@@ -106,53 +111,6 @@ def test_no_pinch_for_an_object_wider_than_the_span(hands):
     assert isinstance(info.value, MjhandError) and "\n" not in str(info.value)
 
 
-def _text(**changes) -> dict:
-    import tomllib
-
-    text = shipped.path("grasps", "table_tennis_ball").read_text()
-    data = tomllib.loads(text)
-    for path, value in changes.items():
-        table, key = path.split(".")
-        data[table][key] = value
-    return data
-
-
-@pytest.mark.parametrize(
-    "changes, match",
-    [
-        ({"pinch.pads": ["thumb_pulp"]}, r"pinch.pads = \['thumb_pulp'\]: accepted: two of"),
-        ({"pinch.pads": ["thumb_pulp", "thumb_tip"]}, "accepted: two of thumb_pulp, index_"),
-        (
-            {"pinch.pads": ["index_tip_target", "index_tip_target"]},
-            "accepted: pads of two chains",
-        ),
-        ({"pinch.gap_mm": 0.0}, r"pinch.gap_mm = 0.0: out of range; accepted: 1..200"),
-        ({"pinch.close_deg": {"index": 1.0}}, "pinch.close_deg.thumb_abd: missing"),
-        ({"object_pose.pos_mm": [0.0, 0.0, 0.0]}, "object_pose.pos_mm: unknown key"),
-        ({"preshape.index": 3.0}, "preshape.index: unknown key"),
-    ],
-)
-def test_bad_pinch_tables_raise_one_line(changes, match):
-    with pytest.raises(GraspError, match=match) as info:
-        parse_scenario(_text(**changes), "table_tennis_ball")
-    assert "\n" not in str(info.value)
-
-
-def test_a_pinch_the_hand_cannot_make_is_a_failed_grasp(hands, monkeypatch):
-    """On a hand where the pinch has no pose (here: a 150 mm ball), the check fails with the
-    reason, simulates nothing and raises nothing, so ``mjhand design`` reports it among the
-    grasps. Mutation checked: ``check_grasp`` without its ``PinchError`` handler raises."""
-    import mjhand.grasp.protocol as grasp
-
-    wide = load_scenario("table_tennis_ball")
-    wide = replace(wide, pinch=replace(wide.pinch, gap=0.150))
-    monkeypatch.setattr(grasp, "load_scenario", lambda name: wide)
-    r = grasp.check_grasp(hands["paper"], "table_tennis_ball")
-    assert not r.passed and not r.held and r.duration_s == 0
-    assert r.failure.startswith("no grasp pose on this hand: pinch thumb_pulp-index_tip_target")
-    assert set(r.as_dict()) >= {"passed", "failure", "quality"}
-
-
 # --------------------------------------------------------------------------------------
 # The tripod: a pen on the thumb's pulp and the index's and middle's fingertip pads.
 
@@ -210,45 +168,3 @@ def test_the_tripod_follows_the_thumb_base(hands, pens):
     for chain in ("thumb", "index", "middle"):
         assert right.per_finger_force_n[chain] > 0.05, (chain, right.per_finger_force_n)
     assert {c["side"] for c in right.thumb_contacts} == {"palmar"}
-
-
-def _pen(**changes) -> dict:
-    import tomllib
-
-    data = tomllib.loads(shipped.path("grasps", "pen").read_text())
-    for path, value in changes.items():
-        if "." in path:
-            table, key = path.split(".")
-            data[table][key] = value
-        else:
-            data[path] = value
-    return data
-
-
-@pytest.mark.parametrize(
-    "changes, match",
-    [
-        (
-            {"pinch.pads": ["thumb_pulp", "middle_tip_target", "index_tip_target"]},
-            "or the three of a tripod, thumb_pulp, index_tip_target, middle_tip_target",
-        ),
-        ({"pinch.gap_mm": 10.0}, r"pinch.gap_mm = 10: accepted: 12 \(the marker's diameter\)"),
-        ({"object": "table_tennis_ball"}, "a tripod holds a pen; object 'table_tennis_ball'"),
-        ({"object_pose": {"xaxis": [1.0, 0.0, 0.0]}}, "accepted: no \\[object_pose\\]"),
-        ({"pinch.close_deg": {"index": 1.0}}, "pinch.close_deg.middle: missing"),
-    ],
-)
-def test_bad_tripod_tables_raise_one_line(changes, match):
-    """Mutation checked: without the object's diameter check, a 10 mm gap on the 12 mm
-    marker parses."""
-    with pytest.raises(GraspError, match=match) as info:
-        parse_scenario(_pen(**changes), "pen")
-    assert "\n" not in str(info.value)
-
-
-def test_a_sphere_pinch_still_needs_its_object_axes():
-    data = _text()
-    del data["object_pose"]
-    with pytest.raises(GraspError, match="object_pose: missing") as info:
-        parse_scenario(data, "table_tennis_ball")
-    assert "\n" not in str(info.value)

@@ -9,7 +9,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjhand.grasp.protocol import MAX_SLIP, MAX_SLIP_DEG, TOUCH_FORCE, check_grasp, load_scenario
+from mjhand.grasp.check import check_grasp
+from mjhand.grasp.contacts import TOUCH_FORCE
+from mjhand.grasp.protocol import MAX_SLIP, MAX_SLIP_DEG
+from mjhand.grasp.scenario import load_scenario
 from mjhand.model.geometry import pulp_direction
 from mjhand.model.kinematics import expand_actuated, link_frames
 

@@ -1,0 +1,140 @@
+"""The library entry points of the grasp checks: a scenario, or several, on a hand.
+
+:func:`check_grasp` runs one scenario by name: its scene, one run of the protocol (with the
+image and the video asked for), then, unless told not to, the torque margin
+(:mod:`mjhand.grasp.margins`). :func:`run_grasps` checks several on the hand of a spec.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from pathlib import Path
+
+from mjhand.grasp.margins import min_common_scale, min_torques
+from mjhand.grasp.pads import PinchError
+from mjhand.grasp.protocol import simulate
+from mjhand.grasp.renders import run_rendered
+from mjhand.grasp.result import GraspResult
+from mjhand.grasp.scenario import CHAINS, GraspError, load_scenario, scenario_names
+from mjhand.grasp.scene import build_scene
+from mjhand.model import HandModel, build_model
+from mjhand.names import ACTUATOR_NAMES
+from mjhand.spec import HandSpec
+
+
+def _check_inputs(names: list[str] | None, force_scale: float, friction: float | None) -> list:
+    available = scenario_names()
+    if names is None or len(names) == 0:
+        names = available
+    for name in names:
+        if name not in available:
+            raise GraspError(
+                f"grasp scenario {name!r} does not exist; available: {', '.join(available)}"
+            )
+    if isinstance(force_scale, bool) or not isinstance(force_scale, int | float):
+        raise GraspError(f"force scale {force_scale!r}: accepted: a finite number > 0")
+    if not (math.isfinite(force_scale) and force_scale > 0):
+        raise GraspError(f"force scale {force_scale!r}: accepted: a finite number > 0")
+    if friction is not None and (
+        isinstance(friction, bool)
+        or not isinstance(friction, int | float)
+        or not (math.isfinite(friction) and 0 < friction <= 10)
+    ):
+        raise GraspError(f"friction {friction!r}: accepted: a finite number > 0 and <= 10")
+    return list(names)
+
+
+def check_grasp(
+    spec: HandSpec | HandModel,
+    name: str,
+    force_scale: float = 1.0,
+    friction: float | None = None,
+    video: Path | None = None,
+    torque_margin: bool = True,
+    with_object: bool = True,
+    image: Path | None = None,
+) -> GraspResult:
+    """Run one scenario; see :func:`run_grasps`. ``with_object=False`` is a negative control.
+    ``image``: also write the still of :func:`~mjhand.grasp.renders.held_image` there (PNG),
+    from the same run."""
+    (name,) = _check_inputs([name], force_scale, friction)
+    hand = spec if isinstance(spec, HandModel) else build_model(spec)
+    scenario = load_scenario(name)
+    try:
+        scene = build_scene(hand, scenario, friction, with_object)
+    except PinchError as exc:
+        return replace(_without_pose(name, exc), design_goal=scenario.design_goal)
+    result = run_rendered(scene, force_scale, image, video)
+    result.design_goal = scenario.design_goal
+    result.pinch = None if scene.pinch is None else scene.pinch.as_dict()
+    if torque_margin and with_object:
+        # The full-force run above is the bisection's upper end and gives its static
+        # estimate: reuse it.
+        full = result if force_scale == 1.0 else simulate(scene, 1.0)
+        result.simulations = {"min_force_scale": 0}
+        if full.passed:
+            scale, estimate, runs, common = min_common_scale(scene, full)
+            result.min_force_scale = round(scale, 4)
+            result.static_force_scale = round(estimate, 4)
+            result.simulations = {"min_force_scale": runs}
+            torques, runs = min_torques(scene, scale, full, common)
+            result.min_torque_nm = {
+                a: float(t) for a, t in zip(ACTUATOR_NAMES, torques, strict=True)
+            }
+            result.simulations.update(zip(ACTUATOR_NAMES, runs, strict=True))
+    return result
+
+
+def _without_pose(name: str, exc: PinchError) -> GraspResult:
+    """The result of a scenario that has no grasp pose on this hand: failed, not simulated
+    (``duration_s`` 0)."""
+    return GraspResult(
+        object=name,
+        passed=False,
+        max_slip_mm=0.0,
+        max_slip_deg=0.0,
+        final_slip_mm=0.0,
+        contacts=0,
+        normal_force_n=0.0,
+        per_finger_force_n=dict.fromkeys(CHAINS, 0.0),
+        per_chain_contacts=dict.fromkeys(CHAINS, 0),
+        warnings={},
+        failure=f"no grasp pose on this hand: {exc}",
+    )
+
+
+def run_grasps(
+    spec: HandSpec,
+    names: list[str] | None = None,
+    force_scale: float = 1.0,
+    friction: float | None = None,
+    video: Path | None = None,
+    torque_margin: bool = True,
+) -> list[GraspResult]:
+    """Check the grasp scenarios ``names`` (all by default) on the hand ``spec``.
+
+    Args:
+        spec: the hand.
+        names: scenario names (``can``, ``phone``); ``None`` or empty for all.
+        force_scale: multiplies every actuator's force limit (the spec's
+            ``actuators.force_limit_nm``).
+        friction: if given, the sliding friction of every hand and object geom.
+        video: an MP4 of the check; with several scenarios, ``<stem>_<name>.mp4`` beside it.
+        torque_margin: also find the smallest force scale that passes (a bisection from a
+            static estimate, a few more checks) and the per-actuator torques it means [N m],
+            to :data:`~mjhand.grasp.result.FORCE_SCALE_RESOLUTION` of the force limits.
+
+    Raises:
+        GraspError: unknown scenario, force scale not finite and > 0, friction not > 0.
+    """
+    names = _check_inputs(names, force_scale, friction)
+    hand = build_model(spec)
+    results = []
+    for name in names:
+        path = None
+        if video is not None:
+            video = Path(video)
+            path = video if len(names) == 1 else video.with_name(f"{video.stem}_{name}.mp4")
+        results.append(check_grasp(hand, name, force_scale, friction, path, torque_margin))
+    return results
