@@ -1,0 +1,46 @@
+"""``mjhand place``: place the four fingers of a hand of a given size."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from mjhand.cli.common import EXIT_OK
+from mjhand.cli.parsers import json_option, out_option, parent, size_options
+
+
+def add_parser(commands) -> None:
+    """Add ``place`` to the subcommands ``commands``."""
+    links = parent()
+    links.add_argument("--links", type=Path, help="TOML table of link lengths and widths")
+    place = commands.add_parser(
+        "place",
+        help="place the four fingers of a hand of a given size",
+        description="Link lengths, finger bases and inclinations from a hand length and "
+        "breadth (design-method.md sections 3-4); prints them beside the paper's table and "
+        "writes a spec TOML the rest of mjhand reads.",
+        parents=[
+            size_options("wrist to tip", "across MCPs", required=True),
+            links,
+            out_option("spec TOML to write"),
+            json_option("print the placement as JSON"),
+        ],
+    )
+    place.set_defaults(run=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Place the fingers; print the table (or JSON) and write the spec."""
+    from mjhand.placement import place_fingers, placement_table, write_placement
+
+    placement = place_fingers(args.length, args.breadth, links=args.links)
+    if args.json:
+        print(json.dumps(placement.as_dict(), indent=2))
+    else:
+        print(placement_table(placement))
+    if args.out is not None:
+        write_placement(placement, args.out)
+        print(f"spec written to {args.out}", file=sys.stderr if args.json else sys.stdout)
+    return EXIT_OK
