@@ -32,3 +32,28 @@ def test_shipped_data_is_found_one_way():
     assert shipped.folder("gestures") == REPO / "gestures"
     assert "pointing" in shipped.names("gestures")
     assert shipped.read("specs", "child_hand").startswith("#")
+
+
+def test_public_api_resolves_and_import_stays_light():
+    """Every name of ``mjhand.__all__`` imports; ``import mjhand`` alone loads neither
+    mujoco nor numpy, so a refused run answers at once. Mutation checked: an eager
+    ``from mjhand.model import build_model`` in ``mjhand/__init__.py`` fails the second part."""
+    import subprocess
+    import sys
+
+    import mjhand
+
+    for name in mjhand.__all__:
+        assert getattr(mjhand, name) is not None, name
+    loaded = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            "import sys, mjhand; print('mujoco' in sys.modules, 'numpy' in sys.modules)",
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=REPO,
+    ).stdout.split()
+    assert loaded == ["False", "False"]

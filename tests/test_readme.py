@@ -1,4 +1,5 @@
-"""The README stays true: its Quickstart is what CI runs, its figures are measured ones."""
+"""The README and the docs/ pages stay true: the Quickstart is what CI runs, the figures
+are measured ones, the links lead somewhere and the Python example runs."""
 
 import re
 
@@ -10,6 +11,11 @@ from mjhand.units import mm_from_m
 from conftest import REPO
 
 README = (REPO / "README.md").read_text()
+DOCS = REPO / "docs"
+
+
+def _page(name: str) -> str:
+    return (DOCS / name).read_text()
 
 
 def _quickstart_commands() -> list[str]:
@@ -30,12 +36,49 @@ def test_readme_figures_are_the_measured_ones(hand):
     assert f"| mass | {summary.mass_kg * 1000:.1f} g |" in README
     assert f"| {summary.length_mm:.1f} mm |" in README
     assert f"| {summary.breadth_mm:.1f} mm |" in README
+    model_page = _page("model.md")
+    assert f"| mass | {summary.mass_kg * 1000:.1f} g |" in model_page
     tops = ", ".join(f"{name} {mm_from_m(z):.1f}" for name, z in hand.geometry.flexed_tops.items())
-    assert tops + " mm" in README
+    assert tops + " mm" in model_page
 
 
-def _section(title: str) -> str:
-    return README.split(f"\n## {title}\n", 1)[1].split("\n## ", 1)[0]
+def _section(page: str, title: str) -> str:
+    """The ``## title`` section of ``docs/page``, or the whole page if ``# title`` heads it."""
+    text = _page(page)
+    if text.startswith(f"# {title}\n"):
+        return text
+    return text.split(f"\n## {title}\n", 1)[1].split("\n## ", 1)[0]
+
+
+def test_every_link_leads_to_a_file_and_every_doc_page_is_linked():
+    """Relative links of the README, ARCHITECTURE.md and docs/ pages name files that exist
+    (and ``#anchors`` headings that exist); every docs/ page is linked from one of them.
+
+    Mutation checked: a link to ``docs/grasp.md`` (the page is ``grasps.md``) fails here."""
+    pages = [REPO / "README.md", REPO / "ARCHITECTURE.md", *sorted(DOCS.glob("*.md"))]
+    linked = set()
+    for page in pages:
+        for target in re.findall(r"\]\(([^)\s]+)\)", page.read_text()):
+            if re.match(r"[a-z]+:", target):
+                continue
+            path, _, anchor = target.partition("#")
+            file = (page.parent / path).resolve() if path else page
+            assert file.exists(), f"{page.name}: link {target}: no such file"
+            linked.add(file)
+            if anchor and file.suffix == ".md":
+                headings = re.findall(r"^#+ (.*)$", file.read_text(), flags=re.M)
+                slugs = {re.sub(r"[^a-z0-9 -]", "", h.lower()).replace(" ", "-") for h in headings}
+                assert anchor in slugs, f"{page.name}: link {target}: no such heading"
+    assert set(DOCS.glob("*.md")) <= {f for f in linked}, "a docs/ page no page links to"
+
+
+def test_readme_python_example_runs():
+    """The Python API example runs as written and its Kapandji line holds (16/16)."""
+    (block,) = re.findall(r"```python\n(.*?)\n```", README, flags=re.S)
+    scope: dict = {}
+    exec(compile(block, "README.md", "exec"), scope)
+    assert scope["result"].reached == 16
+    assert all(p.shape == (1000, 3) for p in scope["sites"].values())
 
 
 def test_readme_toi_figures_are_the_measured_ones(spec):
@@ -50,13 +93,13 @@ def test_readme_toi_figures_are_the_measured_ones(spec):
 
     measure = Opposability(hand_geometry(spec))
     toi = measure.measure(*spec.thumb.base_mm, spec.thumb.theta_z_deg)
-    text = _section("Thumb Opposability Index")
+    text = _section("kapandji.md", "Thumb Opposability Index")
     assert f"**TOI {toi.toi:.3f}**" in text
     assert f"relative standard\ndeviation of **{toi.rsd_percent:.1f} %**" in text
     volumes = ", ".join(f"{f} {v:,.0f}" for f, v in toi.per_finger_mm3.items())
     assert f"({volumes} mm^3;" in " ".join(text.split()).replace("( ", "(")
     assert f"d_t the thumb length, {toi.thumb_length_mm:.1f} mm" in " ".join(text.split())
-    search = _section("Thumb-base search")
+    search = _section("search.md", "Thumb-base search")
     assert f"45 deg has TOI {toi.toi:.3f}" in " ".join(search.split())
     rows = re.findall(
         r"^\| (\d+) \| (-?\d+) \| (-?\d+) \| (-?\d+) \| (\d+) \| (0\.\d{4}) \| ([\d.]+) \|$",
@@ -80,7 +123,7 @@ def test_readme_kapandji_figures_are_the_measured_ones(default_kapandji):
     table's) and a README error 0.29 -> 0.39 each fail this test.
     """
     result = default_kapandji
-    text = " ".join(_section("Kapandji test").split())
+    text = " ".join(_section("kapandji.md", "Kapandji test").split())
     assert result.passed and result.reached == 16 and result.paper_reached == 16
     assert "45 deg passes: 16/16**, and 16/16 by the paper's criterion" in text
     table = {
@@ -115,7 +158,7 @@ def test_readme_kapandji_figures_are_the_measured_ones(default_kapandji):
 def test_readme_home_pose_is_the_models(scene_model):
     """The model section's home pose of the child hand: cmc_abd 70, cmc_flex 90, mcp 30 deg.
 
-    Mutation checked: ``HOME_STEP_DEG`` 10 -> 15 in mjhand.model moves the pose (to another
+    Mutation checked: ``HOME_STEP_DEG`` 10 -> 15 in mjhand.model.home moves the pose (to another
     grid) and fails this test."""
     home = scene_model.key("home").qpos
     angles = [
@@ -123,4 +166,4 @@ def test_readme_home_pose_is_the_models(scene_model):
         for j in ("cmc_abd", "cmc_flex", "mcp")
     ]
     stated = "that is cmc_abd {}, cmc_flex {}, mcp {} deg".format(*angles)
-    assert stated in " ".join(_section("The model").split())
+    assert stated in " ".join(_section("model.md", "Frames, joints and geometry").split())
