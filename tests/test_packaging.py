@@ -57,3 +57,39 @@ def test_public_api_resolves_and_import_stays_light():
         cwd=REPO,
     ).stdout.split()
     assert loaded == ["False", "False"]
+
+
+def _modules():
+    import ast
+
+    for path in sorted((REPO / "mjhand").rglob("*.py")):
+        yield path.relative_to(REPO), path.read_text(), ast.parse(path.read_text())
+
+
+def test_the_layout_rules_hold():
+    """Every module under 500 lines; no module imports another's private (``_``) name; no
+    XML written beside dm_control's ``mjcf`` (no ``xml.*`` or ``lxml`` import).
+
+    Mutations checked: ``from mjhand.model.mjcf import _PRECISION`` added to
+    mjhand/build.py, and ``import xml.etree.ElementTree`` added to mjhand/model/mjcf.py,
+    each fail here."""
+    import ast
+
+    long, private, xml = [], [], []
+    for rel, text, tree in _modules():
+        if text.count("\n") > 500:
+            long.append(f"{rel}: {text.count(chr(10))} lines")
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("mjhand"):
+                private += [
+                    f"{rel}: {node.module}.{a.name}"
+                    for a in node.names
+                    if a.name.startswith("_") and not a.name.startswith("__")
+                ]
+            if isinstance(node, ast.Import | ast.ImportFrom):
+                names = [node.module or ""] if isinstance(node, ast.ImportFrom) else []
+                names += [a.name for a in node.names]
+                xml += [f"{rel}: {n}" for n in names if n.startswith(("xml.", "lxml"))]
+    assert not long, long
+    assert not private, private
+    assert not xml, xml
