@@ -42,6 +42,23 @@ def test_readme_figures_are_the_measured_ones(hand):
     assert tops + " mm" in model_page
 
 
+def test_readme_headline_figures_are_the_measured_ones(spec, default_kapandji):
+    """The README's Kapandji and TOI lines, at the paper's base, as measured.
+
+    Mutation checked: the README's TOI 0.201 -> 0.202 fails here."""
+    from mjhand.metrics.opposability import Opposability
+    from mjhand.model.geometry import hand_geometry
+
+    result = default_kapandji
+    toi = Opposability(hand_geometry(spec)).measure(*spec.thumb.base_mm, spec.thumb.theta_z_deg)
+    text = " ".join(README.split("## Headline figures", 1)[1].split("\n## ", 1)[0].split())
+    assert (
+        f"45 deg: **{result.reached}/16** targets; clinical score {result.kapandji_score}/10"
+        in text
+    )
+    assert f"**TOI** at the paper's base: **{toi.toi:.3f}**" in text
+
+
 def _section(page: str, title: str) -> str:
     """The ``## title`` section of ``docs/page``, or the whole page if ``# title`` heads it."""
     text = _page(page)
