@@ -194,3 +194,22 @@ def fake_journal(folder: Path, kind: str) -> bytes:
             db.execute("INSERT INTO photos VALUES (1, 'holiday.jpg')")
         sqlite3.connect(path).close()
     return path.read_bytes()
+
+
+# -- finger placement, shared by tests/placement/ ----------------------------------------
+
+
+@pytest.fixture(scope="session")
+def child():
+    """The fingers placed for the child hand's size (127.5 x 63.2 mm): ``Placement``."""
+    from mjhand.placement import place_fingers
+
+    return place_fingers(127.5, 63.2)
+
+
+@pytest.fixture(scope="session")
+def adult():
+    """The fingers placed for an adult hand's size (180 x 80 mm): ``Placement``."""
+    from mjhand.placement import place_fingers
+
+    return place_fingers(180.0, 80.0)

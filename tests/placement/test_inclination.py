@@ -9,18 +9,8 @@ import pytest
 from mjhand.model import build_model
 from mjhand.paper import PAPER_BASES
 from mjhand.placement.inclination import neighbour_distance_mm, scan_inclinations, search_model
-from mjhand.placement.place import place_fingers
-from mjhand.placement.results import Placement
 from mjhand.placement.text import placement_table
 from mjhand.units import rad_from_deg
-
-CHILD_LENGTH = 127.5
-CHILD_BREADTH = 63.2
-
-
-@pytest.fixture(scope="module")
-def child() -> Placement:
-    return place_fingers(CHILD_LENGTH, CHILD_BREADTH)
 
 
 def test_child_inclinations_beside_the_paper(child):

@@ -8,16 +8,9 @@ import pytest
 from mjhand.paper import PAPER_BASES
 from mjhand.placement.layout import DEFAULT_SPREAD_DEG, base_layout
 from mjhand.placement.measures import hand_breadth_mm, hand_length_mm
-from mjhand.placement.place import place_fingers
-from mjhand.placement.results import Placement
 
 CHILD_LENGTH = 127.5
 CHILD_BREADTH = 63.2
-
-
-@pytest.fixture(scope="module")
-def child() -> Placement:
-    return place_fingers(CHILD_LENGTH, CHILD_BREADTH)
 
 
 def test_child_z_rule_against_the_paper(child):

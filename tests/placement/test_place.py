@@ -10,7 +10,6 @@ from mjhand.names import FINGERS
 from mjhand.placement.inclination import neighbour_distance_mm
 from mjhand.placement.measures import hand_breadth_mm, hand_length_mm
 from mjhand.placement.place import place_fingers
-from mjhand.placement.results import Placement
 from mjhand.spec import load_spec
 from mjhand.units import mm_from_m, rad_from_deg
 
@@ -18,16 +17,6 @@ from conftest import run_cli
 
 CHILD_LENGTH = 127.5
 CHILD_BREADTH = 63.2
-
-
-@pytest.fixture(scope="module")
-def child() -> Placement:
-    return place_fingers(CHILD_LENGTH, CHILD_BREADTH)
-
-
-@pytest.fixture(scope="module")
-def adult() -> Placement:
-    return place_fingers(180.0, 80.0)
 
 
 def test_child_hand_uses_the_section_3_table(child, spec):

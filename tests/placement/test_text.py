@@ -2,25 +2,8 @@
 
 import json
 
-import pytest
-
-from mjhand.placement.place import place_fingers
-from mjhand.placement.results import Placement
 from mjhand.placement.text import placement_table, write_placement
 from mjhand.spec import parse_spec, spec_text, spec_toml
-
-CHILD_LENGTH = 127.5
-CHILD_BREADTH = 63.2
-
-
-@pytest.fixture(scope="module")
-def child() -> Placement:
-    return place_fingers(CHILD_LENGTH, CHILD_BREADTH)
-
-
-@pytest.fixture(scope="module")
-def adult() -> Placement:
-    return place_fingers(180.0, 80.0)
 
 
 def test_spec_text_round_trips_and_is_written_atomically(child, adult, tmp_path):
