@@ -41,8 +41,9 @@ def folder(kind: str) -> Path:
 
 def names(kind: str) -> list[str]:
     """The names of the shipped data of ``kind``, sorted."""
-    suffix = SUFFIX[kind] if kind in SUFFIX else ""
-    return sorted(p.name.removesuffix(suffix) for p in folder(kind).glob(f"*{suffix}"))
+    here = folder(kind)
+    suffix = SUFFIX[kind]
+    return sorted(p.name.removesuffix(suffix) for p in here.glob(f"*{suffix}"))
 
 
 def path(kind: str, name: str) -> Path:

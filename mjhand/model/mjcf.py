@@ -366,10 +366,9 @@ def scene_xml(model_name: str, hand_file: str = HAND_FILE) -> str:
     root.statistic.center = MOUNT_POS + MOUNT_ROT @ np.array([0.06, 0.0, 0.0])
     root.statistic.extent = 0.3
     root.visual.rgba.haze = [0.15, 0.25, 0.35, 1.0]
-    root.visual.__getattr__("global").azimuth = -90
-    root.visual.__getattr__("global").elevation = -15
-    root.visual.__getattr__("global").offwidth = 1920
-    root.visual.__getattr__("global").offheight = 1080
+    view = getattr(root.visual, "global")  # a Python keyword, so not root.visual.global
+    view.azimuth, view.elevation = -90, -15
+    view.offwidth, view.offheight = 1920, 1080
     add_backdrop(root, MODEL_BACKDROP)
     # mjcf cannot write an <include>; it goes first, where the hand's elements belong. The
     # root default class mjcf always writes would repeat the included hand's: it goes.
