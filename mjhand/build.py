@@ -60,8 +60,8 @@ def summarize(hand: HandModel, model: mujoco.MjModel | None = None) -> ModelSumm
     model = hand.compile(scene=False) if model is None else model
     geometry = hand.geometry
     tips = site_positions(geometry, np.zeros(len(geometry.joint_names)))
-    lo = min(b.center[1] - b.half[1] for b in geometry.palm_boxes)
-    hi = max(b.center[1] + b.half[1] for b in geometry.palm_boxes)
+    lo = min(p.lo[1] for p in geometry.palm)
+    hi = max(p.hi[1] for p in geometry.palm)
     return ModelSummary(
         name=geometry.spec.name,
         # Each equality removes one DoF from the 16 hinges: the 7 actuators drive the rest.

@@ -3,7 +3,7 @@
 The object is a sphere or a pen; the pen is taken as the capsule round it. Its distance is
 measured to the links of the chains that hold it (each pad's own link left out: the object
 rests on that one), and to the rest of the hand: the other fingers at their targets and the
-palm's boxes. The pinch solvers keep the object :data:`MIN_CLEARANCE` from the rest, and
+palm (its prisms). The pinch solvers keep the object :data:`MIN_CLEARANCE` from the rest, and
 out of the holding chains' other links.
 """
 
@@ -14,6 +14,7 @@ import numpy as np
 from mjhand.grasp.pads import columns
 from mjhand.model.geometry import Chain, HandGeometry
 from mjhand.model.kinematics import link_frames
+from mjhand.model.palm import point_distances, segment_distances
 
 MIN_CLEARANCE = 0.001
 """The object stands at least this far from every part of the hand but the two pads [m]."""
@@ -30,7 +31,7 @@ def hand_clearance(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Distances (N,) from a sphere at each of ``centres`` to the hand [m]: to the pads'
     chains at ``qs`` (N rows each) but their pad links, and to the rest of the hand (the
-    other chains at ``q_rest``, the palm's boxes). With ``half`` (N, 3), a cylinder's
+    other chains at ``q_rest``, the palm). With ``half`` (N, 3), a cylinder's
     half-axis: from the cylinder (as the capsule round it: its flat ends' rims lie inside)
     instead."""
     n = len(centres)
@@ -63,11 +64,9 @@ def hand_clearance(
         mine = np.array([v[3] for v in links])
         own, rest = d[mine].min(axis=0), d[~mine].min(axis=0)
     if half is None:
-        for box in geometry.palm_boxes:
-            outside = np.maximum(np.abs(centres - box.center) - box.half, 0.0)
-            rest = np.minimum(rest, np.linalg.norm(outside, axis=1))
+        rest = np.minimum(rest, point_distances(geometry.palm, centres))
     else:
-        rest = np.minimum(rest, _segment_to_boxes(centres - half, centres + half, geometry))
+        rest = np.minimum(rest, segment_distances(geometry.palm, centres - half, centres + half))
     return own - radius, rest - radius
 
 
@@ -96,31 +95,3 @@ def _segments(p1: np.ndarray, q1: np.ndarray, p2: np.ndarray, q2: np.ndarray) ->
     )
     t = np.clip(t, 0.0, 1.0)
     return np.linalg.norm(p1 + d1 * s[:, None] - p2 - d2 * t[:, None], axis=1)
-
-
-def _segment_to_boxes(p: np.ndarray, q: np.ndarray, geometry: HandGeometry) -> np.ndarray:
-    """Distances (N,) from the segments p-q to the nearest palm box (0 inside) [m]. Along a
-    segment the squared distance to a box is piecewise quadratic, its pieces split where
-    the point crosses a face's plane: the least is at an end, or at a piece's vertex
-    within the piece."""
-    centre = np.array([box.center for box in geometry.palm_boxes])[None]  # (1, B, 3)
-    half = np.array([box.half for box in geometry.palm_boxes])[None]
-    p0, d = p[:, None, :] - centre, (q - p)[:, None, :]  # the segment, from each box's centre
-    safe = np.where(np.abs(d) > 1e-15, d, 1e-15)
-    cuts = np.clip(np.concatenate([(-half - p0) / safe, (half - p0) / safe], axis=2), 0.0, 1.0)
-    edges = np.concatenate([np.zeros_like(cuts[..., :1]), np.sort(cuts, axis=2)], axis=2)
-    edges = np.concatenate([edges, np.ones_like(edges[..., :1])], axis=2)  # (N, B, 8)
-
-    def square(t: np.ndarray) -> np.ndarray:  # t (N, B, K) -> squared distances
-        x = p0[:, :, None, :] + t[..., None] * d[:, :, None, :]
-        return (np.maximum(np.abs(x) - half[:, :, None, :], 0.0) ** 2).sum(axis=3)
-
-    lo, hi = edges[..., :-1], edges[..., 1:]
-    x = p0[:, :, None, :] + ((lo + hi) / 2.0)[..., None] * d[:, :, None, :]
-    outside = np.abs(x) > half[:, :, None, :]  # the faces a piece lies beyond
-    face = np.sign(x) * half[:, :, None, :]
-    dd = np.where(outside, d[:, :, None, :] ** 2, 0.0).sum(axis=3)
-    dp = np.where(outside, (p0[:, :, None, :] - face) * d[:, :, None, :], 0.0).sum(axis=3)
-    vertex = np.clip(-dp / np.maximum(dd, 1e-30), lo, hi)
-    least = np.minimum(square(vertex).min(axis=2), square(edges).min(axis=2))
-    return np.sqrt(least).min(axis=1)

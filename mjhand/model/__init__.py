@@ -3,7 +3,8 @@
 :mod:`~mjhand.model.geometry` derives the hand's geometry in SI units, which both the numpy
 forward kinematics (:mod:`~mjhand.model.kinematics`) and the MJCF writer
 (:mod:`~mjhand.model.mjcf`) read; :mod:`~mjhand.model.home` finds its collision-free ``home``
-pose and moves a compiled model's thumb base; :mod:`~mjhand.model.scene` is the backdrop every
+pose, :mod:`~mjhand.model.palm` the palm's prisms and its first web space;
+:mod:`~mjhand.model.scene` is the backdrop every
 scene shares, :mod:`~mjhand.model.contacts` the geom pairs and their distances, and
 :mod:`~mjhand.model.stability` whether a simulation can still be trusted.
 """
@@ -13,7 +14,6 @@ from mjhand.model.home import (
     HOME_CLEARANCE_MM,
     HOME_STEP_DEG,
     home_configuration,
-    move_thumb_base,
     thumb_probe,
 )
 from mjhand.model.mjcf import (
@@ -43,7 +43,6 @@ __all__ = [
     "hand_geometry",
     "home_configuration",
     "model_root",
-    "move_thumb_base",
     "scene_xml",
     "thumb_probe",
     "xml_text",

@@ -18,6 +18,7 @@ from typing import Literal
 
 import numpy as np
 
+from mjhand.model.palm import PalmPiece, column_fronts, palm_pieces
 from mjhand.names import ACTUATOR_NAMES, FINGER_JOINTS, FINGER_LINKS, THUMB_JOINTS, THUMB_LINKS
 from mjhand.spec import FingerSpec, HandSpec
 from mjhand.units import kg_from_g, m_from_mm, rad_from_deg
@@ -117,15 +118,6 @@ class Actuator:
 
 
 @dataclass(frozen=True)
-class Box:
-    name: str
-    center: np.ndarray
-    """[m], palm frame"""
-    half: np.ndarray
-    """Half sizes [m]."""
-
-
-@dataclass(frozen=True)
 class LumpedMass:
     """A mass carried inside the palm (motors, electronics), as a box of that mass."""
 
@@ -142,7 +134,8 @@ class HandGeometry:
     chains: tuple[Chain, ...]
     couplings: tuple[Coupling, ...]
     actuators: tuple[Actuator, ...]
-    palm_boxes: tuple[Box, ...]
+    palm: tuple[PalmPiece, ...]
+    """The palm's convex prisms, with the first web space cut (:mod:`mjhand.model.palm`)."""
     lumped_masses: tuple[LumpedMass, ...]
     flexed_tops: dict[str, float]
     """Per finger, the highest z of its middle and distal links fully flexed [m]."""
@@ -212,18 +205,18 @@ def hand_geometry(spec: HandSpec) -> HandGeometry:
     plane = max(tops.values())
     bottom = plane + m_from_mm(spec.palm.clearance_mm)
     top = m_from_mm(spec.palm.dorsal_mm)
-    boxes = _palm_boxes(spec, bottom, top)
+    pieces = palm_pieces(spec, bottom, top)
     return HandGeometry(
         spec=spec,
         chains=chains,
         couplings=tuple(couplings),
         actuators=actuators,
-        palm_boxes=boxes,
-        lumped_masses=_lumped_masses(spec, boxes, bottom, top),
+        palm=pieces,
+        lumped_masses=_lumped_masses(spec, pieces, bottom, top),
         flexed_tops=tops,
         fingertip_plane=plane,
         palm_face=bottom,
-        palm_sites=_palm_sites(spec, boxes, bottom),
+        palm_sites=_palm_sites(spec, pieces, bottom),
     )
 
 
@@ -354,9 +347,9 @@ def _flexed_top(finger: FingerSpec) -> float:
     return max(max(ends[1], ends[2]) + radii[1], max(ends[2], ends[3]) + radii[2])
 
 
-def _palm_sites(spec: HandSpec, boxes: tuple[Box, ...], face: float) -> tuple[Site, ...]:
-    lo = np.min([b.center - b.half for b in boxes], axis=0)
-    hi = np.max([b.center + b.half for b in boxes], axis=0)
+def _palm_sites(spec: HandSpec, pieces: tuple[PalmPiece, ...], face: float) -> tuple[Site, ...]:
+    lo = np.min([p.lo for p in pieces], axis=0)
+    hi = np.max([p.hi for p in pieces], axis=0)
     center = np.array([(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0, face])
     ring, little = spec.finger("ring"), spec.finger("little")
     crease = np.array(
@@ -369,31 +362,12 @@ def _palm_sites(spec: HandSpec, boxes: tuple[Box, ...], face: float) -> tuple[Si
     return (Site("palm_center", center), Site("palm_crease_target", crease))
 
 
-def _palm_boxes(spec: HandSpec, bottom: float, top: float) -> tuple[Box, ...]:
-    """One box per finger metacarpal, from the wrist (x = 0) to just behind the MCP.
-
-    Each box stops one proximal radius short of its finger's MCP so that the MCP target on
-    the palmar surface stays exposed, and spans in y to halfway to its neighbours.
-    """
-    ys = [m_from_mm(f.base_mm[1]) for f in spec.fingers]
-    radii = [m_from_mm(f.width_mm.proximal) / 2.0 for f in spec.fingers]
-    boxes = []
-    for i, finger in enumerate(spec.fingers):
-        y_hi = ys[i] + radii[i] if i == 0 else (ys[i] + ys[i - 1]) / 2.0
-        y_lo = ys[i] - radii[i] if i == len(ys) - 1 else (ys[i] + ys[i + 1]) / 2.0
-        x_hi = m_from_mm(finger.base_mm[0]) - radii[i]
-        lo = np.array([0.0, y_lo, bottom])
-        hi = np.array([x_hi, y_hi, top])
-        boxes.append(Box(f"palm_{finger.name}", (lo + hi) / 2.0, (hi - lo) / 2.0))
-    return tuple(boxes)
-
-
 # Pololu micro metal gearmotor body: 10 x 12 x 26 mm (plus shaft), lying along x.
 _MOTOR_SIZE_MM = np.array([26.0, 10.0, 12.0])
 
 
 def _lumped_masses(
-    spec: HandSpec, boxes: tuple[Box, ...], bottom: float, top: float
+    spec: HandSpec, pieces: tuple[PalmPiece, ...], bottom: float, top: float
 ) -> tuple[LumpedMass, ...]:
     """Motors in two rows across the palm, the electronics board above them.
 
@@ -402,10 +376,8 @@ def _lumped_masses(
     """
     motor = m_from_mm(_MOTOR_SIZE_MM)
     mass = kg_from_g(spec.actuators.mass_g)
-    x_front = min(b.center[0] + b.half[0] for b in boxes)
-    y_mid = (
-        max(b.center[1] + b.half[1] for b in boxes) + min(b.center[1] - b.half[1] for b in boxes)
-    ) / 2
+    x_front = min(column_fronts(pieces).values())
+    y_mid = (max(p.hi[1] for p in pieces) + min(p.lo[1] for p in pieces)) / 2
     z_mid = (bottom + top) / 2.0
     rows = (("motors_fingers", 4, x_front - motor[0] / 2.0), ("motors_thumb", 3, motor[0] / 2.0))
     masses = [

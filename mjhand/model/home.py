@@ -1,8 +1,10 @@
 """The ``home`` pose of a hand: the search of the thumb's joint space for the collision-free
 pose beside the index that :func:`mjhand.model.mjcf.build_model` writes as the ``home``
-keyframe (:func:`home_configuration`), and a compiled model's thumb moved to another base
-with its home pose (:func:`move_thumb_base`, :func:`thumb_probe`), as the thumb-base search
-does without rebuilding the model.
+keyframe (:func:`home_configuration`).
+
+The extended thumb (every joint at 0, beside the palm in its first web space) is not the
+home pose: with the fingers curled the index's distal phalanx meets the thumb's metacarpal
+(the child hand: 1.7 mm deep), so from there the fingers could not close.
 """
 
 from __future__ import annotations
@@ -96,32 +98,6 @@ def thumb_probe(geometry: HandGeometry, model: mujoco.MjModel) -> DistanceProbe:
         m_from_mm(HOME_CLEARANCE_MM),
         between=([g for g in colliding if in_thumb[g]], [g for g in colliding if not in_thumb[g]]),
     )
-
-
-def move_thumb_base(
-    model: mujoco.MjModel, geometry: HandGeometry, probe: DistanceProbe | None = None
-) -> None:
-    """Put a compiled hand's (or scene's) thumb on ``geometry``'s base, and its home pose.
-
-    Sets the thumb root body's position and orientation and the ``home`` keyframe, as
-    :func:`~mjhand.model.mjcf.build_model` of that spec would compile them (a test compares
-    the two); nothing else of the model depends on the thumb base except quantities MuJoCo
-    derives at compile time for dynamics (``dof_invweight0``, ``actuator_acc0``...), which
-    kinematics, contacts and the contact IK do not read. Raises :class:`ModelError` (no home
-    pose) like :func:`~mjhand.model.mjcf.build_model`, with the model's thumb already moved.
-    ``probe``: a :func:`thumb_probe` of this model, moved with it.
-    """
-    link = geometry.chain("thumb").links[0]
-    quat = np.zeros(4)
-    mujoco.mju_mat2Quat(quat, link.rot.flatten())
-    for m in (model,) if probe is None else (model, probe.model):
-        body = m.body(link.body)
-        body.pos[:] = link.pos
-        body.quat[:] = quat
-    home = home_configuration(geometry, model, probe)
-    key = model.key("home")
-    key.qpos[:] = expand_actuated(geometry, home)[0]
-    key.ctrl[:] = home
 
 
 def _actuated_joints(geometry: HandGeometry) -> list[str]:

@@ -23,6 +23,7 @@ from dm_control import mjcf
 from mjhand.model.geometry import MOUNT_POS, MOUNT_ROT, Chain, HandGeometry, hand_geometry
 from mjhand.model.home import home_configuration
 from mjhand.model.kinematics import expand_actuated, sample_configurations, site_positions
+from mjhand.model.palm import PalmPiece
 from mjhand.model.scene import MODEL_BACKDROP, add_backdrop
 from mjhand.spec import HandSpec
 
@@ -32,7 +33,7 @@ TIMESTEP = 0.002
 HAND_FILE = "hand.xml"
 SCENE_FILE = "scene.xml"
 
-CAMERAS = ("front", "palm", "side", "back", "perspective")
+CAMERAS = ("front", "palm", "side", "back", "perspective", "radial_up")
 """Named cameras, fixed to the palm so that they follow the hand."""
 
 CONTACT_SITES = {
@@ -67,21 +68,16 @@ class HandModel:
         return mujoco.MjModel.from_xml_string(xml, assets)
 
 
-def build_model(spec: HandSpec, home: bool = True) -> HandModel:
+def build_model(spec: HandSpec) -> HandModel:
     """Generate the MJCF hand and scene of ``spec``.
 
-    ``home=False`` skips the home pose search (the keyframe is the zero pose): for a model
-    whose thumb :func:`mjhand.model.home.move_thumb_base` will move and give its home.
+    Raises :class:`~mjhand.errors.ModelError` when the thumb has no home pose.
     """
     geometry = hand_geometry(spec)
     root = model_root(geometry)
     hand_xml = xml_text(root)
     # The home pose is found on the compiled model: it must be free of contacts there.
-    home = (
-        home_configuration(geometry, mujoco.MjModel.from_xml_string(hand_xml))
-        if home
-        else np.array([a.range[0] for a in geometry.actuators])
-    )
+    home = home_configuration(geometry, mujoco.MjModel.from_xml_string(hand_xml))
     root.keyframe.add(
         "key",
         name="home",
@@ -157,31 +153,18 @@ def model_root(geometry: HandGeometry) -> mjcf.RootElement:
         pos=MOUNT_POS,
         xyaxes=np.concatenate([MOUNT_ROT[:, 0], MOUNT_ROT[:, 1]]),
     )
-    for box in geometry.palm_boxes:
-        palm.add(
-            "geom",
-            name=f"{box.name}_collision",
-            dclass="palm_collision",
-            pos=box.center,
-            size=box.half,
-        )
-        palm.add(
-            "geom",
-            name=f"{box.name}_visual",
-            dclass="visual",
-            type="box",
-            material="palm",
-            pos=box.center,
-            size=box.half,
-        )
-    wrist_radius = min(b.half[2] for b in geometry.palm_boxes) * 1.6
+    for piece in geometry.palm:
+        _add_palm_piece(root, palm, piece)
+    lo = np.min([p.lo for p in geometry.palm], axis=0)
+    hi = np.max([p.hi for p in geometry.palm], axis=0)
+    wrist_radius = (hi[2] - lo[2]) / 2.0 * 1.6
     palm.add(
         "geom",
         name="wrist_visual",
         dclass="visual",
         type="cylinder",
         material="joint",
-        pos=[-0.01, np.mean([b.center[1] for b in geometry.palm_boxes]), 0.0],
+        pos=[-0.01, (lo[1] + hi[1]) / 2.0, 0.0],
         size=[wrist_radius, 0.01],
         zaxis=[1.0, 0.0, 0.0],
     )
@@ -243,6 +226,18 @@ def model_root(geometry: HandGeometry) -> mjcf.RootElement:
             forcerange=[-actuator.force_limit, actuator.force_limit],
         )
     return root
+
+
+def _add_palm_piece(root: mjcf.RootElement, palm: mjcf.Element, piece: PalmPiece) -> None:
+    """A palm piece's collision and visual geoms: a box while it is a rectangle, else the
+    convex mesh of its prism (MuJoCo takes the mass and inertia from the same volume)."""
+    if piece.is_box:
+        shape = {"type": "box", "pos": piece.center, "size": piece.half}
+    else:
+        mesh = root.asset.add("mesh", name=piece.name, vertex=_clean(piece.vertices).flatten())
+        shape = {"type": "mesh", "mesh": mesh}
+    palm.add("geom", name=f"{piece.name}_collision", dclass="palm_collision", **shape)
+    palm.add("geom", name=f"{piece.name}_visual", dclass="visual", material="palm", **shape)
 
 
 def _add_chain(palm: mjcf.Element, chain: Chain, range_classes: dict) -> None:
@@ -319,8 +314,7 @@ def _extent(geometry: HandGeometry) -> tuple[np.ndarray, np.ndarray]:
         ]
     )
     sites = np.concatenate(list(site_positions(geometry, q).values()))
-    boxes = [b.center + s * b.half for b in geometry.palm_boxes for s in (-1, 1)]
-    points = np.vstack([sites, boxes])
+    points = np.vstack([sites, *(p.vertices for p in geometry.palm)])
     return points.min(axis=0), points.max(axis=0)
 
 
@@ -350,12 +344,16 @@ def _cameras(geometry: HandGeometry) -> list[dict]:
         "side": np.array([0.0, 1.0, -0.05]),
         "back": np.array([0.0, 0.0, 1.0]),
         "perspective": np.array([-0.3, 1.0, -0.6]),
+        # Facing the palm, turned so the radial side is up and the fingers horizontal: how
+        # a person shows a thumbs-up.
+        "radial_up": np.array([0.0, 0.0, -1.0]),
     }
     cameras = []
     for name in CAMERAS:
         direction = views[name] / np.linalg.norm(views[name])
         scale = 0.7 if name == "palm" else 1.0
-        camera = _look_at(center + direction * distance * scale, center, up)
+        view_up = np.array([0.0, 1.0, 0.0]) if name == "radial_up" else up
+        camera = _look_at(center + direction * distance * scale, center, view_up)
         cameras.append({"name": name, "fovy": fovy, **camera})
     return cameras
 

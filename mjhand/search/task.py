@@ -2,23 +2,19 @@
 
 The grid (:mod:`mjhand.search.grid`) and the optimiser (:mod:`mjhand.search.optimiser`)
 both hand :class:`VerifyTask` objects to a :class:`~mjhand.runner.Runner` that maps
-:func:`verify_task` over them; each worker compiles a hand's scene once and moves its thumb
-from base to base.
+:func:`verify_task` over them; each builds the hand on its base (the palm's first web space
+follows the thumb, :mod:`mjhand.model.palm`).
 """
 
 from __future__ import annotations
 
-import hashlib
 from dataclasses import dataclass
 
-import mujoco
 import numpy as np
 
 from mjhand.errors import ModelError
 from mjhand.metrics.kapandji import run_kapandji
-from mjhand.model import build_model, move_thumb_base, thumb_probe
-from mjhand.model.contacts import DistanceProbe
-from mjhand.model.geometry import hand_geometry
+from mjhand.model import build_model
 from mjhand.spec import HandSpec
 
 
@@ -37,28 +33,11 @@ class VerifyTask:
     """Hardest first, stopping at the first failure; None: all targets, in their order."""
 
 
-_WORKER_MODELS: dict[str, tuple[mujoco.MjModel, DistanceProbe]] = {}
-"""Per process: one compiled scene per hand (by spec), whose thumb each check moves."""
-
-
-def _model_on(spec: HandSpec, base: tuple[float, float, float, float]) -> mujoco.MjModel:
-    """The compiled scene of ``spec`` with its thumb on ``base``: compiled once per process
-    and hand, then moved (:func:`~mjhand.model.move_thumb_base`), not recompiled."""
-    key = hashlib.sha256(repr(spec.with_thumb_base(0.0, 0.0, 0.0, 0.0)).encode()).hexdigest()
-    if key not in _WORKER_MODELS:
-        model = build_model(spec, home=False).compile(scene=True)
-        _WORKER_MODELS.clear()
-        _WORKER_MODELS[key] = (model, thumb_probe(hand_geometry(spec), model))
-    model, probe = _WORKER_MODELS[key]
-    move_thumb_base(model, hand_geometry(spec.with_thumb_base(*base)), probe)
-    return model
-
-
 def verify_task(check: VerifyTask) -> tuple[int, dict]:
     """Run ``check``: its ``k`` and the figures a :class:`~mjhand.search.results.Row` records
     (``checked``, ``reached``, ``passed``, and a ``note`` when the test could not start)."""
     try:
-        model = _model_on(check.spec, check.base)
+        model = build_model(check.spec.with_thumb_base(*check.base)).compile(scene=True)
     except ModelError:
         # No home pose: the thumb on this base collides with the hand at rest; the test
         # cannot start, so the base fails it.

@@ -228,7 +228,8 @@ class SpecReader(Reader):
         return (x / norm, y / norm, z / norm)
 
     def palm(self, value: Any) -> PalmSpec:
-        table = self.table(value, "palm", ("clearance_mm", "dorsal_mm"))
+        table = self.table(value, "palm", ("clearance_mm", "dorsal_mm"), ("web_clearance_mm",))
+        web = table.get("web_clearance_mm", PalmSpec.web_clearance_mm)
         return PalmSpec(
             clearance_mm=self.number(
                 table["clearance_mm"], "palm.clearance_mm", 0.0, 50.0, unit="mm"
@@ -236,6 +237,7 @@ class SpecReader(Reader):
             dorsal_mm=self.number(
                 table["dorsal_mm"], "palm.dorsal_mm", 0.0, 200.0, lo_open=True, unit="mm"
             ),
+            web_clearance_mm=self.number(web, "palm.web_clearance_mm", 0.0, 50.0, unit="mm"),
         )
 
     def materials(self, value: Any) -> MaterialSpec:

@@ -123,10 +123,13 @@ class PalmSpec:
         clearance_mm: gap between the palmar face and the plane where the fully flexed
             fingertips land [mm].
         dorsal_mm: height of the dorsal face above the finger base plane z = 0 [mm].
+        web_clearance_mm: how far the palm keeps from the extended thumb's proximal and
+            distal links, the first web space (:mod:`mjhand.model.palm`) [mm].
     """
 
     clearance_mm: float
     dorsal_mm: float
+    web_clearance_mm: float = 1.5
 
 
 @dataclass(frozen=True)

@@ -84,6 +84,7 @@ def spec_toml(spec: HandSpec, comments: Sequence[str] = ()) -> str:
         "[palm]",
         f"clearance_mm = {_num(spec.palm.clearance_mm)}",
         f"dorsal_mm = {_num(spec.palm.dorsal_mm)}",
+        f"web_clearance_mm = {_num(spec.palm.web_clearance_mm)}",
         "",
         "[materials]",
         f"link_density_kg_m3 = {_num(spec.materials.link_density_kg_m3)}",
