@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import shutil
 import tempfile
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import mujoco
@@ -19,7 +19,7 @@ import numpy as np
 from mjhand import __version__
 from mjhand.hand import DESCRIPTION_FILE, description_text
 from mjhand.io import output_errors
-from mjhand.model import HAND_FILE, SCENE_FILE, HandModel, build_model
+from mjhand.model import HAND_FILE, SCENE_FILE, HandModel, build_model, scene_xml
 from mjhand.model.kinematics import site_positions
 from mjhand.names import THUMB_JOINTS
 from mjhand.spec import HandSpec, spec_text
@@ -81,10 +81,14 @@ def build_model_dir(
 
     ``hand``: ``build_model(spec)`` if the caller already has it.
     """
+    from mjhand.gestures import GestureSolver, gesture_keyframes, load_library
     from mjhand.render import Renderer, write_png
 
     out = Path(out)
     hand = build_model(spec) if hand is None else hand
+    robot = hand.compile(scene=False)
+    keyframes = gesture_keyframes(GestureSolver(robot, dynamic=False), load_library(robot)[0])
+    hand = replace(hand, scene_xml=scene_xml(spec.name, keyframes=keyframes))
     model = hand.compile(scene=True)
     summary = summarize(hand)
     with output_errors(out):

@@ -16,7 +16,7 @@ from mjhand.gestures.library import (
 )
 from mjhand.gestures.playback import play_sequence
 from mjhand.gestures.renders import render_gesture, write_gesture_renders
-from mjhand.gestures.solver import GestureCheck, GestureSolver
+from mjhand.gestures.solver import GestureCheck, GestureSolver, gesture_keyframes
 
 __all__ = [
     "Gesture",
@@ -26,6 +26,7 @@ __all__ = [
     "Sequence",
     "SequenceStep",
     "gesture_dir",
+    "gesture_keyframes",
     "load_gesture",
     "load_library",
     "load_sequence",

@@ -32,6 +32,7 @@ the file, the field, its value and what is accepted.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -41,6 +42,7 @@ import mujoco
 from mjhand import data as shipped
 from mjhand.config import Reader, join, read_text
 from mjhand.errors import MjhandError
+from mjhand.gestures.meaning import THUMB_MEANINGS
 from mjhand.names import FINGERS
 from mjhand.units import deg_from_rad
 
@@ -61,16 +63,32 @@ class Gesture:
     fingers: dict[str, str | float]
     """finger -> "extended" | "flexed" | "contact" | MCP angle [deg]."""
     thumb_deg: dict[str, float] | None
-    """cmc_abd, cmc_flex, mcp [deg]; None when the thumb has a contact goal."""
+    """cmc_abd, cmc_flex, mcp [deg]; None when the thumb has a contact goal or is given by
+    its meaning alone."""
     thumb_contact: str | None
     far_from_palm: tuple[str, ...] = ()
     near_palm: tuple[str, ...] = ()
     touch: tuple[tuple[str, str], ...] = ()
+    thumb_meaning: str | None = None
+    """What a person facing the hand reads in the thumb: ``out``, ``folded`` or ``up``
+    (:mod:`mjhand.gestures.meaning`); a thumb given by its meaning alone is solved per hand."""
     thumb_site: str = "thumb_pulp"
     """The thumb site that makes the contact (``thumb_pulp`` or ``thumb_tip``)."""
     camera: str = GESTURE_CAMERA
     """The camera the gesture reads best from, for a person facing the robot."""
     source: str = "<memory>"
+    label: str = ""
+    """What the gesture means, as the gallery says it ("one (European): thumb")."""
+
+
+def counting_order(names) -> list[str]:
+    """``names`` in counting order: their numbers compared as numbers (``count_cn_2`` before
+    ``count_cn_10``)."""
+
+    def key(name: str):
+        return [int(p) if p.isdigit() else p for p in re.split(r"(\d+)", name)]
+
+    return sorted(names, key=key)
 
 
 @dataclass(frozen=True)
@@ -212,7 +230,9 @@ class GestureReader(Reader):
 
     def gesture(self, data: dict) -> Gesture:
         model = self.model
-        self.table(data, "", ("name", "description", "fingers", "thumb", "checks"), ("camera",))
+        self.table(
+            data, "", ("name", "description", "fingers", "thumb", "checks"), ("camera", "label")
+        )
         camera = data.get("camera", GESTURE_CAMERA)
         if not isinstance(camera, str) or (
             self.cameras and mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_CAMERA, camera) < 0
@@ -223,14 +243,17 @@ class GestureReader(Reader):
         if not name.replace("_", "").isalnum():
             raise self.fail("name", f" = {name!r}: accepted: letters, digits and _")
         fingers = self.fingers(data["fingers"])
-        thumb_deg, contact, thumb_site = self.thumb(data["thumb"], fingers)
+        thumb_deg, contact, thumb_site, meaning = self.thumb(data["thumb"], fingers)
         checks = self.table(data["checks"], "checks", (), ("far_from_palm", "near_palm", "touch"))
+        label = self.string(data.get("label", name), "label")
         return Gesture(
             name=name,
             description=str(data["description"]),
+            label=label,
             fingers=fingers,
             thumb_deg=thumb_deg,
             thumb_contact=contact,
+            thumb_meaning=meaning,
             far_from_palm=self.sites(checks, "far_from_palm"),
             near_palm=self.sites(checks, "near_palm"),
             touch=self.touch(checks.get("touch", [])),
@@ -259,22 +282,30 @@ class GestureReader(Reader):
 
     def thumb(
         self, thumb: Any, fingers: dict[str, str | float]
-    ) -> tuple[dict[str, float] | None, str | None, str]:
-        """The thumb's angles [deg], or its contact site and the thumb site making it."""
+    ) -> tuple[dict[str, float] | None, str | None, str, str | None]:
+        """The thumb's angles [deg] (or None: solved from its meaning), or its contact site
+        and the thumb site making it; and its meaning."""
         if not isinstance(thumb, dict):
             raise self.fail("thumb", f" = {thumb!r}: expected a table")
+        meaning = thumb.get("meaning")
+        if meaning is not None and meaning not in THUMB_MEANINGS:
+            raise self.fail(
+                "thumb.meaning", f" = {meaning!r}: accepted: {', '.join(THUMB_MEANINGS)}"
+            )
         if "contact" not in thumb:
-            self.table(thumb, "thumb", THUMB_DOFS)
-            thumb_deg = {
-                dof: self.angle(thumb[dof], f"thumb.{dof}", f"thumb_{dof}") for dof in THUMB_DOFS
-            }
             stray = [f for f, s in fingers.items() if s == "contact"]
             if stray:
                 raise self.fail(
                     f"fingers.{stray[0]}", " = 'contact': accepted only with a thumb.contact"
                 )
-            return thumb_deg, None, "thumb_pulp"
-        self.table(thumb, "thumb", ("contact",), ("using",))
+            if meaning is not None and set(thumb) == {"meaning"}:
+                return None, None, "thumb_pulp", meaning
+            self.table(thumb, "thumb", THUMB_DOFS, ("meaning",))
+            thumb_deg = {
+                dof: self.angle(thumb[dof], f"thumb.{dof}", f"thumb_{dof}") for dof in THUMB_DOFS
+            }
+            return thumb_deg, None, "thumb_pulp", meaning
+        self.table(thumb, "thumb", ("contact",), ("using", "meaning"))
         contact = self.site(thumb["contact"], "thumb.contact")
         thumb_site = thumb.get("using", "thumb_pulp")
         if thumb_site not in ("thumb_pulp", "thumb_tip"):
@@ -293,7 +324,7 @@ class GestureReader(Reader):
                 f" = 'contact': only the finger of thumb.contact ({contact_finger}) can move "
                 "with the thumb",
             )
-        return None, contact, thumb_site
+        return None, contact, thumb_site, meaning
 
     def touch(self, value: Any) -> tuple[tuple[str, str], ...]:
         touch = []

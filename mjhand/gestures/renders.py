@@ -7,7 +7,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from mjhand.gestures.library import GESTURE_CAMERA, Gesture, Sequence
+from mjhand.gestures.library import GESTURE_CAMERA, Gesture, Sequence, counting_order
 from mjhand.gestures.playback import play_sequence
 from mjhand.gestures.solver import GestureSolver
 from mjhand.render import contact_sheet, render_configuration, write_png, write_video
@@ -37,10 +37,11 @@ def write_gesture_renders(
         image = render_gesture(solver.model, poses[name], gestures[name].camera)
         images.append(image)
         paths.append(write_png(image, out_dir / f"{name}.png"))
-    small = [img[::2, ::2] for img in images]
-    paths.append(
-        write_png(contact_sheet(small, list(gestures), columns=6), out_dir / "gallery.png")
-    )
+    order = counting_order(gestures)
+    small = {name: img[::2, ::2] for name, img in zip(gestures, images, strict=True)}
+    labels = [gestures[n].label or n for n in order]
+    sheet = contact_sheet([small[n] for n in order], labels, columns=5)
+    paths.append(write_png(sheet, out_dir / "gallery.png"))
     for name, sequence in sequences.items():
         frames, _ = play_sequence(solver, sequence, poses, render=True, size=(320, 240))
         paths.append(write_video(frames, out_dir / f"{name}.mp4", sequence.fps))

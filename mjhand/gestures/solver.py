@@ -15,6 +15,7 @@ import mujoco
 import numpy as np
 
 from mjhand.gestures.library import THUMB_DOFS, Gesture, GestureError
+from mjhand.gestures.meaning import FINGER_MEANINGS, MeaningProbe, finger_verdict, thumb_verdict
 from mjhand.metrics.ik import ContactIK, IKSettings, palm_bodies
 from mjhand.model.contacts import pair_distances
 from mjhand.model.stability import unstable_reason
@@ -29,6 +30,12 @@ THUMB_GRID_DEG = 10.0
 """Grid step of the search for the nearest clear thumb pose [deg]."""
 THUMB_CLEARANCE_MM = 1.0
 """Clearance a fixed-angle thumb pose keeps from the rest of the hand [mm]."""
+RELAX_STEP_DEG = 5.0
+"""How much less, at a time, the curled fingers of a gesture curl to make room for a thumb
+given by its meaning [deg]."""
+MAX_RELAX_DEG = 30.0
+"""The most they curl less [deg] (the meaning check fails them sooner if they stop reading
+curled)."""
 DYNAMIC_TOL_DEG = 3.0
 REACH_S = 1.0
 HOLD_S = 1.0
@@ -85,6 +92,7 @@ class GestureSolver:
         self.palm_geoms = [
             g for g in range(model.ngeom) if model.geom_bodyid[g] in palm and model.geom_contype[g]
         ]
+        self.meaning = MeaningProbe(model, self.palm_geoms)
         key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, "home")
         self.home = model.key_qpos[key].copy()
         self.home_ctrl = model.key_ctrl[key].copy()
@@ -98,52 +106,90 @@ class GestureSolver:
 
     def pose(self, gesture: Gesture, seed: int = 0) -> np.ndarray:
         """The gesture's joint angles [rad], qpos order (contact goals solved by the IK)."""
+        q = self._fingers(gesture, relax=0.0)
+        if gesture.thumb_contact is not None:
+            contact_finger = next((f for f, s in gesture.fingers.items() if s == "contact"), None)
+            solution, _ = self.ik.solve(
+                gesture.thumb_contact,
+                contact_finger,
+                self.ik.couple(q),
+                np.random.default_rng(seed),
+                thumb_site=gesture.thumb_site,
+            )
+            return solution.q
+        if gesture.thumb_deg is not None:
+            for dof, value in gesture.thumb_deg.items():
+                q[self._qadr(f"thumb_{dof}")] = rad_from_deg(value)
+            q = self.ik.couple(q)
+            if self._clear(gesture, q, -self.eps * 1e3):
+                return q
+            return self._nearest_clear_thumb(gesture, q) or q
+        return self._thumb_by_meaning(gesture)
+
+    def _fingers(self, gesture: Gesture, relax: float) -> np.ndarray:
+        """Home, with the gesture's finger states; ``flexed`` fingers ``relax`` [rad] short of
+        their full flexion."""
         q = self.home.copy()
         for finger, state in gesture.fingers.items():
             joints = ["mcp", "pip", "dip"] if finger in self.free_fingers else ["mcp"]
             for joint in joints:
                 lo, hi = self.model.joint(f"{finger}_{joint}").range
-                angle = {"extended": lo, "flexed": hi, "contact": (lo + hi) / 2}.get(state)
+                angle = {"extended": lo, "flexed": hi - relax, "contact": (lo + hi) / 2}.get(state)
                 angle = angle if angle is not None else rad_from_deg(state)
                 q[self._qadr(f"{finger}_{joint}")] = float(np.clip(angle, lo, hi))
-        if gesture.thumb_deg is not None:
-            for dof, value in gesture.thumb_deg.items():
-                q[self._qadr(f"thumb_{dof}")] = rad_from_deg(value)
-            return self._nearest_clear_thumb(gesture, self.ik.couple(q))
-        contact_finger = next((f for f, s in gesture.fingers.items() if s == "contact"), None)
-        solution, _ = self.ik.solve(
-            gesture.thumb_contact,
-            contact_finger,
-            self.ik.couple(q),
-            np.random.default_rng(seed),
-            thumb_site=gesture.thumb_site,
-        )
-        return solution.q
+        return q
 
-    def _nearest_clear_thumb(self, gesture: Gesture, q: np.ndarray) -> np.ndarray:
-        """``q``, or, when its thumb collides or fails a check on this hand, the thumb
-        configuration nearest to the file's angles (in joint space, on a grid of
+    def _thumb_by_meaning(self, gesture: Gesture) -> np.ndarray:
+        """A thumb given by its meaning alone: the pose nearest the extended thumb (every
+        joint at its lower limit) that means it and is clear by :data:`THUMB_CLEARANCE_MM`.
+
+        Where the curled fingers leave the thumb no such pose (on the child hand the curled
+        index's tip meets the extended thumb's metacarpal), the ``flexed`` fingers curl
+        :data:`RELAX_STEP_DEG` less at a time, as long as they still read curled (the meaning
+        check fails them past that). Without any, the extended thumb, whose check says why.
+        """
+        step = rad_from_deg(RELAX_STEP_DEG)
+        extended = None
+        for k in range(round(MAX_RELAX_DEG / RELAX_STEP_DEG) + 1):
+            q = self._fingers(gesture, relax=k * step)
+            for dof in THUMB_DOFS:
+                q[self._qadr(f"thumb_{dof}")] = self.model.joint(f"thumb_{dof}").range[0]
+            q = self.ik.couple(q)
+            extended = q if extended is None else extended
+            found = self._nearest_clear_thumb(gesture, q)
+            if found is not None:
+                return found
+        return extended
+
+    def _nearest_clear_thumb(self, gesture: Gesture, q: np.ndarray) -> np.ndarray | None:
+        """The thumb configuration nearest to ``q``'s (in joint space, on a grid of
         :data:`THUMB_GRID_DEG` over the thumb's three DoFs) that passes every kinematic check
-        with :data:`THUMB_CLEARANCE_MM` to spare (a candidate's margin for the motion there).
+        with :data:`THUMB_CLEARANCE_MM` to spare (a candidate's margin for the motion there),
+        or None.
 
         A gesture file's thumb angles are the pose on the hand it was written for; another
         thumb base or hand keeps the gesture's meaning (its checks) with the nearest pose it
-        can take. The check reports the thumb angles used.
+        can take. The check reports the thumb angles used. The meaning is screened first on
+        the kinematics alone: it rules out most of the grid.
         """
-        if self._clear(gesture, q, -self.eps * 1e3):
-            return q
         adr = [self._qadr(f"thumb_{dof}") for dof in THUMB_DOFS]
         ranges = [self.model.jnt_range[self.model.joint(f"thumb_{dof}").id] for dof in THUMB_DOFS]
         axes = [np.arange(lo, hi + 1e-9, rad_from_deg(THUMB_GRID_DEG)) for lo, hi in ranges]
         grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
         order = np.argsort(np.linalg.norm(grid - q[adr], axis=1), kind="stable")
+        data = mujoco.MjData(self.model)
         for k in order:
             candidate = q.copy()
             candidate[adr] = grid[k]
             candidate = self.ik.couple(candidate)
+            if gesture.thumb_meaning is not None:
+                data.qpos[:] = candidate
+                mujoco.mj_kinematics(self.model, data)
+                if thumb_verdict(gesture.thumb_meaning, self.meaning.measure(data)):
+                    continue
             if self._clear(gesture, candidate, THUMB_CLEARANCE_MM):
                 return candidate
-        return q
+        return None
 
     def _clear(self, gesture: Gesture, q: np.ndarray, margin_mm: float) -> bool:
         """Every kinematic check passes at ``q`` with ``margin_mm`` between all geoms."""
@@ -203,6 +249,18 @@ class GestureSolver:
                     f"near_palm: {site} is {palm_distance[site]:.1f} mm from the palm "
                     f"(needs <= {NEAR_MM:g})"
                 )
+        meaning = self.meaning.measure(data)
+        for finger, state in gesture.fingers.items():
+            if state in FINGER_MEANINGS:
+                why = finger_verdict(
+                    finger, FINGER_MEANINGS[state], meaning["finger_bend_deg"][finger]
+                )
+                if why:
+                    failures.append(f"meaning: {why}")
+        if gesture.thumb_meaning is not None:
+            why = thumb_verdict(gesture.thumb_meaning, meaning)
+            if why:
+                failures.append(f"meaning: {why}")
         touch = {}
         for a, b in gesture.touch:
             gap = float(np.linalg.norm(data.site(a).xpos - data.site(b).xpos)) * 1e3
@@ -216,6 +274,7 @@ class GestureSolver:
             "closest_pair": list(pair),
             "palm_distance_mm": {s: round(d, 2) for s, d in palm_distance.items()},
             "touch_mm": touch,
+            "meaning": {"thumb": gesture.thumb_meaning, **meaning},
         }
 
     def _palm_distance(self, data: mujoco.MjData, site: str) -> float:
@@ -296,3 +355,15 @@ class GestureSolver:
             "warnings": warnings,
             "unstable": unstable,
         }
+
+
+def gesture_keyframes(
+    solver: GestureSolver, gestures: dict[str, Gesture]
+) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Per gesture, its solved pose and the controls that hold it (qpos, ctrl) [rad]: the
+    model folder's ``scene.xml`` keyframes."""
+    out = {}
+    for name, gesture in gestures.items():
+        q = solver.pose(gesture)
+        out[name] = (q, solver.actuator_targets(q))
+    return out

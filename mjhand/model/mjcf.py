@@ -358,8 +358,14 @@ def _cameras(geometry: HandGeometry) -> list[dict]:
     return cameras
 
 
-def scene_xml(model_name: str, hand_file: str = HAND_FILE) -> str:
-    """A Menagerie-style scene that includes ``hand_file`` and adds floor, light, skybox."""
+def scene_xml(
+    model_name: str,
+    hand_file: str = HAND_FILE,
+    keyframes: dict[str, tuple[np.ndarray, np.ndarray]] | None = None,
+) -> str:
+    """A Menagerie-style scene that includes ``hand_file`` and adds floor, light, skybox, and
+    ``keyframes`` (name -> qpos, ctrl: the gestures, so a viewer shows each from the model
+    alone)."""
     root = mjcf.RootElement(model=f"{model_name} scene")
     root.statistic.center = MOUNT_POS + MOUNT_ROT @ np.array([0.06, 0.0, 0.0])
     root.statistic.extent = 0.3
@@ -368,6 +374,8 @@ def scene_xml(model_name: str, hand_file: str = HAND_FILE) -> str:
     view.azimuth, view.elevation = -90, -15
     view.offwidth, view.offheight = 1920, 1080
     add_backdrop(root, MODEL_BACKDROP)
+    for name, (qpos, ctrl) in (keyframes or {}).items():
+        root.keyframe.add("key", name=name, qpos=_clean(qpos), ctrl=_clean(ctrl))
     # mjcf cannot write an <include>; it goes first, where the hand's elements belong. The
     # root default class mjcf always writes would repeat the included hand's: it goes.
     text = xml_text(root).replace(' class="/"', "")
