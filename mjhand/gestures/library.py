@@ -96,6 +96,10 @@ class SequenceStep:
     gesture: str
     transition_s: float
     hold_s: float
+    lifted: bool = False
+    """A waypoint: the gesture with the thumb's CMC flexion at its upper limit (swung in
+    front of the palm), the way into and out of the web space where the thumb lies
+    extended."""
 
 
 @dataclass(frozen=True)
@@ -351,7 +355,7 @@ class GestureReader(Reader):
         steps = []
         for i, step in enumerate(self.array(data["steps"], "steps")):
             where = f"steps[{i}]"
-            self.table(step, where, ("gesture", "transition_s", "hold_s"))
+            self.table(step, where, ("gesture", "transition_s", "hold_s"), ("thumb",))
             gesture = self.string(step["gesture"], f"{where}.gesture")
             if gesture not in gestures:
                 raise self.fail(
@@ -362,7 +366,10 @@ class GestureReader(Reader):
                 self.number(step[key], f"{where}.{key}", 0.0, 60.0, lo_open=True, unit="s")
                 for key in ("transition_s", "hold_s")
             ]
-            steps.append(SequenceStep(gesture, *times))
+            thumb = step.get("thumb")
+            if thumb not in (None, "lifted"):
+                raise self.fail(f"{where}.thumb", f" = {thumb!r}: accepted: 'lifted'")
+            steps.append(SequenceStep(gesture, *times, lifted=thumb == "lifted"))
         if not steps:
             raise self.fail("steps", ": empty; accepted: at least one step")
         return Sequence(str(data["name"]), str(data["description"]), tuple(steps), fps, self.source)

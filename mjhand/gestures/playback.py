@@ -44,7 +44,8 @@ def play_sequence(
     try:
         for step in sequence.steps:
             start = data.ctrl.copy()
-            target = solver.actuator_targets(poses[step.gesture])
+            pose = poses[step.gesture]
+            target = solver.actuator_targets(solver.lifted(pose) if step.lifted else pose)
             begin = t
             end = begin + step.transition_s + step.hold_s
             while t < end - 1e-9:

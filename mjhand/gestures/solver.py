@@ -123,7 +123,8 @@ class GestureSolver:
             q = self.ik.couple(q)
             if self._clear(gesture, q, -self.eps * 1e3):
                 return q
-            return self._nearest_clear_thumb(gesture, q) or q
+            found = self._nearest_clear_thumb(gesture, q)
+            return q if found is None else found
         return self._thumb_by_meaning(gesture)
 
     def _fingers(self, gesture: Gesture, relax: float) -> np.ndarray:
@@ -295,6 +296,14 @@ class GestureSolver:
                 distance = float(np.linalg.norm(np.maximum(np.abs(local) - size, 0.0)))
             best = min(best, distance)
         return best * 1e3
+
+    def lifted(self, q: np.ndarray) -> np.ndarray:
+        """``q`` with the thumb's CMC flexion at its upper limit: the thumb swung in front of
+        the palm, the way into and out of the web space (a sequence's ``thumb = "lifted"``)."""
+        out = q.copy()
+        flex = self.model.joint("thumb_cmc_flex")
+        out[flex.qposadr[0]] = flex.range[1]
+        return self.ik.couple(out)
 
     def actuator_targets(self, q: np.ndarray) -> np.ndarray:
         """The controls that command pose ``q``: each actuator's joint angle [rad]."""

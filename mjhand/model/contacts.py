@@ -71,7 +71,9 @@ class DistanceProbe:
     ``distmax``: every pair closer than that yields contacts whose ``dist`` is the pair's
     signed distance, the same value :func:`pair_distances` gets from ``mj_geomDistance``
     pair by pair from Python (a test holds them equal), without the Python loop. The shared
-    model is not touched.
+    model is not touched. With a convex mesh in a pair (the palm's prisms) the two agree to
+    ``opt.ccd_tolerance`` within a few millimetres and to 1 % on a penetration's depth; keep
+    ``distmax`` to a clearance, not a search radius.
     """
 
     def __init__(

@@ -205,7 +205,7 @@ def hand_geometry(spec: HandSpec) -> HandGeometry:
     plane = max(tops.values())
     bottom = plane + m_from_mm(spec.palm.clearance_mm)
     top = m_from_mm(spec.palm.dorsal_mm)
-    pieces = palm_pieces(spec, bottom, top)
+    pieces = palm_pieces(spec, chains[-1], bottom, top)
     return HandGeometry(
         spec=spec,
         chains=chains,

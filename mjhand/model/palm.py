@@ -30,10 +30,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from mjhand.spec import HandSpec
+
+if TYPE_CHECKING:
+    from mjhand.model.geometry import Chain
 from mjhand.units import m_from_mm, rad_from_deg
 
 _MIN_AREA = 1e-6
@@ -104,15 +108,17 @@ class PalmPiece:
 
 
 @dataclass(frozen=True)
-class WebSpace:
-    """The region cut from the palm for the extended thumb, in the palm plane."""
+class Quadrant:
+    """``u >= -behind`` and ``v >= -ulnar`` about ``origin``, in the palm plane."""
 
     origin: np.ndarray
     """(2,) the extended thumb's MCP in the palm plane [m]."""
     u: np.ndarray
     """(2,) unit, along the extended thumb."""
-    width: float
-    """w: the proximal and distal links' largest radius plus the clearance [m]."""
+    behind: float
+    """How far behind the MCP it starts, along -u [m]."""
+    ulnar: float
+    """How far to the fingers' side of the extended thumb's axis it reaches, along -v [m]."""
 
     @property
     def v(self) -> np.ndarray:
@@ -120,55 +126,145 @@ class WebSpace:
         return np.array([-self.u[1], self.u[0]])
 
     def contains(self, points: np.ndarray) -> np.ndarray:
-        """(N,) whether the palm-plane points (N, 2) lie in the cut-away quadrant."""
+        """(N,) whether the palm-plane points (N, 2) lie in the quadrant."""
         d = np.atleast_2d(points) - self.origin
-        return (d @ self.u >= -self.width) & (d @ self.v >= -self.width)
+        return (d @ self.u >= -self.behind) & (d @ self.v >= -self.ulnar)
+
+    def halfplanes(self) -> tuple[tuple[np.ndarray, float], tuple[np.ndarray, float]]:
+        """Its two faces as ``(normal, offset)``, ``normal . p <= offset`` outside it:
+        the fingers' side (``v <= -ulnar``), then behind (``u <= -behind``)."""
+        return (
+            (self.v, float(self.v @ self.origin - self.ulnar)),
+            (self.u, float(self.u @ self.origin - self.behind)),
+        )
 
 
-def web_space(spec: HandSpec) -> WebSpace:
-    """The first web space of ``spec``: where its extended thumb lies beside the palm."""
-    thumb = spec.thumb
-    theta = rad_from_deg(thumb.theta_z_deg)
+@dataclass(frozen=True)
+class WebSpace:
+    """The first web space: a notch through the palm where the extended thumb lies, and a
+    shallower relief of the palmar face around it where the thumb swings into it."""
+
+    notch: Quadrant
+    relief: Quadrant
+    """Contains the notch; between the two the palmar face rises to ``relief_bottom``."""
+    relief_bottom: float
+    """z of the relieved palmar face [m]."""
+
+
+SWEEP_STEPS = 91
+"""CMC flexion samples of the swing into extension (1 deg apart over 0..90 deg)."""
+AXIS_POINTS = 32
+"""Points along each link's capsule axis that stand for its spheres."""
+
+
+def web_space(
+    spec: HandSpec, thumb: Chain, columns: list[np.ndarray], bottom: float, top: float
+) -> WebSpace:
+    """The first web space of ``spec``: room for its thumb to lie extended beside the palm
+    and to swing there, about its CMC flexion alone, from in front of the palm.
+
+    The notch: the extended thumb's proximal and distal links (the paper's 0 deg pose) with
+    their radius plus ``palm.web_clearance_mm`` (``w``). The relief: the same links, taken as
+    spheres along their axes, followed while CMC flexion runs over its range (the other
+    joints at 0); wherever a sphere reaches the palm outside the notch, the palmar face
+    there rises above it. Only spheres over a metacarpal column count.
+    """
+    from mjhand.model.kinematics import link_frames  # kinematics imports the geometry
+
+    theta = rad_from_deg(spec.thumb.theta_z_deg)
     u = np.array([np.cos(theta), np.sin(theta)])
-    base = m_from_mm(np.array(thumb.base_mm[:2]))
-    mcp = base + m_from_mm(thumb.length_mm.metacarpal) * u
-    radius = m_from_mm(max(thumb.width_mm.proximal, thumb.width_mm.distal)) / 2.0
-    return WebSpace(mcp, u, radius + m_from_mm(spec.palm.web_clearance_mm))
+    v = np.array([-u[1], u[0]])
+    names = [j.name for j in thumb.joints]
+    lo, hi = thumb.joints[names.index("thumb_cmc_flex")].range
+    q = np.zeros((SWEEP_STEPS, len(names)))
+    q[:, names.index("thumb_cmc_flex")] = np.linspace(lo, hi, SWEEP_STEPS)
+    frames = link_frames(thumb, q)
+    origin = frames[1][1][0, :2]  # the proximal link's origin, the MCP, at the zero pose
+    clearance = m_from_mm(spec.palm.web_clearance_mm)
+    w_notch = max(link.radius for link in thumb.links[1:]) + clearance
+    notch = Quadrant(origin, u, w_notch, w_notch)
+    behind = ulnar = w_notch
+    relief_bottom = bottom
+    for link, (rot, pos) in zip(thumb.links[1:], frames[1:], strict=True):
+        w = link.radius + clearance
+        along = np.linspace(0.0, link.capsule_end, AXIS_POINTS)
+        points = (pos[:, None, :] + rot[:, None, :, 0] * along[None, :, None]).reshape(-1, 3)
+        d = points[:, :2] - origin
+        du, dv = d @ u + notch.behind, d @ v + notch.ulnar  # > 0: inside the notch
+        # In-plane distance from each sphere's centre to the palm left outside the notch.
+        rho = np.where((du > 0) & (dv > 0), np.minimum(du, dv), 0.0)
+        reach = points[:, 2] + np.sqrt(np.maximum(w**2 - rho**2, 0.0))  # its highest z there
+        over = np.min([_to_polygon(c, points[:, :2]) for c in columns], axis=0) <= w
+        touches = over & (rho < w) & (reach > bottom) & (points[:, 2] - w < top)
+        if not touches.any():
+            continue
+        relief_bottom = max(relief_bottom, float(reach[touches].max()))
+        behind = max(behind, w - float((d[touches] @ u).min()))
+        ulnar = max(ulnar, w - float((d[touches] @ v).min()))
+    return WebSpace(notch, Quadrant(origin, u, behind, ulnar), min(relief_bottom, top))
 
 
-def palm_pieces(spec: HandSpec, bottom: float, top: float) -> tuple[PalmPiece, ...]:
+def palm_pieces(spec: HandSpec, thumb: Chain, bottom: float, top: float) -> tuple[PalmPiece, ...]:
     """The palm of ``spec`` between the palmar face ``bottom`` and the dorsal ``top`` [m]:
-    the metacarpal columns with the first web space cut away (the module's docstring)."""
-    web = web_space(spec)
+    the metacarpal columns with the first web space of ``thumb`` (its chain) cut away (the
+    module's docstring)."""
     ys = [m_from_mm(f.base_mm[1]) for f in spec.fingers]
     radii = [m_from_mm(f.width_mm.proximal) / 2.0 for f in spec.fingers]
-    pieces = []
+    columns = []
     for i, finger in enumerate(spec.fingers):
         y_hi = ys[i] + radii[i] if i == 0 else (ys[i] + ys[i - 1]) / 2.0
         y_lo = ys[i] - radii[i] if i == len(ys) - 1 else (ys[i] + ys[i + 1]) / 2.0
         x_hi = m_from_mm(finger.base_mm[0]) - radii[i]
-        column = np.array([[0.0, y_lo], [x_hi, y_lo], [x_hi, y_hi], [0.0, y_hi]])
+        columns.append(np.array([[0.0, y_lo], [x_hi, y_lo], [x_hi, y_hi], [0.0, y_hi]]))
+    web = web_space(spec, thumb, columns, bottom, top)
+    pieces = []
+    for finger, column in zip(spec.fingers, columns, strict=True):
         name = f"palm_{finger.name}"
-        cut = _clip(
-            _clip(column, -web.v, web.width - web.v @ web.origin),
-            -web.u,
-            web.width - web.u @ web.origin,
-        )
-        if len(cut) < 3 or _area(cut) <= _MIN_AREA:
+        full = _outside(column, web.relief)
+        relieved = [p for part in _inside(column, web.relief) for p in _outside(part, web.notch)]
+        if not relieved and not _inside(column, web.notch):
             pieces.append(PalmPiece(name, finger.name, column, bottom, top))
             continue
-        # v <= -w (the fingers' side of the thumb), then v >= -w and u <= u_MCP - w.
-        ulnar = _clip(column, web.v, web.v @ web.origin - web.width)
-        radial = _clip(column, -web.v, web.width - web.v @ web.origin)
-        radial = _clip(radial, web.u, web.u @ web.origin - web.width)
-        kept = [p for p in (ulnar, radial) if len(p) >= 3 and _area(p) > _MIN_AREA]
-        # The piece that reaches the finger's MCP keeps the column's name; the other lies
-        # behind the thumb's MCP, where the thenar eminence is.
-        kept.sort(key=lambda p: -p[:, 0].max())
-        for k, outline in enumerate(kept):
+        # The full-thickness piece that reaches the finger's MCP keeps the column's name;
+        # the other lies behind the thumb's MCP, where the thenar eminence is.
+        full.sort(key=lambda p: -p[:, 0].max())
+        for k, outline in enumerate(full):
             label = name if k == 0 else f"{name}_thenar"
             pieces.append(PalmPiece(label, finger.name, outline, bottom, top))
+        if web.relief_bottom < top - 1e-4:
+            for k, outline in enumerate(relieved):
+                pieces.append(
+                    PalmPiece(f"{name}_web{k}", finger.name, outline, web.relief_bottom, top)
+                )
     return tuple(pieces)
+
+
+def _outside(polygon: np.ndarray, quadrant: Quadrant) -> list[np.ndarray]:
+    """``polygon`` less ``quadrant``, as up to two convex polygons: the fingers' side of the
+    quadrant, then what lies behind it."""
+    (nv, ov), (nu, ou) = quadrant.halfplanes()
+    side = _clip(polygon, nv, ov)
+    back = _clip(_clip(polygon, -nv, -ov), nu, ou)
+    return [p for p in (side, back) if len(p) >= 3 and _area(p) > _MIN_AREA]
+
+
+def _inside(polygon: np.ndarray, quadrant: Quadrant) -> list[np.ndarray]:
+    """``polygon`` within ``quadrant`` (one convex polygon, or none)."""
+    (nv, ov), (nu, ou) = quadrant.halfplanes()
+    part = _clip(_clip(polygon, -nv, -ov), -nu, -ou)
+    return [part] if len(part) >= 3 and _area(part) > _MIN_AREA else []
+
+
+def _to_polygon(polygon: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """(N,) distances from 2-D ``points`` to the convex ``polygon`` (counter-clockwise), 0
+    inside [m]."""
+    a, b = polygon, np.roll(polygon, -1, axis=0)
+    d = b - a
+    rel = points[:, None, :] - a[None]
+    inside = (d[None, :, 0] * rel[..., 1] - d[None, :, 1] * rel[..., 0] >= 0.0).all(axis=1)
+    t = np.clip((rel * d[None]).sum(-1) / (d * d).sum(-1)[None], 0.0, 1.0)
+    edge = np.linalg.norm(rel - t[..., None] * d[None], axis=-1).min(axis=1)
+    return np.where(inside, 0.0, edge)
 
 
 def column_fronts(pieces: tuple[PalmPiece, ...]) -> dict[str, float]:

@@ -21,7 +21,7 @@ def gestures_section(p: Page) -> str:
                     verdict(False),
                     f'<span class="fail">failed: {p.v(*g, "error")}</span>',
                 ]
-                + [""] * 7
+                + [""] * 8
             )
             continue
         failures = p.length(*g, "failures")
@@ -34,6 +34,7 @@ def gestures_section(p: Page) -> str:
                 p.cell(*g, "kinematic", "closest_pair"),
                 p.cell(*g, "kinematic", "palm_distance_mm"),
                 p.cell(*g, "kinematic", "touch_mm"),
+                _meaning(p, g),
                 p.v(*g, "dynamic", "settle_s"),
                 p.v(*g, "dynamic", "max_error_deg"),
                 p.v(*g, "dynamic", "warnings"),
@@ -49,6 +50,7 @@ def gestures_section(p: Page) -> str:
                 "closest geom pair",
                 "site to palm [mm]",
                 "touch gap [mm]",
+                "as seen facing the palm",
                 "settles in [s]",
                 "hold error [deg]",
                 "MuJoCo warnings",
@@ -62,6 +64,22 @@ def gestures_section(p: Page) -> str:
         "<p>Reachable: joints in range, couplings exact, no geom pair penetrating deeper than "
         "accepted and every check of the gesture true (kinematic), and the actuators alone "
         "bring the hand there from home and hold it (dynamic). Settles in: n/a when it never "
-        "settles.</p>"
+        "settles. As seen facing the palm: the thumb's declared meaning (out: its tip clear of "
+        "the outline of the palm and fingers by more than a finger's width, its distal link "
+        "near the palm plane; folded: the tip inside the outline; up: beyond the hand's radial "
+        "edge, pointing radially) and the measures it is judged by "
+        "(<code>mjhand.gestures.meaning</code>).</p>"
     )
     return "\n".join(out)
+
+
+def _meaning(p: Page, g: tuple) -> str:
+    """The thumb's declared meaning and the measures that judge it."""
+    m = ("kinematic", "meaning")
+    judged = isinstance(p.get(*g, *m, "thumb"), str)
+    return (
+        f"thumb {p.v(*g, *m, 'thumb') if judged else '(not judged)'}: tip "
+        f"{p.v(*g, *m, 'thumb_outside_mm')} mm outside the outline, distal link "
+        f"{p.v(*g, *m, 'thumb_distal_to_plane_deg')} deg from the palm plane, "
+        f"{p.v(*g, *m, 'thumb_beyond_radial_edge_mm')} mm beyond the radial edge"
+    )

@@ -10,6 +10,7 @@ import pytest
 
 from mjhand.cli import main
 from mjhand.gestures.library import Gesture, gesture_dir, load_gesture, load_library
+from mjhand.gestures.meaning import thumb_verdict
 from mjhand.gestures.solver import GestureSolver
 from mjhand.names import FINGERS
 
@@ -149,27 +150,28 @@ def test_file_thumb_angles_are_kept_where_they_are_clear(solver, library):
 
 
 def test_a_colliding_thumb_moves_to_the_nearest_clear_pose(solver, library):
-    """A thumb whose file angles collide on this hand (here the thumb folded into the palm
-    with cmc_flex 0) is moved to the nearest pose on a 10 deg grid that passes every check
-    with 1 mm to spare. Mutation checked: returning the file's pose fails the clearance."""
+    """A thumb whose file angles collide on this hand (here the pointing gesture's thumb
+    swung across the palm, cmc_flex 0) is moved to the nearest pose on a 10 deg grid that
+    passes every check, its meaning (folded) included, with 1 mm to spare. Mutation checked:
+    returning the file's pose fails the clearance."""
     import dataclasses
 
-    gesture = library[0]["count_eu_5"]
-    bad = dataclasses.replace(gesture, thumb_deg={"cmc_abd": 0.0, "cmc_flex": 0.0, "mcp": 0.0})
+    gesture = library[0]["pointing"]
+    bad = dataclasses.replace(gesture, thumb_deg={"cmc_abd": 50.0, "cmc_flex": 0.0, "mcp": 0.0})
     q = solver.pose(bad)
     check = solver.check(bad, q)
     assert check.kinematic["min_distance_mm"] >= 1.0
     assert not [f for f in check.failures if not f.startswith("dynamic")]
     thumb = [np.degrees(q[solver.model.joint(f"thumb_{d}").qposadr[0]]) for d in bad.thumb_deg]
-    assert thumb != [0.0, 0.0, 0.0]
+    assert thumb != [50.0, 0.0, 0.0]
     assert all(abs(v / 10.0 - round(v / 10.0)) < 1e-6 for v in thumb)
 
 
 # What each count shows, written from the human gestures (with the README's deviations for
 # a 7-DoF hand: no hooked index, so 9 bends it; no crossing, so 10 is the fist): each
-# finger extended (E), flexed (F) or bent (B), and where the thumb is: "out" (clear of the
-# hand), "over" (closed on the curled fingers), "palm" (folded across the palm) or "touch"
-# (its pulp on a fingertip pad).
+# finger extended (E), flexed (F) or bent (B), and where the thumb is: "out" (beside the
+# hand, as a person facing the palm sees it), "over" (closed on the curled fingers), "palm"
+# (folded across the palm) or "touch" (its pulp on a fingertip pad).
 MEANINGS = {
     "count_eu_1": ("FFFF", "out"),
     "count_eu_2": ("EFFF", "out"),
@@ -199,9 +201,12 @@ def _collision_geoms(model, prefix: str) -> list[int]:
 
 def _shown(solver: GestureSolver, gesture) -> tuple[str, str]:
     """(finger states, thumb place) of the hand driven from home to the gesture by its
-    actuators for 1 s under gravity. Finger: its MCP under 5 deg is E, over 85 deg F, else B.
-    Thumb: pulp within 1 mm of a fingertip pad is "touch"; its distal link within 5 mm of
-    the palm "palm", within 5 mm of a finger "over"; 10 mm clear of both "out"."""
+    actuators for 1 s under gravity. Finger: its MCP under 5 deg is E, over 55 deg F (a
+    curled finger may curl less to make room for the extended thumb), else B. Thumb: pulp
+    within 1 mm of a fingertip pad is "touch"; its tip outside the outline of the palm and
+    fingers by more than a finger's width, the distal link within 30 deg of the palm plane,
+    "out" (mjhand.gestures.meaning); its distal link within 5 mm of the palm "palm", within
+    5 mm of a finger "over"."""
     m = solver.model
     data = mujoco.MjData(m)
     data.qpos[:] = solver.home
@@ -211,7 +216,7 @@ def _shown(solver: GestureSolver, gesture) -> tuple[str, str]:
     states = ""
     for finger in FINGERS:
         angle = np.degrees(data.qpos[m.joint(f"{finger}_mcp").qposadr[0]])
-        states += "E" if angle < 5.0 else "F" if angle > 85.0 else "B"
+        states += "E" if angle < 5.0 else "F" if angle > 55.0 else "B"
     thumb = _collision_geoms(m, "thumb_distal")
 
     def gap(others: list[int]) -> float:
@@ -223,14 +228,15 @@ def _shown(solver: GestureSolver, gesture) -> tuple[str, str]:
     pad = min(np.linalg.norm(pulp - data.site(f"{f}_tip_target").xpos) for f in FINGERS) * 1e3
     palm = gap(_collision_geoms(m, "palm"))
     fingers = gap([g for f in FINGERS for g in _collision_geoms(m, f)])
+    seen = solver.meaning.measure(data)
     if pad <= 1.0:
         place = "touch"
+    elif thumb_verdict("out", seen) is None:
+        place = "out"
     elif palm <= 5.0:
         place = "palm"
     elif fingers <= 5.0:
         place = "over"
-    elif min(palm, fingers) >= 10.0:
-        place = "out"
     else:
         place = f"unclear (palm {palm:.1f} mm, fingers {fingers:.1f} mm, pad {pad:.1f} mm)"
     return states, place

@@ -44,15 +44,19 @@ def test_distance_probe_equals_pair_distances(scene_model):
     a ``between`` probe sees only its two lists.
 
     Mutation checked: not setting the copy's margins (only touching pairs seen) fails.
+    Where a palm prism (a convex mesh) is in the pair, the two calls' convex solvers agree
+    to MuJoCo's tolerance (``opt.ccd_tolerance``, 1e-6 m) out of contact, and to 1 % on a
+    penetration's depth (the two solvers estimate it differently), not to the last bit; so
+    within a 3 mm reach (farther, a mesh pair's inflated margin is not exact).
     """
     m = scene_model
     pairs = collision_pairs(m)
-    probe = DistanceProbe(m, 0.01)
+    probe = DistanceProbe(m, 0.003)
     thumb = {m.body(b).id for b in ("thumb_metacarpal", "thumb_proximal", "thumb_distal")}
     geoms = sorted({g for p in pairs for g in p if m.geom_bodyid[g] != 0})
     a = [g for g in geoms if m.geom_bodyid[g] in thumb]
     b = [g for g in geoms if m.geom_bodyid[g] not in thumb]
-    between = DistanceProbe(m, 0.01, between=(a, b))
+    between = DistanceProbe(m, 0.003, between=(a, b))
     cross = [p for p in pairs if (p.geom1 in a and p.geom2 in b) or (p.geom1 in b and p.geom2 in a)]
     data = mujoco.MjData(m)
     lo, hi = m.jnt_range.T
@@ -60,13 +64,14 @@ def test_distance_probe_equals_pair_distances(scene_model):
     for q in np.random.default_rng(3).uniform(lo, hi, size=(150, m.nq)):
         data.qpos[:] = q
         mujoco.mj_kinematics(m, data)
-        expected = pair_distances(m, data, pairs, 0.01)
+        expected = pair_distances(m, data, pairs, 0.003)
         value, g1, g2 = probe.measure(q)
-        assert value == pytest.approx(expected.min(), abs=1e-12)
-        if value < 0.01:
+        tol = m.opt.ccd_tolerance if expected.min() > 0.0 else 0.003 * -expected.min()
+        assert value == pytest.approx(expected.min(), abs=tol)
+        if value < 0.003:
             near += 1
-            assert abs(pair_distances(m, data, [(g1, g2)], 0.01)[0] - value) < 1e-12
+            assert abs(pair_distances(m, data, [(g1, g2)], 0.003)[0] - value) < tol
         assert between.measure(q)[0] == pytest.approx(
-            pair_distances(m, data, cross, 0.01).min(), abs=1e-12
+            pair_distances(m, data, cross, 0.003).min(), abs=tol
         )
     assert near > 100, "the poses must come close for the test to mean anything"

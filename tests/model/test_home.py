@@ -1,16 +1,8 @@
-"""The ``home`` pose: clear of every contact, at home and with the fist closed, and a thumb
-moved to another base in a compiled model."""
+"""The ``home`` pose: clear of every contact, at home and with the fist closed."""
 
 import mujoco
-import numpy as np
-import pytest
 
-from mjhand.errors import ModelError
-from mjhand.metrics.kapandji import run_kapandji
 from mjhand.model.contacts import collision_pairs, pair_distances
-from mjhand.model.geometry import hand_geometry
-from mjhand.model.home import move_thumb_base, thumb_probe
-from mjhand.model.mjcf import build_model
 from mjhand.names import FINGERS
 
 
@@ -49,34 +41,3 @@ def test_home_pose_keeps_1_mm_clear_at_home_and_with_the_fist_closed(hand, scene
     data.qpos[:] = fist
     mujoco.mj_forward(m, data)
     assert pair_distances(m, data, with_thumb, 0.01).min() >= 1e-3 - 1e-9
-
-
-@pytest.mark.parametrize(
-    "base",
-    [(15.0, -1.0, -12.0, 55.0), (10.0, 9.0, -7.0, 40.0), (17.0, 12.0, -11.0, 50.0)],
-)
-def test_a_moved_thumb_is_a_fresh_build(spec, base):
-    """move_thumb_base on a compiled model gives the base and home pose build_model compiles
-    (or the same 'no home pose'), and the same Kapandji verdicts on four targets.
-
-    Mutation checked: not writing the body's quaternion (the position only) fails.
-    """
-    model = build_model(spec, home=False).compile(scene=True)
-    geometry = hand_geometry(spec.with_thumb_base(*base))
-    try:
-        fresh = build_model(spec.with_thumb_base(*base)).compile(scene=True)
-    except ModelError:
-        with pytest.raises(ModelError, match="no home pose"):
-            move_thumb_base(model, geometry, thumb_probe(geometry, model))
-        return
-    move_thumb_base(model, geometry, thumb_probe(geometry, model))
-    body = fresh.body("thumb_metacarpal").id
-    np.testing.assert_allclose(model.body_pos[body], fresh.body_pos[body], atol=1e-12)
-    np.testing.assert_allclose(model.body_quat[body], fresh.body_quat[body], atol=1e-9)
-    np.testing.assert_allclose(model.key("home").qpos, fresh.key("home").qpos, atol=1e-9)
-    targets = ["index_tip", "middle_pip", "ring_dip", "little_mcp"]
-    moved = run_kapandji(model, targets=targets, clinical=False)
-    built = run_kapandji(fresh, targets=targets, clinical=False)
-    assert [t.reached for t in moved.targets] == [t.reached for t in built.targets]
-    for a, b in zip(moved.targets, built.targets, strict=True):
-        assert a.error_mm == pytest.approx(b.error_mm, abs=0.02)

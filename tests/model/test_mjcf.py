@@ -82,10 +82,12 @@ def test_geom_groups(scene_model):
         name = m.geom(i).name
         if name.endswith("_collision"):
             assert m.geom_group[i] == 3 and m.geom_contype[i] == 1
-            assert m.geom_type[i] in (
-                int(mujoco.mjtGeom.mjGEOM_CAPSULE),
-                int(mujoco.mjtGeom.mjGEOM_BOX),
-            )
+            # Capsules for the links, boxes and convex meshes (the prisms of the palm's web
+            # space) for the palm.
+            kinds = [mujoco.mjtGeom.mjGEOM_CAPSULE]
+            if m.geom_bodyid[i] == m.body("palm").id:
+                kinds += [mujoco.mjtGeom.mjGEOM_BOX, mujoco.mjtGeom.mjGEOM_MESH]
+            assert m.geom_type[i] in [int(k) for k in kinds], name
         elif name.endswith("_visual"):
             assert m.geom_group[i] == 2 and m.geom_contype[i] == 0 and m.geom_conaffinity[i] == 0
 

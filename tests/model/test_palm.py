@@ -1,0 +1,112 @@
+"""The palm's prisms and its first web space: the extended thumb lies clear beside the palm
+on any base, the pieces tile the uncut columns, and the numpy distances agree with MuJoCo."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from mjhand.model.contacts import collision_pairs, pair_distances
+from mjhand.model.geometry import hand_geometry
+from mjhand.model.mjcf import model_root, xml_text
+from mjhand.model.palm import palm_pieces, point_distances, segment_distances, web_space
+from mjhand.search import default_space
+
+PAPER_BASE = (12.0, 2.0, -5.0, 45.0)
+BEST_BASE = (15.0, -1.0, -12.0, 55.0)
+"""The default search's best base, as ``mjhand design`` reports it."""
+
+
+def _zero_pose_clearance(spec) -> tuple[float, tuple[str, str]]:
+    """The least distance [mm] between the extended thumb's links and the palm, every joint at
+    0 (the fingers straight), and the pair."""
+    model = mujoco.MjModel.from_xml_string(xml_text(model_root(hand_geometry(spec))))
+    data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    thumb = {model.body(n).id for n in ("thumb_proximal", "thumb_distal")}
+    palm = model.body("palm").id
+    pairs = [
+        p
+        for p in collision_pairs(model)
+        if {model.geom_bodyid[p.geom1], model.geom_bodyid[p.geom2]} & thumb
+        and palm in (model.geom_bodyid[p.geom1], model.geom_bodyid[p.geom2])
+    ]
+    d = pair_distances(model, data, pairs, 0.05)
+    k = int(np.argmin(d))
+    return float(d[k]) * 1e3, (model.geom(pairs[k].geom1).name, model.geom(pairs[k].geom2).name)
+
+
+@pytest.mark.parametrize("base", [PAPER_BASE, BEST_BASE])
+def test_the_extended_thumb_clears_the_palm_by_1_mm(spec, base):
+    """The paper's zero pose, the thumb flat beside the palm, is at least 1 mm from every palm
+    geom (MuJoCo's distance), at the paper's base and at the search's best base.
+
+    Mutation checked: ``web_clearance_mm = 0`` leaves 0.0 mm and fails; no cut at all (the
+    old boxes) overlaps 9.8 mm."""
+    clearance, pair = _zero_pose_clearance(spec.with_thumb_base(*base))
+    assert clearance >= 1.0, (clearance, pair)
+
+
+def test_the_web_space_follows_any_base_of_the_search_space(spec):
+    """On bases drawn from the default search space, the extended thumb clears the palm by
+    the clearance the spec asks for, less 0.1 mm for MuJoCo's mesh distance."""
+    space = default_space(spec)
+    rng = np.random.default_rng(7)
+    bases = space.candidates()[rng.choice(space.size, 6, replace=False)]
+    for base in bases:
+        clearance, pair = _zero_pose_clearance(spec.with_thumb_base(*base))
+        assert clearance >= spec.palm.web_clearance_mm - 0.1, (tuple(base), clearance, pair)
+
+
+def test_a_column_the_cut_misses_stays_one_box(spec):
+    """The middle, ring and little columns are boxes; the index column, cut, is two convex
+    prisms whose area is the column's less the notch (no piece overlaps another)."""
+    geometry = hand_geometry(spec)
+    pieces = {p.name: p for p in geometry.palm}
+    assert [p.is_box for p in geometry.palm if p.finger != "index"] == [True, True, True]
+    index = [p for p in geometry.palm if p.finger == "index"]
+    assert len(index) == 2 and not any(p.is_box for p in index)
+    uncut = palm_pieces(spec.with_thumb_base(-100.0, -100.0, -5.0, -135.0), 0.0, 0.01)
+    column = next(p for p in uncut if p.finger == "index")
+    web = web_space(spec)
+    # The cut area, by sampling the column on a 0.2 mm grid.
+    lo, hi = column.outline.min(axis=0), column.outline.max(axis=0)
+    xs, ys = np.meshgrid(*(np.arange(a, b, 2e-4) + 1e-4 for a, b in zip(lo, hi, strict=True)))
+    points = np.column_stack([xs.ravel(), ys.ravel()])
+    cut = web.contains(points).mean() * column.area
+    assert sum(p.area for p in index) == pytest.approx(column.area - cut, rel=0.01)
+    assert "palm_index_thenar" in pieces
+
+
+def test_numpy_distances_match_mujoco(hand):
+    """point_distances against mj_geomDistance from a 0.1 mm sphere, at 60 seeded points
+    around the palm (outside: within 1e-5 m; inside: 0 where MuJoCo finds penetration), and
+    segment_distances against a dense sampling of each segment."""
+    geometry = hand.geometry
+    mjspec = mujoco.MjSpec.from_string(hand.hand_xml)
+    probe = mjspec.worldbody.add_body(name="probe", mocap=True)
+    probe.add_geom(name="probe", type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[1e-4, 0, 0])
+    model = mjspec.compile()
+    data = mujoco.MjData(model)
+    rng = np.random.default_rng(0)
+    lo = np.min([p.lo for p in geometry.palm], axis=0) - 0.01
+    hi = np.max([p.hi for p in geometry.palm], axis=0) + 0.01
+    points = rng.uniform(lo, hi, size=(60, 3))
+    ours = point_distances(geometry.palm, points)
+    palm = model.body("palm").id
+    geoms = [model.geom(f"{p.name}_collision").id for p in geometry.palm]
+    fromto = np.zeros(6)
+    for point, distance in zip(points, ours, strict=True):
+        mujoco.mj_kinematics(model, data)
+        data.mocap_pos[0] = data.xpos[palm] + data.xmat[palm].reshape(3, 3) @ point
+        mujoco.mj_kinematics(model, data)
+        theirs = min(
+            mujoco.mj_geomDistance(model, data, g, model.geom("probe").id, 0.1, fromto)
+            for g in geoms
+        )
+        assert max(theirs + 1e-4, 0.0) == pytest.approx(distance, abs=1e-5), point
+    q = rng.uniform(lo, hi, size=(60, 3))
+    seg = segment_distances(geometry.palm, points, q)
+    along = np.linspace(0.0, 1.0, 2001)
+    for k in range(0, 60, 5):
+        dense = point_distances(geometry.palm, points[k] + along[:, None] * (q[k] - points[k]))
+        assert seg[k] == pytest.approx(dense.min(), abs=2e-6)
