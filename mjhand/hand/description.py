@@ -6,12 +6,12 @@ maps any MJCF hand onto those names (see ``mjhand/data/hands/myohand.toml``):
 
     name = "myohand"
     side = "right"                     # the thumb is on the hand frame's +y (right) or -y side
-    [source]                           # an MJCF file (relative to this file) ...
-    model = "hand.xml"
-    # ... or a loader "module:function" returning an mujoco.MjSpec, and its arguments
-    # loader = "myo_sim:load_spec"
+    [source]                           # an MJCF file or a model folder (relative to
+    model = "hand.xml"                 # this file) ...
+    # ... or a named loader (mjhand.hand.loaders: shipped, or an installed package's
+    # mjhand.hands entry point) returning an mujoco.MjSpec, and its arguments
+    # loader = "myo_sim"
     # args = ["myohand"]
-    # install = "pip install 'mjhand[human]'"   # said when the module is missing
     [fixed]                            # joints held still in every test, and where [deg]
     flexion_r = 0.0
     [palm]
@@ -57,12 +57,16 @@ import numpy as np
 from mjhand import data as shipped
 from mjhand.config import Reader, join, read_text
 from mjhand.errors import MjhandError
+from mjhand.hand.loaders import check_loader
 from mjhand.names import FINGERS
 
 MOTIONS = ("coupled", "free")
 SIDES = ("right", "left")
 DESCRIPTION_FILE = "hand.toml"
 """The description ``mjhand build`` writes beside ``hand.xml``."""
+MODEL_FOLDER_FILE = "scene.xml"
+"""The MJCF file of a model folder named as ``source.model`` (a Menagerie folder's, and the
+one ``mjhand build`` writes)."""
 
 _MAX_MM = 1000.0
 
@@ -98,8 +102,8 @@ class HandDescription:
     model: Path | None
     """An MJCF file; or None when ``loader`` builds the model."""
     loader: str | None
+    """A loader's name (:mod:`mjhand.hand.loaders`), checked to be one."""
     args: tuple[Any, ...]
-    install: str | None
     fixed: dict[str, float]
     """joint -> value [deg]."""
     palm: str
@@ -154,20 +158,7 @@ def parse_description(text: str, source: str = "<string>", base: Path | None = N
     side = reader.string(top.get("side", "right"), "side")
     if side not in SIDES:
         raise reader.fail("side", f" = {side!r}: accepted: {', '.join(SIDES)}")
-    src = reader.table(top["source"], "source", (), ("model", "loader", "args", "install"))
-    if ("model" in src) == ("loader" in src):
-        raise reader.fail("source", ": give exactly one of model (an MJCF file) or loader")
-    model = loader = None
-    if "model" in src:
-        model = Path(reader.string(src["model"], "source.model"))
-        if not model.is_absolute():
-            model = (base or Path.cwd()) / model
-    else:
-        loader = reader.string(src["loader"], "source.loader", r"[A-Za-z_][\w.]*:[A-Za-z_]\w*")
-    args = src.get("args", [])
-    if not isinstance(args, list):
-        raise reader.fail("source.args", f" = {args!r}: expected a list")
-    install = reader.string(src["install"], "source.install") if "install" in src else None
+    model, loader, args = _source(reader, top["source"], base)
 
     fixed = {}
     raw_fixed = top.get("fixed", {})
@@ -213,8 +204,7 @@ def parse_description(text: str, source: str = "<string>", base: Path | None = N
         side=side,
         model=model,
         loader=loader,
-        args=tuple(args),
-        install=install,
+        args=args,
         fixed=fixed,
         palm=reader.string(palm["body"], "palm.body"),
         palm_axes=axes,
@@ -228,6 +218,33 @@ def parse_description(text: str, source: str = "<string>", base: Path | None = N
         exclusions=tuple(exclusions),
         source=source,
     )
+
+
+def _source(reader: _DescriptionReader, value: Any, base: Path | None):
+    """``[source]``: an MJCF file or model folder, or a loader's name and its arguments. A
+    loader that is not a name mjhand knows is refused here, before anything is imported."""
+    src = reader.table(value, "source", (), ("model", "loader", "args"))
+    if ("model" in src) == ("loader" in src):
+        raise reader.fail(
+            "source", ": give exactly one of model (an MJCF file or model folder) or loader"
+        )
+    args = src.get("args", [])
+    if not isinstance(args, list) or not all(
+        isinstance(a, str | int | float) and not isinstance(a, bool) for a in args
+    ):
+        raise reader.fail("source.args", f" = {args!r}: expected a list of strings and numbers")
+    if "model" in src:
+        if args:
+            raise reader.fail("source.args", ": accepted only with source.loader")
+        model = Path(reader.string(src["model"], "source.model"))
+        if not model.is_absolute():
+            model = (base or Path.cwd()) / model
+        return (model / MODEL_FOLDER_FILE if model.is_dir() else model), None, ()
+    loader = reader.string(src["loader"], "source.loader")
+    refused = check_loader(loader)
+    if refused is not None:
+        raise reader.fail("source.loader", f" = {loader!r}: {refused}")
+    return None, loader, tuple(args)
 
 
 def _chain(reader: _DescriptionReader, value: Any, path: str, joints: int, thumb: bool):

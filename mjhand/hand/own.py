@@ -3,7 +3,7 @@
 mjhand's own names map onto themselves: :func:`description_text` is the description
 ``mjhand build`` writes beside ``hand.xml`` (and the shipped ``child_hand.toml``), and
 :func:`spec_model` the loader that builds one of mjhand's hands from its spec
-(``loader = "mjhand.hand:spec_model"``).
+(the shipped loader ``mjhand``: ``loader = "mjhand"``).
 """
 
 from __future__ import annotations
@@ -31,7 +31,7 @@ def description_text(name: str, model_file: str | None = None) -> str:
         [f'model = "{model_file}"']
         if model_file
         else [
-            'loader = "mjhand.hand:spec_model"',
+            'loader = "mjhand"',
             f'args = ["{name}"]',
         ]
     )

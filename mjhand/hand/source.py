@@ -1,21 +1,22 @@
 """The described hand's model as an editable ``MjSpec``, and compiling it.
 
-The model comes from the description's ``source``: an MJCF file, or a loader
-``"module:function"`` returning an ``mujoco.MjSpec`` (a missing module says how to install
-it: ``source.install``). MuJoCo's warnings are silenced while a loader builds or a spec
-compiles; every failure is one line (:class:`mjhand.hand.description.HandError`).
+The model comes from the description's ``source``: an MJCF file (or a model folder's
+``scene.xml``), or a named loader (:mod:`mjhand.hand.loaders`: one mjhand ships, or one an
+installed package registers) returning an ``mujoco.MjSpec``; a shipped loader whose module
+is missing says how to install it. MuJoCo's warnings are silenced while a loader builds or a
+spec compiles; every failure is one line (:class:`mjhand.hand.description.HandError`).
 """
 
 from __future__ import annotations
 
 import contextlib
-import importlib
 import logging
 import warnings
 
 import mujoco
 
 from mjhand.hand.description import HandDescription, HandError
+from mjhand.hand.loaders import MissingModule, loader_function
 
 
 def load_spec(description: HandDescription) -> mujoco.MjSpec:
@@ -29,17 +30,17 @@ def load_spec(description: HandDescription) -> mujoco.MjSpec:
             return mujoco.MjSpec.from_file(str(d.model))
         except ValueError as exc:
             raise HandError(f"{where}.model {d.model}: does not load: {one_line(exc)}") from None
-    module_name, function_name = d.loader.split(":")
     try:
-        module = importlib.import_module(module_name)
-    except ImportError:
-        hint = f"; install it: {d.install}" if d.install else ""
+        function = loader_function(d.loader)
+    except MissingModule as exc:
+        hint = f"; install it: {exc.install}" if exc.install else ""
         raise HandError(
-            f"hand {d.name!r} needs the Python module {module_name!r}, not installed{hint}"
+            f"hand {d.name!r} needs the Python module {exc.module!r}, not installed{hint}"
         ) from None
-    function = getattr(module, function_name, None)
-    if not callable(function):
-        raise HandError(f"{where}.loader = {d.loader!r}: {module_name} has no {function_name}")
+    except Exception as exc:  # an installed package's entry point that does not load
+        raise HandError(
+            f"{where}.loader = {d.loader!r} does not load: {type(exc).__name__}: {one_line(exc)}"
+        ) from None
     with quiet():
         try:
             result = function(*d.args)

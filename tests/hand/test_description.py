@@ -38,7 +38,7 @@ BAD = [
         "fingers.middle.joints[0] = 'middle_pip' moves body 'middle_middle'",
     ),
     ({'side = "right"': 'side = "up"'}, "side = 'up': accepted: right, left"),
-    ({"[source]": "[source]\ninstall = 3"}, "source.install = 3: expected a string"),
+    ({"[source]": "[source]\ninstall = 3"}, "source.install: unknown key; accepted: model"),
 ]
 
 
