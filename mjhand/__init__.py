@@ -29,6 +29,7 @@ _API = {
     "MjhandError": "mjhand.errors",
     "SpecError": "mjhand.errors",
     "ModelError": "mjhand.errors",
+    "HomePoseError": "mjhand.errors",
     # the spec
     "HandSpec": "mjhand.spec",
     "default_spec": "mjhand.spec",

@@ -23,6 +23,16 @@ class ModelError(MjhandError):
     """A model file does not follow mjhand's naming scheme or does not compile."""
 
 
+class HomePoseError(MjhandError):
+    """A hand has no collision-free ``home`` pose: its fingers touch at rest (``fingers``:
+    the closest pair of geoms and their distance [mm]), or its thumb, on its base, cannot
+    clear them (``fingers`` is None). A property of the design, not a broken model file."""
+
+    def __init__(self, message: str, fingers: tuple[str, str, float] | None = None):
+        super().__init__(message)
+        self.fingers = fingers
+
+
 class RenderError(MjhandError):
     """Off-screen rendering is unavailable or was asked for something that does not exist."""
 
@@ -36,3 +46,10 @@ class OutputError(MjhandError):
     def __init__(self, message: str, reason: str = ""):
         super().__init__(message)
         self.reason = reason or message
+
+
+def check_name(kind: str, name: str, accepted, error: type[MjhandError] = MjhandError) -> None:
+    """Raise ``error`` with "<kind> '<name>' does not exist; accepted: ..." unless ``name`` is
+    one of ``accepted``."""
+    if name not in accepted:
+        raise error(f"{kind} {name!r} does not exist; accepted: {', '.join(accepted)}")

@@ -27,7 +27,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from mjhand.errors import MjhandError
+from mjhand.errors import MjhandError, check_name
 from mjhand.metrics.ik import ContactIK, IKSettings
 from mjhand.metrics.kapandji_results import KapandjiResult, PaperCriterion, TargetResult, ThumbBase
 from mjhand.metrics.targets import target_point
@@ -88,8 +88,7 @@ def run_kapandji(
     """
     all_targets = [f"{f}_{p}" for f in FINGERS for p in POSITIONS]
     for name in targets or []:
-        if name not in all_targets:
-            raise MjhandError(f"target {name!r} does not exist; accepted: {', '.join(all_targets)}")
+        check_name("target", name, all_targets)
     wanted = set(targets or all_targets)
     clinical = clinical and targets is None
     settings = IKSettings(tol=tol_mm * 1e-3, eps=eps_mm * 1e-3, seeded=seeded)

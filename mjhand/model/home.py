@@ -10,11 +10,11 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from mjhand.errors import ModelError
+from mjhand.errors import HomePoseError
 from mjhand.model.contacts import DistanceProbe, collision_pairs, pair_distances
 from mjhand.model.geometry import HandGeometry
 from mjhand.model.kinematics import chain_grid, expand_actuated, link_frames
-from mjhand.units import m_from_mm, rad_from_deg
+from mjhand.units import m_from_mm, mm_from_m, rad_from_deg
 
 HOME_STEP_DEG = 10.0
 """Grid step of the home pose search over the thumb's three DoFs [deg]."""
@@ -35,8 +35,10 @@ def home_configuration(
     on a grid of its three DoFs, configurations are ranked by how far the pulp is from a
     point 5 mm beside the middle of the index's proximal phalanx plus how far the pad turns
     away from that point, and the best one MuJoCo finds clear is kept. A thumb base where no
-    configuration clears the fist has no home pose (:class:`ModelError`): that hand cannot
-    close its fingers whatever its thumb does, and the thumb-base search fails the base.
+    configuration clears the fist has no home pose (:class:`~mjhand.errors.HomePoseError`):
+    that hand cannot close its fingers whatever its thumb does, and the thumb-base search
+    fails the base. Fingers closer than 1 mm to each other when extended leave no home pose
+    whatever the thumb base: the error names their closest pair.
     Only the hand's geoms count (a scene's floor does not). ``probe``: a
     :func:`thumb_probe` of this model, kept to save making one.
     """
@@ -55,11 +57,12 @@ def home_configuration(
     data.qpos[:] = expand_actuated(geometry, home)[0]
     mujoco.mj_kinematics(model, data)
     others = [p for p in pairs if in_thumb[p.geom1] == in_thumb[p.geom2]]
-    fingers_clear = not others or pair_distances(model, data, others, margin).min() >= margin
+    if others:
+        _check_fingers_clear(geometry, model, data, others, margin)
     q_thumb, _ = chain_grid(geometry, thumb, rad_from_deg(HOME_STEP_DEG))
     joints = [j.name for j in thumb.joints]
     leaders = [joints.index(joint) for joint in _actuated_joints(geometry)]
-    order = np.argsort(_home_cost(geometry, q_thumb), kind="stable") if fingers_clear else []
+    order = np.argsort(_home_cost(geometry, q_thumb), kind="stable")
     poses = {}
     for name, u in (("fist", fist), ("home", home)):
         batch = np.repeat(u[None], len(order), axis=0)
@@ -70,11 +73,28 @@ def home_configuration(
         if all(probe.measure(poses[n][1][k])[0] >= margin for n in ("fist", "home")):
             return poses["home"][0][k].copy()
     base = ", ".join(f"{v:g}" for v in geometry.spec.thumb.base_mm)
-    raise ModelError(
+    raise HomePoseError(
         f"hand {geometry.spec.name!r}: no home pose with the thumb base ({base}) mm, "
         f"{geometry.spec.thumb.theta_z_deg:g} deg: at every thumb configuration (a "
-        f"{HOME_STEP_DEG:g} deg grid) the thumb comes within 1 mm of the palm or a finger, or "
-        "the fingers of each other"
+        f"{HOME_STEP_DEG:g} deg grid) the thumb comes within {HOME_CLEARANCE_MM:g} mm of the "
+        "palm or a finger, at rest or with the fingers flexed"
+    )
+
+
+def _check_fingers_clear(geometry, model, data, pairs, margin: float) -> None:
+    """Raise :class:`~mjhand.errors.HomePoseError` naming the closest pair of ``pairs`` (the
+    pairs without the thumb, at rest in ``data``) when it is within the home clearance."""
+    distances = pair_distances(model, data, pairs, margin)
+    j = int(np.argmin(distances))
+    if distances[j] >= margin:
+        return
+    a, b = model.geom(pairs[j].geom1).name, model.geom(pairs[j].geom2).name
+    mm = float(mm_from_m(distances[j]))
+    raise HomePoseError(
+        f"hand {geometry.spec.name!r}: no home pose, whatever the thumb base: with the fingers "
+        f"extended {a} and {b} are {mm:.3f} mm apart; accepted: at least "
+        f"{HOME_CLEARANCE_MM:g} mm (place the fingers farther apart or make them narrower)",
+        fingers=(a, b, mm),
     )
 
 
@@ -107,8 +127,9 @@ def move_thumb_base(
     :func:`~mjhand.model.mjcf.build_model` of that spec would compile them (a test compares
     the two); nothing else of the model depends on the thumb base except quantities MuJoCo
     derives at compile time for dynamics (``dof_invweight0``, ``actuator_acc0``...), which
-    kinematics, contacts and the contact IK do not read. Raises :class:`ModelError` (no home
-    pose) like :func:`~mjhand.model.mjcf.build_model`, with the model's thumb already moved.
+    kinematics, contacts and the contact IK do not read. Raises
+    :class:`~mjhand.errors.HomePoseError` like :func:`~mjhand.model.mjcf.build_model`, with
+    the model's thumb already moved.
     ``probe``: a :func:`thumb_probe` of this model, moved with it.
     """
     link = geometry.chain("thumb").links[0]

@@ -4,22 +4,15 @@ not build is one line saying why (:func:`verify_task`)."""
 
 from __future__ import annotations
 
-import mujoco
-import numpy as np
-
-from mjhand.errors import ModelError
+from mjhand.errors import HomePoseError
 from mjhand.model import build_model
-from mjhand.model.contacts import collision_pairs, pair_distances
-from mjhand.names import THUMB_LINKS
+from mjhand.model.home import HOME_CLEARANCE_MM
 from mjhand.placement.checks import PlacementError
 from mjhand.placement.inclination import (
-    DISTMAX,
     InclinationScan,
     neighbour_distance_mm,
-    search_model,
 )
 from mjhand.spec import HandSpec
-from mjhand.units import mm_from_m
 
 
 def verify_task(
@@ -28,8 +21,8 @@ def verify_task(
     """The placed spec builds with build_model, and its kept angles are clear there too."""
     try:
         model = build_model(spec).compile(scene=True)
-    except ModelError:  # the home keyframe search found no contact-free pose
-        raise PlacementError(f"place: {_build_failure(spec)}") from None
+    except HomePoseError as exc:  # the home keyframe search found no contact-free pose
+        raise PlacementError(f"place: {_build_failure(spec, exc)}") from None
     for scan in scans.values():
         distance = neighbour_distance_mm(
             model, spec, scan.finger, scan.neighbour, flexion_step_deg=flexion_step
@@ -41,33 +34,17 @@ def verify_task(
             )
 
 
-_HOME_MARGIN_MM = 1.0
-"""The clearance :func:`mjhand.model.build_model` asks of its home pose [mm]."""
-
-
-def _build_failure(spec: HandSpec) -> str:
-    """Why build_model found no home pose: the closest pair without the thumb, extended."""
-    model = search_model(spec)
-    data = mujoco.MjData(model)
-    mujoco.mj_kinematics(model, data)
-    thumb = {model.body(f"thumb_{link}").id for link in THUMB_LINKS}
-    pairs = [
-        p
-        for p in collision_pairs(model)
-        if model.geom_bodyid[p.geom1] not in thumb and model.geom_bodyid[p.geom2] not in thumb
-    ]
-    distances = pair_distances(model, data, pairs, DISTMAX)
-    j = int(np.argmin(distances))
-    closest = float(mm_from_m(distances[j]))
-    if closest < _HOME_MARGIN_MM:
-        names = f"{model.geom(pairs[j].geom1).name} and {model.geom(pairs[j].geom2).name}"
+def _build_failure(spec: HandSpec, exc: HomePoseError) -> str:
+    """Why build_model found no home pose: two fingers too close at rest, or the thumb."""
+    if exc.fingers is not None:
+        a, b, mm = exc.fingers
         return (
-            f"the placed hand {spec.name} does not build: {names} are {closest:.3f} mm apart "
-            f"with the fingers extended, mjhand.model needs {_HOME_MARGIN_MM:g} mm for its "
+            f"the placed hand {spec.name} does not build: {a} and {b} are {mm:.3f} mm apart "
+            f"with the fingers extended, mjhand.model needs {HOME_CLEARANCE_MM:g} mm for its "
             "home pose; accepted: a narrower hand (or override the widths)"
         )
     return (
         f"the placed hand {spec.name} does not build: its thumb finds no home pose "
-        f"{_HOME_MARGIN_MM:g} mm clear of the fingers; accepted: a base spec (or thumb "
+        f"{HOME_CLEARANCE_MM:g} mm clear of the fingers; accepted: a base spec (or thumb "
         "'scaled') whose thumb clears them"
     )

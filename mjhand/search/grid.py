@@ -38,7 +38,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
-from mjhand.errors import MjhandError
+from mjhand.errors import check_name
 from mjhand.metrics.opposability import Opposability
 from mjhand.model.geometry import hand_geometry
 from mjhand.names import TARGETS
@@ -91,8 +91,7 @@ def run_search(
     """
     began = time.perf_counter()
     for name in targets:
-        if name not in TARGETS:
-            raise MjhandError(f"target {name!r} does not exist; accepted: {', '.join(TARGETS)}")
+        check_name("target", name, TARGETS)
     identity = {
         "spec": hashlib.sha256(repr(spec).encode()).hexdigest(),
         "space": space.as_dict(),

@@ -26,7 +26,7 @@ import time
 import numpy as np
 from scipy.optimize import differential_evolution
 
-from mjhand.errors import MjhandError
+from mjhand.errors import MjhandError, check_name
 from mjhand.metrics.opposability import Opposability
 from mjhand.model.geometry import hand_geometry
 from mjhand.names import TARGETS
@@ -64,6 +64,8 @@ def run_optimiser(
     generation in which a feasible base reaches that TOI.
     """
     began = time.perf_counter()
+    for name in targets:
+        check_name("target", name, TARGETS)
     if generations < 1 or population < 2:
         raise MjhandError(
             f"generations {generations}, population {population}: accepted: >= 1 and >= 2"

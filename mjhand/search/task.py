@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from mjhand.errors import ModelError
+from mjhand.errors import HomePoseError
 from mjhand.metrics.kapandji import run_kapandji
 from mjhand.model import build_model, move_thumb_base, thumb_probe
 from mjhand.model.contacts import DistanceProbe
@@ -59,9 +59,12 @@ def verify_task(check: VerifyTask) -> tuple[int, dict]:
     (``checked``, ``reached``, ``passed``, and a ``note`` when the test could not start)."""
     try:
         model = _model_on(check.spec, check.base)
-    except ModelError:
+    except HomePoseError as exc:
         # No home pose: the thumb on this base collides with the hand at rest; the test
-        # cannot start, so the base fails it.
+        # cannot start, so the base fails it. Fingers that touch at rest, or any other
+        # error (a model that does not compile), are no verdict on the base and go up.
+        if exc.fingers is not None:
+            raise
         return check.k, {"checked": 0, "reached": 0, "passed": False, "note": "no home pose"}
     result = run_kapandji(
         model,

@@ -5,7 +5,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjhand.errors import ModelError
+from mjhand.errors import HomePoseError
 from mjhand.metrics.kapandji import run_kapandji
 from mjhand.model.contacts import collision_pairs, pair_distances
 from mjhand.model.geometry import hand_geometry
@@ -65,8 +65,8 @@ def test_a_moved_thumb_is_a_fresh_build(spec, base):
     geometry = hand_geometry(spec.with_thumb_base(*base))
     try:
         fresh = build_model(spec.with_thumb_base(*base)).compile(scene=True)
-    except ModelError:
-        with pytest.raises(ModelError, match="no home pose"):
+    except HomePoseError:
+        with pytest.raises(HomePoseError, match="no home pose"):
             move_thumb_base(model, geometry, thumb_probe(geometry, model))
         return
     move_thumb_base(model, geometry, thumb_probe(geometry, model))
@@ -80,3 +80,30 @@ def test_a_moved_thumb_is_a_fresh_build(spec, base):
     assert [t.reached for t in moved.targets] == [t.reached for t in built.targets]
     for a, b in zip(moved.targets, built.targets, strict=True):
         assert a.error_mm == pytest.approx(b.error_mm, abs=0.02)
+
+
+def test_fingers_touching_at_rest_are_named_not_the_thumb_base(spec):
+    """The index's base moved onto the middle's: no home pose whatever the thumb does, and
+    the error names the fingers' pair (it blamed the thumb base). Mutation checked: the old
+    ``order = []`` when the fingers are not clear gives the thumb-base message."""
+    import dataclasses
+
+    crowded = dataclasses.replace(
+        spec,
+        fingers=tuple(
+            dataclasses.replace(f, base_mm=(59.3, 14.0, -1.8)) if f.name == "index" else f
+            for f in spec.fingers
+        ),
+    )
+    with pytest.raises(HomePoseError) as info:
+        build_model(crowded)
+    message = str(info.value)
+    assert "whatever the thumb base" in message and "thumb base (" not in message
+    assert info.value.fingers == (
+        "index_proximal_collision",
+        "middle_proximal_collision",
+        pytest.approx(-0.834, abs=5e-4),
+    )
+    with pytest.raises(HomePoseError, match=r"thumb base \(20, 8, -12\) mm") as info:
+        build_model(spec.with_thumb_base(20, 8, -12, 40))
+    assert info.value.fingers is None

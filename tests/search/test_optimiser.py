@@ -47,3 +47,15 @@ def test_the_optimisers_best_is_within_1_percent_of_the_grids(spec, pads_search)
         return sum(passing) / len(passing)
 
     assert mean_toi(result.rows[-size:]) > mean_toi(result.rows[:size])
+
+
+def test_an_unknown_target_is_refused_before_any_work(spec, space_file):
+    """As the grid does. Mutation checked: without the check, ``TARGETS.index`` raised a
+    ValueError traceback once the reach screen was built."""
+    import pytest
+
+    from mjhand.errors import MjhandError
+    from mjhand.search import load_space
+
+    with pytest.raises(MjhandError, match="target 'typo' does not exist; accepted: index_mcp"):
+        run_optimiser(spec, load_space(space_file), targets=("index_tip", "typo"))

@@ -23,3 +23,20 @@ def test_a_base_with_no_home_pose_fails_with_the_note(spec):
     row = Row(20.0, 8.0, -12.0, 40.0)
     row.record(verification)
     assert (row.status, row.note) == ("fail", "no home pose")
+
+
+def test_a_model_fault_is_no_verdict_on_the_base(spec, monkeypatch):
+    """A model that does not compile goes up as its own error; only "no home pose" fails a
+    base. Mutation checked: ``except ModelError`` (as it was) records it as "no home pose"."""
+    import pytest
+
+    from mjhand.errors import ModelError
+    from mjhand.search import task
+
+    def broken(spec, base):
+        raise ModelError("hand.xml: does not compile")
+
+    monkeypatch.setattr(task, "_model_on", broken)
+    check = VerifyTask(0, spec, (12.0, 2.0, -5.0, 45.0), 1.0, 0.5, 0, TARGETS, None)
+    with pytest.raises(ModelError, match="does not compile"):
+        verify_task(check)
