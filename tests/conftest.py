@@ -37,6 +37,21 @@ def spec() -> HandSpec:
 
 
 @pytest.fixture(scope="session")
+def crowded_spec(spec: HandSpec) -> HandSpec:
+    """The default hand with the index's base moved onto the middle's: their proximal
+    capsules overlap by 0.834 mm with the fingers extended, so there is no home pose."""
+    import dataclasses
+
+    return dataclasses.replace(
+        spec,
+        fingers=tuple(
+            dataclasses.replace(f, base_mm=(59.3, 14.0, -1.8)) if f.name == "index" else f
+            for f in spec.fingers
+        ),
+    )
+
+
+@pytest.fixture(scope="session")
 def hand(spec: HandSpec) -> HandModel:
     return build_model(spec)
 

@@ -82,21 +82,12 @@ def test_a_moved_thumb_is_a_fresh_build(spec, base):
         assert a.error_mm == pytest.approx(b.error_mm, abs=0.02)
 
 
-def test_fingers_touching_at_rest_are_named_not_the_thumb_base(spec):
+def test_fingers_touching_at_rest_are_named_not_the_thumb_base(spec, crowded_spec):
     """The index's base moved onto the middle's: no home pose whatever the thumb does, and
     the error names the fingers' pair (it blamed the thumb base). Mutation checked: the old
     ``order = []`` when the fingers are not clear gives the thumb-base message."""
-    import dataclasses
-
-    crowded = dataclasses.replace(
-        spec,
-        fingers=tuple(
-            dataclasses.replace(f, base_mm=(59.3, 14.0, -1.8)) if f.name == "index" else f
-            for f in spec.fingers
-        ),
-    )
     with pytest.raises(HomePoseError) as info:
-        build_model(crowded)
+        build_model(crowded_spec)
     message = str(info.value)
     assert "whatever the thumb base" in message and "thumb base (" not in message
     assert info.value.fingers == (

@@ -1,29 +1,20 @@
 """The placed hand checked on the built model: a hand that does not build says why."""
 
-import dataclasses
-
 import pytest
 
 from mjhand.placement.checks import PlacementError
 from mjhand.placement.verify import verify_task
 
 
-def test_a_placed_hand_that_does_not_build_is_one_line_saying_why(spec):
-    """``verify_task`` turns build_model's ModelError into a PlacementError naming the cause:
+def test_a_placed_hand_that_does_not_build_is_one_line_saying_why(spec, crowded_spec):
+    """``verify_task`` turns build_model's HomePoseError into a PlacementError naming the cause:
     fingers too close at rest (the pair and its distance), or a thumb with no home pose.
 
     Mutation checked: ``except RuntimeError`` around ``build_model`` (as it was) lets the
     ModelError through and fails this test.
     """
-    crowded = dataclasses.replace(
-        spec,
-        fingers=tuple(
-            dataclasses.replace(f, base_mm=(59.3, 14.0, -1.8)) if f.name == "index" else f
-            for f in spec.fingers
-        ),
-    )
     with pytest.raises(PlacementError) as info:
-        verify_task(crowded, {}, 5.0, 1.0)
+        verify_task(crowded_spec, {}, 5.0, 1.0)
     message = str(info.value)
     assert "\n" not in message and message.startswith("place: the placed hand child_hand")
     assert "index_proximal_collision and middle_proximal_collision are -0.834 mm apart" in message
