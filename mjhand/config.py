@@ -54,6 +54,20 @@ def read_text(path: str | Path, what: str, error: type[MjhandError]) -> str:
         ) from None
 
 
+def accepted_range(
+    lo: float | None, hi: float | None, lo_open: bool = False, unit: str = ""
+) -> str:
+    """A number's accepted range in words: ``>= 0 and <= 10 mm``, ``finite > 0``..."""
+    unit = f" {unit}" if unit else ""
+    if lo is not None and hi is not None:
+        return f"{'>' if lo_open else '>='} {lo:g} and <= {hi:g}{unit}"
+    if lo is not None:
+        return f"finite {'>' if lo_open else '>='} {lo:g}{unit}"
+    if hi is not None:
+        return f"finite <= {hi:g}{unit}"
+    return f"a finite number{unit}"
+
+
 def join(path: str, key: str) -> str:
     """The field path of ``key`` inside ``path`` (``""`` is the top level)."""
     return f"{path}.{key}" if path else key
@@ -104,7 +118,7 @@ class Reader:
         lo_open: bool = False,
         unit: str = "",
     ) -> float:
-        accepted = self._accepted(lo, hi, lo_open, unit)
+        accepted = accepted_range(lo, hi, lo_open, unit)
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise self.fail(path, f" = {value!r}: expected a number; accepted: {accepted}")
         value = float(value)
@@ -115,17 +129,6 @@ class Reader:
         ):
             raise self.fail(path, f" = {value!r}: out of range; accepted: {accepted}")
         return value
-
-    @staticmethod
-    def _accepted(lo, hi, lo_open, unit) -> str:
-        unit = f" {unit}" if unit else ""
-        if lo is not None and hi is not None:
-            return f"{'>' if lo_open else '>='} {lo:g} and <= {hi:g}{unit}"
-        if lo is not None:
-            return f"finite {'>' if lo_open else '>='} {lo:g}{unit}"
-        if hi is not None:
-            return f"finite <= {hi:g}{unit}"
-        return f"a finite number{unit}"
 
     def string(self, value: Any, path: str, pattern: str | None = None) -> str:
         if not isinstance(value, str):

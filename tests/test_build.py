@@ -131,7 +131,7 @@ def test_render_cli(tmp_path, capsys):
         (["render", "--camera", "nope", "--out", "x.png"], "camera 'nope' does not exist"),
         (["render", "--out", "x.jpg"], "accepted: a file name ending in .png"),
         (["render", "--model", "missing.xml", "--out", "x.png"], "missing.xml: no such file"),
-        (["render", "--qpos", "a", "--out", "x.png"], "invalid float value: 'a'"),
+        (["render", "--qpos", "a", "--out", "x.png"], "--qpos: a: not a number"),
         (["build", "--colour"], "unrecognized arguments: --colour"),
     ],
 )

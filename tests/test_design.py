@@ -87,11 +87,12 @@ def test_an_interrupted_run_keeps_the_old_report_and_reuses_the_search(other, mo
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
-        (["--length", "-120", "--breadth", "60"], "length_mm = -120"),
-        (["--length", "0", "--breadth", "60"], "length_mm = 0"),
-        (["--length", "5", "--breadth", "2"], "length_mm = 5"),
-        (["--length", "5000", "--breadth", "2500"], "length_mm = 5000"),
-        (["--length", "nan", "--breadth", "60"], "length_mm = nan"),
+        (["--length", "-120", "--breadth", "60"], "argument --length: -120: out of range"),
+        (["--length", "0", "--breadth", "60"], "argument --length: 0: out of range"),
+        (["--length", "5", "--breadth", "2"], "argument --length: 5: out of range"),
+        (["--length", "5000", "--breadth", "2500"], "argument --length: 5000: out of range"),
+        (["--length", "nan", "--breadth", "60"], "argument --length: nan: out of range"),
+        (["--length", "120", "--breadth", "80"], "breadth_mm / length_mm = 80 / 120"),
         (["--length", "120"], "--length and --breadth"),
         (["--length", "120", "--breadth", "60", "--spec", "x.toml"], "--spec"),
     ],

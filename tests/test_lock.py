@@ -20,13 +20,15 @@ def place(tmp_path, monkeypatch):
     return tmp_path
 
 
-def test_fresh_moves_the_old_folder_aside(place, space_file, capsys):
+def test_fresh_moves_the_old_folder_aside(place, capsys):
     """--fresh keeps the broken journal, moved to out.old-1. Mutation: hold() ignoring
     ``fresh`` -> the corrupt journal is met again and the run exits with its error."""
     before = fake_journal(place / "out", "corrupt")
-    argv = ["search", "--space", str(space_file), "--out", "out", "--fresh", "--method", "de"]
-    status, err = run_cli([*argv, "--generations", "0"], capsys)  # bad input after the move
-    assert status == 2 and "generations 0" in err.splitlines()[-1]
+    # A space that does not read: bad input found after the move (flags are checked before).
+    (place / "broken.toml").write_text("x_mm = 3\n")
+    argv = ["search", "--space", "broken.toml", "--out", "out", "--fresh", "--method", "de"]
+    status, err = run_cli(argv, capsys)
+    assert status == 2 and "broken.toml" in err.splitlines()[-1]
     assert "moved the previous out aside to out.old-1" in err
     assert (place / "out.old-1" / "journal.sqlite").read_bytes() == before
     assert not (place / "out").exists() and not (place / "out.old-1" / ".mjhand.lock").exists()

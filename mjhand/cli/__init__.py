@@ -38,13 +38,20 @@ from mjhand.lifecycle import exit_status, signals
 
 __all__ = ["build_parser", "main"]
 
+DESCRIPTION = (
+    "Simulate and validate an anthropomorphic robot hand in MuJoCo: place its fingers, search "
+    "its thumb base, build its model, and run the Kapandji test, the TOI, gestures and grasps "
+    "on it or on any hand a description maps (docs/cli.md lists every command and flag)."
+)
+"""What ``mjhand --help`` says first: plain text, no markup."""
+
 # The subcommands, in the order ``mjhand --help`` lists them.
 COMMANDS = (build, render, kapandji, toi, compare, design, place, search, grasp, gesture)
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The ``mjhand`` parser with every subcommand; each sets ``run``, its handler."""
-    parser = Parser(prog="mjhand", description=__doc__.splitlines()[0])
+    parser = Parser(prog="mjhand", description=DESCRIPTION)
     parser.add_argument("--version", action="version", version=f"mjhand {mjhand.__version__}")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
     for command in COMMANDS:
@@ -55,7 +62,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit status."""
     args = build_parser().parse_args(argv)
-    command = f"mjhand {args.command}"
+    command = " ".join(["mjhand", args.command, *([args.action] if "action" in args else [])])
     try:
         with signals():
             status = args.run(args)

@@ -16,11 +16,19 @@ EXIT_FAILED = 1
 EXIT_BAD_INPUT = 2
 
 
-def load_spec(path: Path | None):
-    """The hand spec at ``path`` (``--spec``), or the built-in child hand when None."""
+def load_spec(path: Path | None, thumb_base: list[float] | None = None):
+    """The hand spec at ``path`` (``--spec``), or the built-in child hand when None, on the
+    ``--thumb-base`` given (a base the spec refuses is one line naming the flag)."""
     from mjhand.spec import default_spec, load_spec
 
-    return default_spec() if path is None else load_spec(path)
+    spec = default_spec() if path is None else load_spec(path)
+    if thumb_base is None:
+        return spec
+    try:
+        return spec.with_thumb_base(*thumb_base)
+    except MjhandError as exc:
+        values = " ".join(f"{v:g}" for v in thumb_base)
+        raise MjhandError(f"--thumb-base {values}: {exc}") from None
 
 
 def compile_model(args: argparse.Namespace):
@@ -39,11 +47,3 @@ def compile_model(args: argparse.Namespace):
     except ValueError as exc:
         message = " ".join(str(exc).split())
         raise ModelError(f"--model {args.model}: does not compile: {message}") from None
-
-
-def check_tolerances(args: argparse.Namespace) -> None:
-    """Refuse a ``--tol`` or ``--eps`` (:func:`mjhand.cli.parsers.ik_options`) out of range."""
-    if not args.tol > 0 or args.tol > 50:
-        raise MjhandError(f"--tol {args.tol}: accepted: > 0 and <= 50 mm")
-    if not 0 <= args.eps <= 10:
-        raise MjhandError(f"--eps {args.eps}: accepted: 0 .. 10 mm")

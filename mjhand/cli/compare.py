@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from mjhand.cli.common import EXIT_OK, check_tolerances
+from mjhand.cli.common import EXIT_OK
 from mjhand.cli.parsers import hands_option, ik_options, json_option, out_option
 
 
@@ -31,7 +31,6 @@ def run(args: argparse.Namespace) -> int:
     """Compare the hands; print the table (or compare.json)."""
     from mjhand.hand.compare import compare_hands, markdown
 
-    check_tolerances(args)
     figures = compare_hands(args.hand, args.out, tol_mm=args.tol, eps_mm=args.eps, seed=args.seed)
     if args.json:
         print((args.out / "compare.json").read_text(encoding="utf-8"), end="")

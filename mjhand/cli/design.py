@@ -15,6 +15,7 @@ from mjhand.cli.parsers import (
     spec_option,
     workers_option,
 )
+from mjhand.cli.values import Number
 from mjhand.errors import MjhandError
 
 
@@ -23,7 +24,7 @@ def add_parser(commands) -> None:
     budget = parent()
     budget.add_argument(
         "--budget",
-        type=int,
+        type=Number(0, 100_000, integer=True),
         help="Kapandji verifications the search may spend, highest TOI first "
         "(default 60: mjhand.design.DEFAULT_BUDGET)",
     )
@@ -62,8 +63,6 @@ def run(args: argparse.Namespace) -> int:
 
     if args.spec is not None and (args.length is not None or args.breadth is not None):
         raise MjhandError("--spec: accepted alone, or --length with --breadth; not both")
-    if args.budget is not None and args.budget < 0:
-        raise MjhandError(f"--budget {args.budget}: accepted: 0 or more verifications")
     spec = load_spec(args.spec) if args.spec is not None else None
     if (args.length is None) != (args.breadth is None):
         raise MjhandError("--length and --breadth: accepted together; give both")

@@ -15,7 +15,8 @@ from mjhand.cli.parsers import (
     selection_options,
     sources,
 )
-from mjhand.errors import MjhandError
+from mjhand.cli.values import InputPath
+from mjhand.errors import MjhandError, check_name
 
 
 def add_parser(commands) -> None:
@@ -35,7 +36,7 @@ def add_parser(commands) -> None:
     )
     gesture.add_argument(
         "--library",
-        type=Path,
+        type=InputPath("a folder of gesture files", folder=True),
         metavar="DIR",
         help="a folder of gesture files (default: the built-in gestures/)",
     )
@@ -59,10 +60,26 @@ def add_parser(commands) -> None:
     play = actions.add_parser(
         "play",
         help="play a sequence through the actuators to video",
-        parents=[out_option("MP4 or GIF file (default: renders/gestures/<sequence>.mp4)")],
+        parents=[
+            out_option(
+                "MP4 or GIF file (default: renders/gestures/<sequence>.mp4)", (".mp4", ".gif")
+            )
+        ],
     )
     play.add_argument("sequence")
     play.set_defaults(run=run_play)
+
+
+def _check_names(args: argparse.Namespace) -> None:
+    """Refuse a gesture or sequence name the library does not hold, before any model is
+    built (the names are read from the files alone)."""
+    from mjhand.gestures.library import library_names
+
+    gestures, sequences = library_names(args.library)
+    for name in getattr(args, "names", None) or []:
+        check_name("gesture", name, gestures)
+    if getattr(args, "sequence", None) is not None:
+        check_name("sequence", args.sequence, sequences)
 
 
 def _library(args: argparse.Namespace):
@@ -71,9 +88,8 @@ def _library(args: argparse.Namespace):
 
     if args.hand is not None:
         raise MjhandError(f"--hand: accepted only with gesture check, not {args.action}")
+    _check_names(args)
     model = build_model(load_spec(args.spec)).compile()
-    if args.library is not None and not args.library.is_dir():
-        raise MjhandError(f"--library {args.library}: no such folder")
     gestures, sequences = load_library(model, args.library)
     return GestureSolver(model), gestures, sequences
 
@@ -84,8 +100,7 @@ def _names(args, gestures) -> list[str]:
     if not args.names:
         raise MjhandError("gesture: name at least one gesture, or --all")
     for name in args.names:
-        if name not in gestures:
-            raise MjhandError(f"gesture {name!r} does not exist; accepted: {', '.join(gestures)}")
+        check_name("gesture", name, gestures)
     return args.names
 
 
@@ -118,8 +133,7 @@ def _check_hand(args: argparse.Namespace) -> int:
     from mjhand.gestures import GestureSolver, map_library
     from mjhand.hand import prepared
 
-    if args.library is not None and not args.library.is_dir():
-        raise MjhandError(f"--library {args.library}: no such folder")
+    _check_names(args)
     model = prepared(args.hand).model
     gestures, unmapped = map_library(model, args.library)
     if args.all:
@@ -185,14 +199,9 @@ def run_play(args: argparse.Namespace) -> int:
     from mjhand.render import write_video
 
     solver, gestures, sequences = _library(args)
-    if args.sequence not in sequences:
-        raise MjhandError(
-            f"sequence {args.sequence!r} does not exist; accepted: {', '.join(sequences)}"
-        )
+    check_name("sequence", args.sequence, sequences)
     sequence = sequences[args.sequence]
     out = args.out or Path("renders") / "gestures" / f"{sequence.name}.mp4"
-    if out.suffix.lower() not in (".mp4", ".gif"):
-        raise MjhandError(f"--out {out}: accepted: a file name ending in .mp4 or .gif")
     poses = {name: solver.pose(gestures[name]) for name in {s.gesture for s in sequence.steps}}
     frames, figures = play_sequence(solver, sequence, poses, render=True)
     write_video(frames, out, sequence.fps)

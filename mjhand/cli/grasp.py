@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-from pathlib import Path
 
 from mjhand.cli.common import EXIT_FAILED, EXIT_OK, load_spec
 from mjhand.cli.parsers import (
@@ -14,16 +13,23 @@ from mjhand.cli.parsers import (
     spec_option,
     thumb_base_option,
 )
-from mjhand.errors import MjhandError
+from mjhand.cli.values import Name, Number, OutputPath
 
 
 def add_parser(commands) -> None:
     """Add ``grasp`` to the subcommands ``commands``."""
     actuation = parent()
     actuation.add_argument(
-        "--force-scale", type=float, default=1.0, help="multiply every actuator's force limit"
+        "--force-scale",
+        type=Number(0.0, 100.0, lo_open=True),
+        default=1.0,
+        help="multiply every actuator's force limit",
     )
-    actuation.add_argument("--friction", type=float, help="sliding friction of hand and object")
+    actuation.add_argument(
+        "--friction",
+        type=Number(0.0, 10.0, lo_open=True),
+        help="sliding friction of hand and object",
+    )
     actuation.add_argument("--no-margin", action="store_true", help="skip the torque bisection")
     grasp = commands.add_parser(
         "grasp",
@@ -33,7 +39,12 @@ def add_parser(commands) -> None:
         "contacts and forces per chain, epsilon and volume, and the smallest torques that "
         "still hold.",
         parents=[
-            selection_options("SCENARIO", "every scenario", help="scenario names (default: all)"),
+            selection_options(
+                "SCENARIO",
+                "every scenario",
+                help="scenario names (default: all)",
+                type=Name("grasp scenario", _scenarios),
+            ),
             spec_option(),
             thumb_base_option(
                 "thumb base position [mm] and orientation about z [deg], overriding the spec "
@@ -43,27 +54,27 @@ def add_parser(commands) -> None:
             json_option(),
         ],
     )
-    grasp.add_argument("--video", type=Path, help="MP4 of the check")
+    grasp.add_argument("--video", type=OutputPath((".mp4", ".gif")), help="MP4 of the check")
     grasp.add_argument(
         "--renders",
-        type=Path,
+        type=OutputPath(),
         metavar="DIR",
         help="write every scenario's PNG and MP4 renders into DIR",
     )
     grasp.set_defaults(run=run)
 
 
+def _scenarios() -> list[str]:
+    from mjhand import data
+
+    return data.names("grasps")
+
+
 def run(args: argparse.Namespace) -> int:
     """Simulate the scenarios (or write their renders); print one line each (or JSON)."""
     from mjhand.grasp import run_grasps, write_grasp_renders
 
-    spec = load_spec(args.spec)
-    if args.thumb_base is not None:
-        try:
-            spec = spec.with_thumb_base(*args.thumb_base)
-        except MjhandError as exc:
-            values = " ".join(f"{v:g}" for v in args.thumb_base)
-            raise MjhandError(f"--thumb-base {values}: {exc}") from None
+    spec = load_spec(args.spec, args.thumb_base)
     if args.renders is not None:
         paths = write_grasp_renders(spec, args.renders)
         print(f"wrote {len(paths)} files to {args.renders}")

@@ -4,10 +4,16 @@ from __future__ import annotations
 
 import argparse
 import json
-from pathlib import Path
 
-from mjhand.cli.common import EXIT_FAILED, EXIT_OK, check_tolerances, compile_model, load_spec
-from mjhand.cli.parsers import ik_options, json_option, sources, target_option, thumb_base_option
+from mjhand.cli.common import EXIT_FAILED, EXIT_OK, compile_model, load_spec
+from mjhand.cli.parsers import (
+    ik_options,
+    json_option,
+    sources,
+    target_option,
+    thumb_base_option,
+)
+from mjhand.cli.values import OutputPath
 from mjhand.errors import MjhandError
 
 
@@ -29,7 +35,10 @@ def add_parser(commands) -> None:
         ],
     )
     kapandji.add_argument(
-        "--render", type=Path, metavar="DIR", help="write one PNG per target and a contact sheet"
+        "--render",
+        type=OutputPath(),
+        metavar="DIR",
+        help="write one PNG per target and a contact sheet",
     )
     kapandji.set_defaults(run=run)
 
@@ -38,16 +47,12 @@ def run(args: argparse.Namespace) -> int:
     """Run the test; print its table (or JSON) and write its images."""
     from mjhand.metrics.kapandji import render_kapandji, run_kapandji, thumb_base_of
 
-    check_tolerances(args)
     if (args.model is not None or args.hand is not None) and args.thumb_base is not None:
         raise MjhandError("--thumb-base: accepted only with --spec (a model file fixes its base)")
     if args.hand is not None:
         return _run_hand(args)
     if args.spec is not None or args.model is None:
-        spec = load_spec(args.spec)
-        if args.thumb_base is not None:
-            spec = spec.with_thumb_base(*args.thumb_base)
-        args.spec_obj = spec
+        args.spec_obj = load_spec(args.spec, args.thumb_base)
     model = _compile_kapandji(args)
     result = run_kapandji(
         model,

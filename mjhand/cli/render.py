@@ -6,7 +6,8 @@ import argparse
 
 from mjhand.cli.common import EXIT_OK, compile_model
 from mjhand.cli.parsers import out_option, parent, sources
-from mjhand.errors import MjhandError
+from mjhand.cli.values import Number
+from mjhand.errors import MjhandError, check_name
 
 
 def _view_options() -> argparse.ArgumentParser:
@@ -16,14 +17,15 @@ def _view_options() -> argparse.ArgumentParser:
     pose = view.add_mutually_exclusive_group()
     pose.add_argument(
         "--qpos",
-        type=float,
+        type=Number(-360.0, 360.0, "deg"),
         nargs="+",
         metavar="DEG",
         help="all joint angles in qpos order [deg]",
     )
     pose.add_argument("--key", default=None, help="keyframe name (default: home)")
-    view.add_argument("--width", type=int, default=640, help="image width [px]")
-    view.add_argument("--height", type=int, default=480, help="image height [px]")
+    size = Number(16, 4096, "px", integer=True)
+    view.add_argument("--width", type=size, default=640, help="image width [px]")
+    view.add_argument("--height", type=size, default=480, help="image height [px]")
     return view
 
 
@@ -36,7 +38,7 @@ def add_parser(commands) -> None:
         parents=[
             sources("model", "spec", model_help="an MJCF file (hand.xml or scene.xml)"),
             _view_options(),
-            out_option("PNG file to write", required=True),
+            out_option("PNG file to write", (".png",), required=True),
         ],
     )
     render.set_defaults(run=run)
@@ -47,29 +49,27 @@ def run(args: argparse.Namespace) -> int:
     import mujoco
     import numpy as np
 
+    from mjhand.model.mjcf import CAMERAS
     from mjhand.render import render_configuration, write_png
     from mjhand.units import rad_from_deg
 
-    if args.out.suffix.lower() != ".png":
-        raise MjhandError(f"--out {args.out}: accepted: a file name ending in .png")
+    if args.model is None:  # mjhand's own model: its cameras and keyframe are known
+        check_name("--camera", args.camera, CAMERAS)
+        check_name("--key", "home" if args.key is None else args.key, ("home",))
     model = compile_model(args)
+    cameras = [model.camera(i).name for i in range(model.ncam)]
+    check_name("--camera", args.camera, cameras)
     if args.qpos is not None:
         if len(args.qpos) != model.nq:
             raise MjhandError(
                 f"--qpos: {len(args.qpos)} values given; accepted: {model.nq} joint angles [deg]"
             )
-        if not np.isfinite(args.qpos).all():  # NaN crashes MuJoCo's renderer
-            raise MjhandError(
-                f"--qpos {' '.join(f'{v:g}' for v in args.qpos)}: accepted: finite joint "
-                "angles [deg]"
-            )
         qpos = rad_from_deg(np.array(args.qpos))
     else:
-        key = args.key or "home"
+        key = "home" if args.key is None else args.key
         key_id = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, key)
         if key_id < 0:
-            names = [model.key(i).name for i in range(model.nkey)]
-            raise MjhandError(f"--key {key!r} does not exist; available: {', '.join(names)}")
+            check_name("--key", key, [model.key(i).name for i in range(model.nkey)])
         qpos = model.key_qpos[key_id]
     image = render_configuration(model, qpos, args.camera, args.width, args.height)
     write_png(image, args.out)

@@ -6,7 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
-from mjhand.cli.common import EXIT_FAILED, EXIT_OK, check_tolerances, load_spec
+from mjhand.cli.common import EXIT_FAILED, EXIT_OK, load_spec
 from mjhand.cli.parsers import (
     fresh_option,
     ik_options,
@@ -18,6 +18,7 @@ from mjhand.cli.parsers import (
     target_option,
     workers_option,
 )
+from mjhand.cli.values import Address, Number
 from mjhand.errors import MjhandError
 
 
@@ -30,9 +31,14 @@ def _method_options() -> argparse.ArgumentParser:
         default="grid",
         help="grid: every base of the space; de: differential evolution over its box",
     )
-    method.add_argument("--generations", type=int, default=30, help="de: generations")
     method.add_argument(
-        "--population", type=int, default=10, help="de: population per dimension (4)"
+        "--generations", type=Number(1, 10_000, integer=True), default=30, help="de: generations"
+    )
+    method.add_argument(
+        "--population",
+        type=Number(2, 1000, integer=True),
+        default=10,
+        help="de: population per dimension (4)",
     )
     return method
 
@@ -46,6 +52,7 @@ def add_parser(commands) -> None:
     cluster = parent()
     cluster.add_argument(
         "--scheduler",
+        type=Address(),
         metavar="ADDRESS",
         help="run on a dask.distributed cluster (tcp://host:8786), or 'local' for a "
         "LocalCluster of --workers processes",
@@ -80,16 +87,15 @@ def run(args: argparse.Namespace) -> int:
     """Search into the output folder (held against a second run); print the top bases."""
     from mjhand.lock import hold
 
+    if args.method == "de" and args.exact:
+        raise MjhandError("--exact: accepted only with --method grid")
     spec = load_spec(args.spec)
     # The folder first, before the heavy imports: a second run into it is refused at once.
     with hold(args.out or Path("search") / spec.name, fresh=args.fresh) as out:
         from mjhand.names import TARGETS
         from mjhand.search import default_space, load_space, top_table
 
-        check_tolerances(args)
         targets = tuple(args.target or TARGETS)
-        if args.method == "de" and args.exact:
-            raise MjhandError("--exact: accepted only with --method grid")
         space = load_space(args.space) if args.space is not None else default_space(spec)
         settings = {"tol_mm": args.tol, "eps_mm": args.eps, "seed": args.seed, "targets": targets}
         result = _search_in(args, spec, space, out, settings)

@@ -7,13 +7,16 @@ import json
 
 from mjhand.cli.common import EXIT_OK, load_spec
 from mjhand.cli.parsers import json_option, parent, sources, thumb_base_option
+from mjhand.cli.values import Number
 from mjhand.errors import MjhandError
 
 
 def add_parser(commands) -> None:
     """Add ``toi`` to the subcommands ``commands``."""
     grid = parent()
-    grid.add_argument("--cell", type=float, default=2.0, help="grid cell edge [mm]")
+    grid.add_argument(
+        "--cell", type=Number(0.25, 10.0, "mm"), default=2.0, help="grid cell edge [mm]"
+    )
     toi = commands.add_parser(
         "toi",
         help="the Thumb Opposability Index of a thumb base",
@@ -34,8 +37,6 @@ def run(args: argparse.Namespace) -> int:
     from mjhand.metrics.opposability import thumb_opposability
     from mjhand.model.geometry import hand_geometry
 
-    if not 0.25 <= args.cell <= 10:
-        raise MjhandError(f"--cell {args.cell}: accepted: 0.25 .. 10 mm")
     if args.hand is not None:
         from mjhand.hand import prepared
         from mjhand.metrics.opposability import model_opposability
@@ -44,9 +45,7 @@ def run(args: argparse.Namespace) -> int:
             raise MjhandError("--thumb-base: accepted only with --spec (a model fixes its base)")
         result = model_opposability(prepared(args.hand).model, cell_mm=args.cell)
     else:
-        spec = load_spec(args.spec)
-        if args.thumb_base is not None:
-            spec = spec.with_thumb_base(*args.thumb_base)
+        spec = load_spec(args.spec, args.thumb_base)
         result = thumb_opposability(hand_geometry(spec), cell_mm=args.cell)
     if args.json:
         print(json.dumps(result.as_dict(), indent=2))

@@ -125,6 +125,29 @@ def load_library(
     return gestures, sequences
 
 
+def library_names(directory: Path | None = None) -> tuple[list[str], list[str]]:
+    """The names of the gestures and of the sequences in ``directory`` (default: the
+    built-in library), read without a model, so that a command refuses an unknown name
+    before any work. A file that does not read is left out (:func:`load_library` says why)."""
+    directory = gesture_dir() if directory is None else Path(directory)
+
+    def names(paths) -> list[str]:
+        found = []
+        for path in paths:
+            reader = GestureReader(str(path))
+            try:
+                name = reader.loads(read_text(path, "gesture", GestureError)).get("name")
+            except MjhandError:
+                continue
+            if isinstance(name, str):
+                found.append(name)
+        return found
+
+    return names(sorted(directory.glob("*.toml"))), names(
+        sorted((directory / "sequences").glob("*.toml"))
+    )
+
+
 def map_library(
     model: mujoco.MjModel, directory: Path | None = None
 ) -> tuple[dict[str, Gesture], dict[str, str]]:

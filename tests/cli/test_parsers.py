@@ -7,7 +7,6 @@ import sys
 import pytest
 
 from mjhand.cli import COMMANDS, build_parser
-from mjhand.cli.common import check_tolerances
 from mjhand.cli.parsers import Parser, ik_options, sources
 
 
@@ -75,11 +74,13 @@ def test_parents_keep_the_order_of_the_flags():
     ]
 
 
-def test_sources_are_mutually_exclusive(capsys):
+def test_sources_are_mutually_exclusive(tmp_path, capsys):
     parser = Parser(prog="p", parents=[sources("model", "spec", model_help="an MJCF file")])
     assert _flags(parser) == ["--help", "--model", "--spec"]
+    for name in ("a.xml", "b.toml"):
+        (tmp_path / name).write_text("x")
     with pytest.raises(SystemExit) as exit_:
-        parser.parse_args(["--model", "a.xml", "--spec", "b.toml"])
+        parser.parse_args(["--model", str(tmp_path / "a.xml"), "--spec", str(tmp_path / "b.toml")])
     assert exit_.value.code == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("p: error: argument --spec")
@@ -87,14 +88,15 @@ def test_sources_are_mutually_exclusive(capsys):
         sources("spec", "camera")
 
 
-def test_ik_options_defaults_and_range():
-    args = Parser(parents=[ik_options()]).parse_args([])
+def test_ik_options_defaults_and_range(capsys):
+    parser = Parser(prog="p", parents=[ik_options()])
+    args = parser.parse_args([])
     assert (args.tol, args.eps, args.seed) == (1.0, 0.5, 0)
-    check_tolerances(args)
-    from mjhand.errors import MjhandError
-
-    with pytest.raises(MjhandError, match=r"--tol 0\.0"):
-        check_tolerances(argparse.Namespace(tol=0.0, eps=0.5))
+    with pytest.raises(SystemExit) as exit_:
+        parser.parse_args(["--tol", "0"])
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err
+    assert err == "p: error: argument --tol: 0: out of range; accepted: a number > 0 and <= 50 mm\n"
 
 
 def test_help_imports_no_mujoco():

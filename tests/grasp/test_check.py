@@ -232,7 +232,7 @@ def test_epsilon_and_volume_of_the_held_grasps(results, repertoire):
     "base, match",
     [
         (["0", "0", "0", "200"], "--thumb-base 0 0 0 200: thumb base theta_z = 200.0: accepted"),
-        (["nan", "2", "-5", "45"], "--thumb-base nan 2 -5 45: thumb base x = nan: expected a"),
+        (["nan", "2", "-5", "45"], "argument --thumb-base: nan: out of range; accepted: a number"),
     ],
 )
 def test_bad_thumb_base_flag(capsys, base, match):

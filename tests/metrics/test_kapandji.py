@@ -145,10 +145,11 @@ def test_a_bad_base_fails_and_names_the_unreached_targets(capsys, default_result
     ("argv", "expected"),
     [
         (["kapandji", "--thumb-base", "12", "2", "-5"], "expected 4 arguments"),
-        (["kapandji", "--thumb-base", "12", "2", "x", "45"], "invalid float value: 'x'"),
-        (["kapandji", "--target", "index_nail"], "target 'index_nail' does not exist"),
-        (["kapandji", "--tol", "0"], "--tol 0.0: accepted: > 0"),
-        (["kapandji", "--thumb-base", "12", "2", "-5", "nan"], "theta_z = nan"),
+        (["kapandji", "--thumb-base", "12", "2", "x", "45"], "--thumb-base: x: not a number"),
+        (["kapandji", "--target", "index_nail"], "--target: index_nail: no such Kapandji target"),
+        (["kapandji", "--tol", "0"], "--tol: 0: out of range; accepted: a number > 0"),
+        (["kapandji", "--thumb-base", "12", "2", "-5", "nan"], "--thumb-base: nan: out of range"),
+        (["kapandji", "--thumb-base", "12", "2", "-5", "200"], "--thumb-base 12 2 -5 200: thumb"),
     ],
 )
 def test_bad_input(capsys, argv, expected):

@@ -71,7 +71,10 @@ def test_cli_json_is_deterministic(capsys):
 @pytest.mark.parametrize(
     ("argv", "expected"),
     [
-        (["toi", "--cell", "0"], "--cell 0.0: accepted: 0.25 .. 10 mm"),
+        (
+            ["toi", "--cell", "0"],
+            "--cell: 0: out of range; accepted: a number >= 0.25 and <= 10 mm",
+        ),
         (["toi", "--thumb-base", "1", "2"], "expected 4 arguments"),
     ],
 )

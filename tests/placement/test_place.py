@@ -83,4 +83,4 @@ def test_cli_places_and_writes_a_spec_or_refuses_with_one_line(tmp_path, capsys)
         pytest.approx(150.0, abs=0.01)
     )
     status, err = run_cli(["place", "--length", "5000", "--breadth", "2000"], capsys)
-    assert status == 2 and err.count("\n") == 1 and "length_mm = 5000" in err
+    assert status == 2 and err.count("\n") == 1 and "argument --length: 5000: out of range" in err
