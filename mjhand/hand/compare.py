@@ -15,6 +15,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from mjhand.escape import markdown_text
 from mjhand.hand.preparation import PreparedHand, prepared
 from mjhand.io import atomic_path, output_errors
 from mjhand.names import FINGERS, POSITIONS
@@ -126,7 +127,7 @@ def _write(path: Path, text: str) -> None:
 def markdown(figures: list[HandFigures]) -> str:
     """The side-by-side table: one column per hand."""
     rows = [f.as_dict() for f in figures]
-    head = "| | " + " | ".join(r["hand"] for r in rows) + " |"
+    head = "| | " + " | ".join(markdown_text(r["hand"]) for r in rows) + " |"
     lines = [head, "|---|" + "---:|" * len(rows)]
 
     def row(label, cells):
