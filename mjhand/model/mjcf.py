@@ -71,7 +71,7 @@ class HandModel:
 def build_model(spec: HandSpec) -> HandModel:
     """Generate the MJCF hand and scene of ``spec``.
 
-    Raises :class:`~mjhand.errors.ModelError` when the thumb has no home pose.
+    Raises :class:`~mjhand.errors.HomePoseError` when the hand has no home pose.
     """
     geometry = hand_geometry(spec)
     root = model_root(geometry)

@@ -1,8 +1,11 @@
 """The ``home`` pose: clear of every contact, at home and with the fist closed."""
 
 import mujoco
+import pytest
 
+from mjhand.errors import HomePoseError
 from mjhand.model.contacts import collision_pairs, pair_distances
+from mjhand.model.mjcf import build_model
 from mjhand.names import FINGERS
 
 
@@ -41,3 +44,21 @@ def test_home_pose_keeps_1_mm_clear_at_home_and_with_the_fist_closed(hand, scene
     data.qpos[:] = fist
     mujoco.mj_forward(m, data)
     assert pair_distances(m, data, with_thumb, 0.01).min() >= 1e-3 - 1e-9
+
+
+def test_fingers_touching_at_rest_are_named_not_the_thumb_base(spec, crowded_spec):
+    """The index's base moved onto the middle's: no home pose whatever the thumb does, and
+    the error names the fingers' pair (it blamed the thumb base). Mutation checked: the old
+    ``order = []`` when the fingers are not clear gives the thumb-base message."""
+    with pytest.raises(HomePoseError) as info:
+        build_model(crowded_spec)
+    message = str(info.value)
+    assert "whatever the thumb base" in message and "thumb base (" not in message
+    assert info.value.fingers == (
+        "index_proximal_collision",
+        "middle_proximal_collision",
+        pytest.approx(-0.834, abs=5e-4),
+    )
+    with pytest.raises(HomePoseError, match=r"thumb base \(20, 8, -12\) mm") as info:
+        build_model(spec.with_thumb_base(20, 8, -12, 40))
+    assert info.value.fingers is None
