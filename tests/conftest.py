@@ -11,6 +11,7 @@ os.environ.setdefault("OMP_NUM_THREADS", "1")
 from pathlib import Path
 
 import mujoco
+import numpy as np
 import pytest
 
 from mjhand.model import HandModel, build_model
@@ -213,3 +214,53 @@ def adult():
     from mjhand.placement import place_fingers
 
     return place_fingers(180.0, 80.0)
+
+
+@pytest.fixture(scope="session")
+def adroit():
+    """The Shadow hand of Adroit through its shipped description (the ``robots`` extra:
+    gymnasium-robotics); skipped, with the reason, without it."""
+    pytest.importorskip(
+        "gymnasium_robotics", reason="Adroit needs the robots extra: pip install '.[robots]'"
+    )
+    from mjhand.hand.preparation import prepared
+
+    return prepared("adroit")
+
+
+@pytest.fixture(scope="session")
+def adroit_kapandji(adroit):
+    """The 16-target Kapandji test on Adroit (about 5 s), with the clinical positions."""
+    from mjhand.metrics.kapandji import run_kapandji
+
+    return run_kapandji(adroit.model)
+
+
+def assert_replays(hand, row: dict, tol_mm: float, eps_mm: float, pairs) -> np.ndarray:
+    """One described hand's Kapandji answer (a JSON row) replayed in a fresh MjData with
+    ``mj_forward``: the pulp-to-target distance and the deepest of ``pairs`` are the
+    reported ones, every joint inside its range, the held joints where the description
+    holds them, and the verdict follows those figures. Returns the replayed qpos."""
+    from mjhand.metrics.targets import target_point
+    from mjhand.model.contacts import pair_distances
+
+    model = hand.model
+    q = hand.home()
+    for joint, value in row["joints_deg"].items():
+        q[model.joint(joint).qposadr[0]] = np.radians(value)
+    data = mujoco.MjData(model)
+    data.qpos[:] = q
+    mujoco.mj_forward(model, data)
+    target = target_point(model, f"{row['finger']}_{row['position']}_target")
+    error = np.linalg.norm(data.site("thumb_pulp").xpos - target.position(model, data))
+    deepest = pair_distances(model, data, pairs, 0.05).min()
+    assert error * 1e3 == pytest.approx(row["error_mm"], abs=0.01)
+    assert deepest * 1e3 == pytest.approx(row["min_distance_mm"], abs=0.01)
+    lo, hi = model.jnt_range.T
+    rounding = np.radians(1e-4)  # the JSON's degrees have 4 decimals
+    inside = (q[model.jnt_qposadr] >= lo - rounding) & (q[model.jnt_qposadr] <= hi + rounding)
+    assert inside.all()
+    for joint, value in hand.description.fixed.items():
+        assert np.degrees(q[model.joint(joint).qposadr[0]]) == pytest.approx(value)
+    assert row["reached"] == (error * 1e3 <= tol_mm and deepest * 1e3 >= -eps_mm)
+    return q

@@ -25,7 +25,7 @@ def test_every_package_folder_is_installed():
 def test_shipped_data_is_found_one_way():
     """Each kind lists its files and reads them; the gesture library is the repo's own."""
     assert shipped.names("specs") == ["child_hand"]
-    assert shipped.names("hands") == ["child_hand", "myohand"]
+    assert shipped.names("hands") == ["adroit", "child_hand", "myohand"]
     assert {"can", "phone"} <= set(shipped.names("grasps"))
     assert "can" in shipped.names("objects")
     assert shipped.names("spaces") == ["default"]

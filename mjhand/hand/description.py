@@ -30,10 +30,17 @@ maps any MJCF hand onto those names (see ``mjhand/data/hands/myohand.toml``):
     # tip_mm = [x, y, z]               # fingertip in the distal body (default: the capsule's)
     [thumb]
     joints = ["cmc_abduction_r", "cmc_flexion_r", "mp_flexion_r", "ip_flexion_r"]
-    bodies = ["firstmc_r", "proximal_thumb_r", "distal_thumb_r"]
+    bodies = ["firstmc_r", "proximal_thumb_r", "distal_thumb_r"]   # metacarpal, prox., distal
     collision = [...]
+    # A chain's links may sit on a path of other bodies (a finger's knuckle, a thumb of five
+    # bodies): each mapped joint lies between the link before it and its own link (the
+    # thumb's CMC two between the palm and the metacarpal link), in order, and every other
+    # joint on the path from the palm to the distal link is held in [fixed].
     pulp_mm = [x, y, z]                # the pulp in the distal body frame, or
     # pulp_site = "thumb_pulp"         # a site of the model
+    [couplings]                        # optional: the model's own coupling tendons, held
+    tendons = ["T_FFJ1c"]              # at the middle of their range (its equalities are
+                                       # always kept)
     [collision]
     geoms = [...]                      # the geoms that collide; omitted: the model's own
     exclude = [{ bodies = ["a", "b"], reason = "why they may overlap" }]
@@ -111,6 +118,9 @@ class HandDescription:
     collision_geoms: tuple[str, ...] | None
     exclusions: tuple[Exclusion, ...] = ()
     source: str = "<string>"
+    coupling_tendons: tuple[str, ...] = ()
+    """The model's own coupling tendons (fixed, over two joints of one chain) that mjhand
+    holds at the middle of their range, as the model's limits hold them loosely."""
 
 
 # -- reading -----------------------------------------------------------------------------
@@ -148,7 +158,7 @@ def parse_description(text: str, source: str = "<string>", base: Path | None = N
         data,
         "",
         ("name", "source", "palm", "fingers", "thumb"),
-        ("side", "fixed", "collision"),
+        ("side", "fixed", "collision", "couplings"),
     )
     name = reader.string(top["name"], "name", r"[A-Za-z0-9_][A-Za-z0-9_.-]*")
     side = reader.string(top.get("side", "right"), "side")
@@ -208,6 +218,10 @@ def parse_description(text: str, source: str = "<string>", base: Path | None = N
         if not reason.strip():
             raise reader.fail(join(path, "reason"), ": empty; say why the pair may overlap")
         exclusions.append(Exclusion((bodies[0], bodies[1]), reason))
+    couplings = reader.table(top.get("couplings", {}), "couplings", (), ("tendons",))
+    tendons = ()
+    if "tendons" in couplings:
+        tendons = reader.names(couplings["tendons"], "couplings.tendons")
     return HandDescription(
         name=name,
         side=side,
@@ -227,6 +241,7 @@ def parse_description(text: str, source: str = "<string>", base: Path | None = N
         collision_geoms=geoms,
         exclusions=tuple(exclusions),
         source=source,
+        coupling_tendons=tendons,
     )
 
 

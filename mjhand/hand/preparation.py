@@ -20,12 +20,12 @@ import mujoco
 import numpy as np
 
 from mjhand.hand.description import HandDescription, HandError, resolve
-from mjhand.hand.renaming import check_names, name_map, rename
+from mjhand.hand.renaming import check_names, name_map, own_palm_frame, rename
 from mjhand.hand.sites import add_palm_crease, add_targets, hand_frame
 from mjhand.hand.source import compile_spec, load_spec
 from mjhand.metrics.ik import joint_couplings
 from mjhand.metrics.targets import link_radius
-from mjhand.names import FINGER_JOINTS, FINGERS
+from mjhand.names import CHAIN_JOINTS, FINGER_JOINTS, FINGERS
 from mjhand.units import deg_from_rad, m_from_mm, mm_from_m, rad_from_deg
 
 _SKIN = [0.86, 0.7, 0.6, 1.0]
@@ -102,6 +102,10 @@ def prepare(description: HandDescription) -> PreparedHand:
             if chain.palmar is not None:
                 spec.add_numeric(name=f"{name}_palmar", data=list(chain.palmar[k]))
     model = compile_spec(spec, where)
+    for tendon in d.coupling_tendons:
+        _hold_tendon(spec, model, d, tendon, where)
+    if d.coupling_tendons:
+        model = compile_spec(spec, where)
     if d.motion == "coupled":
         have = {(f, ld) for f, ld, _ in joint_couplings(model)}
         for finger in FINGERS:
@@ -134,7 +138,7 @@ def prepare(description: HandDescription) -> PreparedHand:
     data = mujoco.MjData(model)
     data.qpos[:] = home
     mujoco.mj_kinematics(model, data)
-    add_palm_crease(spec, model, data, palm)
+    add_palm_crease(spec, model, data, palm, _held_bodies(model, d, renames))
     model = compile_spec(spec, where)
     if d.collision_geoms is not None:
         model.tendon_rgba[:, 3] = 0.0  # muscle paths hide the contacts in renders
@@ -171,8 +175,21 @@ def _home(model: mujoco.MjModel, d: HandDescription, renames) -> np.ndarray:
     return q
 
 
+def _held_bodies(model: mujoco.MjModel, d: HandDescription, renames) -> frozenset[int]:
+    """The bodies between the palm and each finger's proximal link (knuckles, metacarpals):
+    their joints are all held fixed (:func:`mjhand.hand.renaming.check_names`)."""
+    palm = model.body(renames["body"].get(d.palm, d.palm)).id
+    held = set()
+    for finger in FINGERS:
+        b = int(model.body_parentid[model.body(f"{finger}_proximal").id])
+        while b not in (palm, 0):
+            held.add(b)
+            b = int(model.body_parentid[b])
+    return frozenset(held)
+
+
 def _has_palm(model: mujoco.MjModel, d: HandDescription) -> bool:
-    if d.palm == "palm":
+    if own_palm_frame(d):
         return True
     if mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, "palm") >= 0:
         raise HandError(
@@ -180,3 +197,40 @@ def _has_palm(model: mujoco.MjModel, d: HandDescription) -> bool:
             "body named 'palm'; mjhand needs that name for the hand frame"
         )
     return False
+
+
+def _hold_tendon(spec, model, d: HandDescription, name: str, where: str) -> None:
+    """A coupling tendon of the model (a fixed tendon over two joints of one chain, limited
+    to a narrow range about zero length) held at zero length by a tendon equality, so that
+    its follower joint follows its leader as :func:`mjhand.metrics.ik.joint_couplings`
+    reads it; the model's own range holds it only loosely."""
+    t = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TENDON, name)
+    path = f"{where}: couplings.tendons: {name!r}"
+    if t < 0:
+        raise HandError(f"{path}: the model has no tendon of that name")
+    adr, num = model.tendon_adr[t], model.tendon_num[t]
+    kinds = set(model.wrap_type[adr : adr + num].tolist())
+    coefs = model.wrap_prm[adr : adr + num]
+    if num != 2 or kinds != {int(mujoco.mjtWrap.mjWRAP_JOINT)} or coefs[0] * coefs[1] >= 0:
+        raise HandError(
+            f"{path}: accepted: a fixed tendon over two joints with coefficients of opposite "
+            "signs (one joint follows the other)"
+        )
+    joints = {model.joint(int(j)).name for j in model.wrap_objid[adr : adr + num]}
+    chains = [f for f in (*FINGERS, "thumb") if joints <= set(CHAIN_JOINTS[f])]
+    if not chains:
+        raise HandError(
+            f"{path} couples {', '.join(sorted(joints))}; accepted: two joints of one chain"
+        )
+    lo, hi = model.tendon_range[t] if model.tendon_limited[t] else (0.0, 0.0)
+    if abs(lo + hi) > 1e-12:
+        raise HandError(
+            f"{path}: its range {lo:g} .. {hi:g} is not centred on zero length; accepted: a "
+            "coupling tendon whose range is centred on the joints' zero"
+        )
+    spec.add_equality(
+        type=mujoco.mjtEq.mjEQ_TENDON,
+        name1=name,
+        data=[0, 0, 0, 0, 0] + [0] * 7,
+        name=f"{name}_held",
+    )

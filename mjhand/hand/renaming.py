@@ -24,11 +24,20 @@ def name_map(d: HandDescription) -> dict[str, dict[str, str]]:
         bodies.update(zip(chain.bodies, (f"{finger}_{b}" for b in FINGER_LINKS), strict=True))
     joints.update(zip(d.thumb.joints, (f"thumb_{j}" for j in THUMB_JOINTS), strict=True))
     bodies.update(zip(d.thumb.bodies, (f"thumb_{b}" for b in THUMB_LINKS), strict=True))
+    if d.palm == "palm" and not own_palm_frame(d):
+        # The model's own "palm" body is not mjhand's hand frame: the frame takes the name.
+        bodies["palm"] = "palm_body"
     for chain in (*d.fingers.values(), d.thumb):
         if chain.collision is not None:
             for body, geom in zip(chain.bodies, chain.collision, strict=True):
                 geoms[geom] = f"{bodies[body]}_collision"
     return {"joint": joints, "body": bodies, "geom": geoms}
+
+
+def own_palm_frame(d: HandDescription) -> bool:
+    """Whether the palm body is mjhand's hand frame itself: named ``palm``, with neither a
+    wrist joint nor axes given (mjhand's own hands)."""
+    return d.palm == "palm" and d.wrist_joint is None and d.palm_axes is None
 
 
 def check_names(spec: mujoco.MjSpec, d: HandDescription, where: str) -> None:
@@ -68,19 +77,59 @@ def check_names(spec: mujoco.MjSpec, d: HandDescription, where: str) -> None:
             raise HandError(f"{where}: joint {joint!r} is mapped twice; each joint once")
     by_name = {j.name: j for j in spec.joints}
     for chain, path in [(c, f"fingers.{f}") for f, c in d.fingers.items()] + [(d.thumb, "thumb")]:
-        homes = [by_name[j].parent.name for j in chain.joints]
-        expected = (
-            list(chain.bodies) if len(chain.joints) == 3 else [chain.bodies[0], *chain.bodies]
-        )
-        for k, (joint, body, want) in enumerate(zip(chain.joints, homes, expected, strict=True)):
-            if body != want:
-                raise HandError(
-                    f"{where}: {path}.joints[{k}] = {joint!r} moves body {body!r}; accepted: a "
-                    f"joint of {want!r} ({path}.bodies in order, the thumb's first two on its "
-                    "first body)"
-                )
-            if by_name[joint].type != mujoco.mjtJoint.mjJNT_HINGE:
-                raise HandError(f"{where}: {path}.joints[{k}] = {joint!r}: accepted: hinges")
+        _check_path(spec, d, chain, path, by_name, where)
+
+
+def _check_path(spec: mujoco.MjSpec, d: HandDescription, chain: Chain, path: str, by_name, where):
+    """The chain's links descend from the palm in order, each mapped joint lies between the
+    link before it and its own link (a finger's MCP between the palm and the proximal link,
+    the thumb's two CMC joints between the palm and the metacarpal link), no joint above
+    the one before it, and every other joint on the path from the palm to the distal link is
+    held in ``[fixed]``."""
+    parent = {b.name: b.parent.name for b in spec.bodies if b.name != "world"}
+    walk = [chain.bodies[-1]]
+    while walk[-1] != d.palm:
+        if walk[-1] not in parent or parent[walk[-1]] == "world":
+            raise HandError(
+                f"{where}: {path}.bodies[{len(chain.bodies) - 1}] = {chain.bodies[-1]!r} "
+                f"does not hang from the palm body {d.palm!r}; accepted: the palm's descendants"
+            )
+        walk.append(parent[walk[-1]])
+    walk.reverse()  # palm first, then every body down to the distal link
+    for k, link in enumerate(chain.bodies):
+        if link not in walk or (k and walk.index(link) <= walk.index(chain.bodies[k - 1])):
+            raise HandError(
+                f"{where}: {path}.bodies[{k}] = {link!r} is not below {path}.bodies[{k - 1}] "
+                f"on the path from {d.palm!r}; accepted: links in order, root first"
+                if k
+                else f"{where}: {path}.bodies[0] = {link!r} is not on the path from {d.palm!r} "
+                f"to {chain.bodies[-1]!r}; accepted: links in order, root first"
+            )
+    # The link each joint moves: the first (a thumb's first two) on the first link.
+    links = list(chain.bodies) if len(chain.joints) == 3 else [chain.bodies[0], *chain.bodies]
+    last = 0
+    for k, (joint, link) in enumerate(zip(chain.joints, links, strict=True)):
+        home = by_name[joint].parent.name
+        before = chain.bodies[chain.bodies.index(link) - 1] if link != chain.bodies[0] else d.palm
+        lo, hi = walk.index(before), walk.index(link)
+        at = walk.index(home) if home in walk else -1
+        if not lo < at <= hi or at < last:
+            raise HandError(
+                f"{where}: {path}.joints[{k}] = {joint!r} moves body {home!r}; accepted: a "
+                f"joint of a body after {before!r}, up to {link!r}, not above the joints before it "
+                f"({path}.bodies in order, the thumb's first two before its first link)"
+            )
+        last = at
+        if by_name[joint].type != mujoco.mjtJoint.mjJNT_HINGE:
+            raise HandError(f"{where}: {path}.joints[{k}] = {joint!r}: accepted: hinges")
+    held = set(chain.joints) | set(d.fixed)
+    for joint in spec.joints:
+        if joint.parent.name in walk[1:] and joint.name not in held:
+            raise HandError(
+                f"{where}: joint {joint.name!r} moves {joint.parent.name!r}, on {path}'s path "
+                f"from the palm, and is not in {path}.joints; accepted: map it, or hold it in "
+                "[fixed]"
+            )
 
 
 def _check_chain(chain: Chain, path: str, need, joints, bodies, geoms) -> None:
@@ -91,7 +140,8 @@ def _check_chain(chain: Chain, path: str, need, joints, bodies, geoms) -> None:
 
 
 def rename(spec: mujoco.MjSpec, renames: dict[str, dict[str, str]], where: str) -> None:
-    """Rename joints, bodies and geoms, and every reference to them."""
+    """Rename joints, bodies and geoms, and every reference to them (exclusions, contact
+    pairs, equalities, actuators, fixed tendons, sensors)."""
     changed = {k: {o: n for o, n in m.items() if o != n} for k, m in renames.items()}
     fixed_tendons = _fixed_tendons(spec, changed["joint"], changed["geom"], where)
     kinds = {"joint": spec.joints, "body": spec.bodies, "geom": spec.geoms}
@@ -110,6 +160,10 @@ def rename(spec: mujoco.MjSpec, renames: dict[str, dict[str, str]], where: str) 
         for old, new in moved.items():
             elements[old].name = new
     joint, body = renames["joint"], renames["body"]
+    geom = renames["geom"]
+    for p in spec.pairs:
+        p.geomname1 = geom.get(p.geomname1, p.geomname1)
+        p.geomname2 = geom.get(p.geomname2, p.geomname2)
     for e in spec.excludes:
         e.bodyname1 = body.get(e.bodyname1, e.bodyname1)
         e.bodyname2 = body.get(e.bodyname2, e.bodyname2)

@@ -205,8 +205,10 @@ def add_targets(spec: mujoco.MjSpec, model: mujoco.MjModel, d: HandDescription, 
         _set_site(spec, "thumb_distal", "thumb_pulp", model.site_pos[site.id].copy())
 
 
-def add_palm_crease(spec, model, data, palm: int) -> None:
-    """Kapandji position 10 on the palm's palmar surface (see the module docstring)."""
+def add_palm_crease(spec, model, data, palm: int, held: frozenset[int] = frozenset()) -> None:
+    """Kapandji position 10 on the palm's palmar surface (see the module docstring); ``held``:
+    bodies between the palm and a finger whose joints are held fixed (a knuckle, the little
+    finger's metacarpal), palm as well."""
     rot, origin = data.xmat[palm].reshape(3, 3), data.xpos[palm]
     ring = (data.xanchor[model.joint("ring_mcp").id] - origin) @ rot
     little = (data.xanchor[model.joint("little_mcp").id] - origin) @ rot
@@ -215,7 +217,7 @@ def add_palm_crease(spec, model, data, palm: int) -> None:
     # A ray from far on the palmar side (-z) toward +z; the first palm geom it meets.
     start = origin + rot @ (point - np.array([0.0, 0.0, 0.5]))
     direction = rot[:, 2].copy()
-    bodies = palm_bodies(model)
+    bodies = palm_bodies(model) | held
     best = np.inf
     for g in range(model.ngeom):
         if model.geom_bodyid[g] not in bodies:

@@ -110,14 +110,16 @@ def joint_couplings(model: mujoco.MjModel) -> list[tuple[int, int, float]]:
                 (model.jnt_qposadr[follower], model.jnt_qposadr[leader], model.eq_data[i, 1])
             )
         elif model.eq_type[i] == mujoco.mjtEq.mjEQ_TENDON:
-            # A fixed tendon ratio * q_leader - q_follower held at zero length.
+            # A fixed tendon c_l * q_leader + c_f * q_follower (c_l > 0 > c_f) held at zero
+            # length: q_follower = -c_l / c_f * q_leader (mjhand's own: c_f = -1).
             tendon = model.eq_obj1id[i]
             adr, num = model.tendon_adr[tendon], model.tendon_num[tendon]
             joints = model.wrap_objid[adr : adr + num]
             coefs = model.wrap_prm[adr : adr + num]
-            (leader, ratio), (follower, _) = sorted(
+            (leader, c_leader), (follower, c_follower) = sorted(
                 zip(joints, coefs, strict=True), key=lambda jc: jc[1] < 0
             )
+            ratio = c_leader / -c_follower
             out.append((model.jnt_qposadr[follower], model.jnt_qposadr[leader], ratio))
     return out
 

@@ -15,8 +15,9 @@ pytest.importorskip("myo_sim", reason="MyoHand needs the human extra: pip instal
 from mjhand.hand.preparation import prepared
 from mjhand.metrics.ik import ContactIK
 from mjhand.metrics.kapandji import run_kapandji
-from mjhand.metrics.targets import target_point
 from mjhand.model.contacts import collision_pairs, pair_distances
+
+from conftest import assert_replays
 
 TARGETS = ["index_pip", "index_dip", "index_tip"]
 """One finger (one seed grid: the test stays short): a crease the human model misses (its
@@ -69,25 +70,7 @@ def test_every_answer_passes_an_independent_replay(myohand, result):
     rows = json.loads(json.dumps(result.as_dict()))["targets"]
     assert [f"{r['finger']}_{r['position']}" for r in rows] == TARGETS
     for row in rows:
-        data = mujoco.MjData(model)
-        q = myohand.home()
-        for joint, value in row["joints_deg"].items():
-            q[model.joint(joint).qposadr[0]] = np.radians(value)
-        data.qpos[:] = q
-        mujoco.mj_forward(model, data)
-        target = target_point(model, f"{row['finger']}_{row['position']}_target")
-        error = np.linalg.norm(data.site("thumb_pulp").xpos - target.position(model, data))
-        deepest = pair_distances(model, data, pairs, 0.05).min()
-        assert error * 1e3 == pytest.approx(row["error_mm"], abs=0.01)
-        assert deepest * 1e3 == pytest.approx(row["min_distance_mm"], abs=0.01)
-        lo, hi = model.jnt_range.T
-        rounding = np.radians(1e-4)  # the JSON's degrees have 4 decimals
-        inside = (q[model.jnt_qposadr] >= lo - rounding) & (q[model.jnt_qposadr] <= hi + rounding)
-        assert inside.all()
-        for joint, value in myohand.description.fixed.items():
-            assert np.degrees(q[model.joint(joint).qposadr[0]]) == pytest.approx(value)
-        reached = error * 1e3 <= result.tol_mm and deepest * 1e3 >= -result.eps_mm
-        assert row["reached"] == reached
+        assert_replays(myohand, row, result.tol_mm, result.eps_mm, pairs)
 
 
 def test_the_index_pad_and_dip_crease_are_reached(result):
