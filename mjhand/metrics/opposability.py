@@ -299,7 +299,7 @@ def model_opposability(
     import mujoco
 
     from mjhand.metrics.ik import joint_couplings
-    from mjhand.metrics.seeds import body_frames
+    from mjhand.metrics.seeds import body_frames, chain_path
     from mjhand.metrics.targets import link_radius
 
     cell = m_from_mm(cell_mm)
@@ -339,7 +339,13 @@ def model_opposability(
         n = given or (default if len(leaders) <= mjhand_dofs else coarse)
         used["thumb" if chain == "thumb" else "finger"] = n
         axes = [np.linspace(*model.jnt_range[joints[k]], n) for k in leaders]
-        bodies = [model.body(b).id for b in CHAIN_BODIES[chain]]
+        # The links and the bodies between them, from the first joint's (a described
+        # thumb's base rotation may turn a body above its first link).
+        bodies = chain_path(
+            model,
+            [int(model.jnt_bodyid[j]) for j in joints]
+            + [model.body(b).id for b in CHAIN_BODIES[chain]],
+        )
         parent = int(model.body_parentid[bodies[0]])
         rot = palm_rot.T @ data.xmat[parent].reshape(3, 3)
         pos = (data.xpos[parent] - palm_pos) @ palm_rot

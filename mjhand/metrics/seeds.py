@@ -76,7 +76,7 @@ class ChainGrid:
             if a in follows:
                 leader, ratio = follows[a]
                 q[:, k] = ratio * q[:, adr.index(leader)]
-        bodies = list(dict.fromkeys(int(model.jnt_bodyid[j]) for j in joints))
+        bodies = chain_path(model, [int(model.jnt_bodyid[j]) for j in joints])
         frames = body_frames(model, bodies, joints, q)
         return cls(tuple(joints), tuple(bodies), q, frames)
 
@@ -86,6 +86,17 @@ class ChainGrid:
         if local.ndim == 1:
             return pos + rot @ local
         return pos + np.einsum("nij,nj->ni", rot, local)
+
+
+def chain_path(model: mujoco.MjModel, bodies: list[int]) -> list[int]:
+    """Every body from the first of ``bodies`` down to the last, root first: a chain's
+    bodies with those between them that carry none of its joints (a described thumb's hub).
+    For mjhand's hands, ``bodies`` itself (without repeats)."""
+    path = [int(bodies[-1])]
+    top = min(int(b) for b in bodies)  # a parent's id is below its children's
+    while path[-1] != top and path[-1] > 0:
+        path.append(int(model.body_parentid[path[-1]]))
+    return path[::-1]
 
 
 def body_frames(

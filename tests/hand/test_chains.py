@@ -234,3 +234,38 @@ def test_a_chain_off_its_path_is_one_line(tmp_path, edit, message):
     with pytest.raises(HandError) as err:
         _prepared(tmp_path, "plain", POINT, edit)
     assert message in str(err.value) and "\n" not in str(err.value)
+
+
+def test_the_chain_kinematics_cross_the_hub_body(both):
+    """The TOI's and the seeds' forward kinematics (``body_frames`` over ``chain_path``) of
+    the five-body thumb equal MuJoCo's at random in-range angles, the hub held at 0.
+
+    Mutation checked: the links alone (the hub and base bodies skipped, as before) put the
+    distal link tens of mm off."""
+    from mjhand.metrics.seeds import body_frames, chain_path
+    from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS
+
+    hand = both[0]
+    model = hand.model
+    joints = [model.joint(j).id for j in CHAIN_JOINTS["thumb"]]
+    links = [model.body(b).id for b in CHAIN_BODIES["thumb"]]
+    path = chain_path(model, [int(model.jnt_bodyid[j]) for j in joints] + links)
+    assert [model.body(b).name for b in path] == [
+        "th0",
+        "thumb_metacarpal",
+        "th2",
+        "thumb_proximal",
+        "thumb_distal",
+    ]
+    rng = np.random.default_rng(0)
+    q = np.array([rng.uniform(*model.jnt_range[j], 8) for j in joints]).T
+    frames = body_frames(model, path, joints, q)
+    data = mujoco.MjData(model)
+    parent = int(model.body_parentid[path[0]])
+    for row, values in enumerate(q):
+        data.qpos[:] = hand.home()
+        data.qpos[model.jnt_qposadr[joints]] = values
+        mujoco.mj_kinematics(model, data)
+        rot = data.xmat[parent].reshape(3, 3)
+        want = (data.xpos[links[-1]] - data.xpos[parent]) @ rot
+        np.testing.assert_allclose(frames[links[-1]][1][row], want, atol=1e-12)
