@@ -39,6 +39,8 @@ LOADERS: dict[str, Loader] = {
     "mjhand": Loader("mjhand.hand.own", "spec_model"),
     # MyoSuite's models, MyoHand among them (myohand.toml).
     "myo_sim": Loader("myo_sim", "load_spec", "pip install 'mjhand[human]'"),
+    # The Shadow hand of Adroit, from gymnasium-robotics' assets (adroit.toml).
+    "adroit": Loader("mjhand.hand.robots", "adroit_spec", "pip install 'mjhand[robots]'"),
 }
 """The named loaders mjhand ships, by the name a description gives as ``source.loader``;
 a new one is one entry here."""
