@@ -292,6 +292,10 @@ class GestureSolver:
                 distance = max(float(np.linalg.norm(local - axis)) - size[0], 0.0)
             elif kind == mujoco.mjtGeom.mjGEOM_SPHERE:
                 distance = max(float(np.linalg.norm(local)) - size[0], 0.0)
+            elif kind == mujoco.mjtGeom.mjGEOM_MESH:  # a convex mesh: a palm prism
+                mesh = self.model.geom_dataid[g]
+                adr, n = self.model.mesh_vertadr[mesh], self.model.mesh_vertnum[mesh]
+                distance = _to_convex_hull(self.model.mesh_vert[adr : adr + n], local)
             else:
                 distance = float(np.linalg.norm(np.maximum(np.abs(local) - size, 0.0)))
             best = min(best, distance)
@@ -364,6 +368,18 @@ class GestureSolver:
             "warnings": warnings,
             "unstable": unstable,
         }
+
+
+def _to_convex_hull(vertices: np.ndarray, point: np.ndarray) -> float:
+    """Distance from ``point`` to the convex hull of ``vertices`` (K, 3), 0 inside [m]: the
+    nearest convex combination, by non-negative least squares with the weights' sum held to
+    1 by a heavy row."""
+    from scipy.optimize import nnls
+
+    heavy = 1e3
+    a = np.vstack([vertices.T, np.full(len(vertices), heavy)])
+    weights, _ = nnls(a, np.append(point, heavy))
+    return float(np.linalg.norm(vertices.T @ weights - point))
 
 
 def gesture_keyframes(

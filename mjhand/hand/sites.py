@@ -224,14 +224,17 @@ def add_palm_crease(spec, model, data, palm: int, held: frozenset[int] = frozens
             continue
         if not (model.geom_contype[g] or model.geom_conaffinity[g]):
             continue
-        hit = mujoco.mju_rayGeom(
-            data.geom_xpos[g],
-            data.geom_xmat[g],
-            model.geom_size[g],
-            start,
-            direction,
-            int(model.geom_type[g]),
-        )
+        if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH:  # a palm prism
+            hit = mujoco.mj_rayMesh(model, data, g, start, direction)
+        else:
+            hit = mujoco.mju_rayGeom(
+                data.geom_xpos[g],
+                data.geom_xmat[g],
+                model.geom_size[g],
+                start,
+                direction,
+                int(model.geom_type[g]),
+            )
         if hit >= 0:
             best = min(best, hit)
     if not np.isfinite(best):

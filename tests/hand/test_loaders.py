@@ -67,14 +67,14 @@ def test_a_description_naming_code_is_refused_and_nothing_runs(
         status, err = run_cli(command, capsys)
         assert status == 2, err
         one_line(err)
-        assert message in err and "accepted: a loader mjhand ships (mjhand, myo_sim)" in err
+        assert message in err and "accepted: a loader mjhand ships (mjhand, myo_sim, adroit)" in err
     assert not (working_folder / "canary").exists()
     assert "evil" not in sys.modules
     assert tree(working_folder) == before
 
 
 def test_the_shipped_loaders_are_one_entry_each():
-    assert list(LOADERS) == ["mjhand", "myo_sim"]
+    assert list(LOADERS) == ["mjhand", "myo_sim", "adroit"]
     assert LOADERS["myo_sim"] == Loader("myo_sim", "load_spec", "pip install 'mjhand[human]'")
 
 
