@@ -205,6 +205,7 @@ def model_card(hand: HandModel, model: mujoco.MjModel, summary: ModelSummary) ->
             f"| `{actuator.name}` | `{actuator.joint}` | {lo:g} .. {hi:g} | "
             f"{actuator.force_limit:g} | {actuator.kp:g} |"
         )
+    lines += _palm_lines(geometry)
     lines += ["", "## Mass", "", "| part | mass [g] |", "|---|---|"]
     for body in range(1, model.nbody):
         lines.append(f"| body `{model.body(body).name}` | {model.body_mass[body] * 1000:.1f} |")
@@ -245,8 +246,40 @@ def model_card(hand: HandModel, model: mujoco.MjModel, summary: ModelSummary) ->
         "",
         "Cameras: " + ", ".join(f"`{model.camera(i).name}`" for i in range(model.ncam)) + ".",
         "",
+        "Keyframes: `home` (in `hand.xml`) and, in `scene.xml`, every gesture of the library "
+        "as solved on this hand: "
+        + ", ".join(
+            f"`{model.key(i).name}`" for i in range(model.nkey) if model.key(i).name != "home"
+        )
+        + " (`python -m mujoco.viewer --mjcf scene.xml` lists them).",
+        "",
     ]
     return "\n".join(lines)
+
+
+def _palm_lines(geometry) -> list[str]:
+    """The card's "Palm" section: its prisms and the first web space they leave."""
+    spec = geometry.spec
+    lines = [
+        "",
+        "## Palm",
+        "",
+        "One column per finger metacarpal, from the wrist to one proximal radius behind its "
+        "MCP, with the first web space cut away (`mjhand.model.palm`): the extended thumb "
+        "(the paper's 0 deg pose) lies beside the palm in a notch, its proximal and distal "
+        f"links {spec.palm.web_clearance_mm:g} mm clear, and where the thumb swings into it "
+        "about its CMC flexion the palmar face is raised above its path.",
+        "",
+        "| piece | shape | palmar face z [mm] | area in the palm plane [mm^2] |",
+        "|---|---|---|---|",
+    ]
+    for piece in geometry.palm:
+        shape = "box" if piece.is_box else f"convex prism ({len(piece.outline)} sides)"
+        lines.append(
+            f"| `{piece.name}_collision` | {shape} | {mm_from_m(piece.bottom):.1f} | "
+            f"{piece.area * 1e6:.0f} |"
+        )
+    return lines
 
 
 def _tuple(values) -> str:

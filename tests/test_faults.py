@@ -160,12 +160,12 @@ def test_a_full_disk_exits_1_and_leaves_nothing_half_written(tmp_path):
 
 
 def test_an_unstable_grasp_is_a_failed_check_with_the_reason(hand):
-    """A 0.1 s timestep: MuJoCo finds a bad qacc and resets. Mutation: simulate() without
+    """A 0.05 s timestep: MuJoCo finds a bad qacc and resets. Mutation: simulate() without
     unstable_reason() -> the check carries on and reports slip of a reset object."""
     from mjhand.grasp import build_scene, load_scenario, simulate
 
     scene = build_scene(hand, load_scenario("can"), None, True)
-    scene.model.opt.timestep = 0.1
+    scene.model.opt.timestep = 0.05
     result = simulate(scene)
     assert not result.passed
     assert result.failure.startswith("MuJoCo warning mjWARN_BADQACC at t = ")

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 import mujoco
 import numpy as np
@@ -57,9 +58,40 @@ class Shape:
     points: np.ndarray
     radius: float
 
+    @cached_property
+    def hull(self) -> np.ndarray:
+        return _hull(self.points)
+
     def distance(self, p: np.ndarray) -> float:
         """From the 2-D point ``p`` to the shape, 0 inside [m]."""
-        return max(_to_hull(_hull(self.points), p) - self.radius, 0.0)
+        return max(_to_hull(self.hull, p) - self.radius, 0.0)
+
+
+class Outline:
+    """The union of ``shapes``: the distance to it of a point, at numpy speed."""
+
+    def __init__(self, shapes: list[Shape]):
+        hulls = [s.hull for s in shapes]
+        count = max(len(h) for h in hulls)
+        a = np.array([np.vstack([h, np.repeat(h[-1:], count - len(h), 0)]) for h in hulls])
+        b = np.array(
+            [np.vstack([np.roll(h, -1, 0), np.repeat(h[-1:], count - len(h), 0)]) for h in hulls]
+        )
+        self.a, self.d = a, b - a  # (S, E, 2) edge starts and vectors, padded by repetition
+        self.polygon = np.array([len(h) > 2 for h in hulls])
+        self.radius = np.array([s.radius for s in shapes])
+        self.radial_edge = max(float(s.points[:, 1].max()) + s.radius for s in shapes)
+        """The hand's radial edge: the outline's largest y [m]."""
+
+    def distance(self, p: np.ndarray) -> float:
+        """From the 2-D point ``p`` to the outline, 0 inside [m]."""
+        rel = p - self.a
+        dd = np.maximum((self.d * self.d).sum(-1), 1e-30)
+        t = np.clip((rel * self.d).sum(-1) / dd, 0.0, 1.0)
+        edge = np.linalg.norm(rel - t[..., None] * self.d, axis=-1).min(axis=1)
+        cross = self.d[..., 0] * rel[..., 1] - self.d[..., 1] * rel[..., 0]
+        inside = self.polygon & (cross >= 0.0).all(axis=1)
+        return float(np.maximum(np.where(inside, 0.0, edge) - self.radius, 0.0).min())
 
 
 class MeaningProbe:
@@ -84,12 +116,26 @@ class MeaningProbe:
         self.ip = model.joint("thumb_ip").id
         zero = mujoco.MjData(model)
         mujoco.mj_kinematics(model, zero)
-        rot = zero.xmat[self.palm].reshape(3, 3)
+        rot, origin = zero.xmat[self.palm].reshape(3, 3), zero.xpos[self.palm]
+        self.palm_shapes = [
+            self._shape(zero, g, lambda p, rot=rot, origin=origin: (p - origin) @ rot)
+            for g in palm_geoms
+        ]
+        """The palm's outline in its own frame: it moves with the palm (no joint between)."""
         self.straight = {
             f: (zero.site(f"{f}_tip").xpos - zero.xanchor[model.joint(f"{f}_mcp").id]) @ rot
             for f in FINGERS
         }
         """Per finger, its MCP-to-tip direction with every joint at 0, in the palm frame."""
+        self.finger_qpos = np.array(
+            [
+                model.jnt_qposadr[j]
+                for j in range(model.njnt)
+                if model.body(model.jnt_bodyid[j]).id in finger_bodies
+            ],
+            dtype=int,
+        )
+        self._outline: tuple[bytes, Outline] | None = None
 
     def measure(self, data: mujoco.MjData) -> dict:
         """The measures of the pose in ``data`` (after ``mj_kinematics``), lengths in [mm],
@@ -100,12 +146,12 @@ class MeaningProbe:
         def local(p: np.ndarray) -> np.ndarray:
             return (p - origin) @ rot
 
-        shapes = [self._shape(data, g, local) for g in (*self.palm_geoms, *self.finger_geoms)]
+        outline = self._outline_at(data, local)
         tip = local(data.site("thumb_tip").xpos)
         ip = local(data.xanchor[self.ip])
         distal = (tip - ip) / np.linalg.norm(tip - ip)
-        outside = min(s.distance(tip[:2]) for s in shapes)
-        edge = max(float(s.points[:, 1].max()) + s.radius for s in shapes)
+        outside = outline.distance(tip[:2])
+        edge = outline.radial_edge
         fingers = {
             f: round(_angle(local(data.site(f"{f}_tip").xpos) - mcp, self.straight[f]), 1)
             for f in FINGERS
@@ -119,6 +165,15 @@ class MeaningProbe:
             "finger_width_mm": round(self.finger_width * 1e3, 2),
             "finger_bend_deg": fingers,
         }
+
+    def _outline_at(self, data: mujoco.MjData, local) -> Outline:
+        """The outline of the palm and the fingers at ``data``'s finger pose (kept while the
+        fingers stay put: a search over the thumb measures many poses on one outline)."""
+        key = data.qpos[self.finger_qpos].tobytes()
+        if self._outline is None or self._outline[0] != key:
+            fingers = [self._shape(data, g, local) for g in self.finger_geoms]
+            self._outline = (key, Outline([*self.palm_shapes, *fingers]))
+        return self._outline[1]
 
     def _shape(self, data: mujoco.MjData, g: int, local) -> Shape:
         m = self.model

@@ -17,7 +17,7 @@ import numpy as np
 from mjhand.gestures.library import THUMB_DOFS, Gesture, GestureError
 from mjhand.gestures.meaning import FINGER_MEANINGS, MeaningProbe, finger_verdict, thumb_verdict
 from mjhand.metrics.ik import ContactIK, IKSettings, palm_bodies
-from mjhand.model.contacts import pair_distances
+from mjhand.model.contacts import DistanceProbe, pair_distances
 from mjhand.model.stability import unstable_reason
 from mjhand.names import FINGERS
 from mjhand.units import deg_from_rad, rad_from_deg
@@ -93,6 +93,8 @@ class GestureSolver:
             g for g in range(model.ngeom) if model.geom_bodyid[g] in palm and model.geom_contype[g]
         ]
         self.meaning = MeaningProbe(model, self.palm_geoms)
+        self.clearance = DistanceProbe(model, THUMB_CLEARANCE_MM * 1e-3)
+        """Screens a candidate thumb pose: every pair MuJoCo considers, at its own speed."""
         key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, "home")
         self.home = model.key_qpos[key].copy()
         self.home_ctrl = model.key_ctrl[key].copy()
@@ -188,6 +190,8 @@ class GestureSolver:
                 mujoco.mj_kinematics(self.model, data)
                 if thumb_verdict(gesture.thumb_meaning, self.meaning.measure(data)):
                     continue
+            if self.clearance.measure(candidate)[0] < self.clearance.distmax:
+                continue
             if self._clear(gesture, candidate, THUMB_CLEARANCE_MM):
                 return candidate
         return None

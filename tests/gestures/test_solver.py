@@ -15,6 +15,7 @@ from mjhand.gestures.solver import GestureSolver
 from mjhand.names import FINGERS
 
 import gesture_fixtures
+from conftest import REPO
 from gesture_fixtures import GESTURE_FILES
 
 # The shared fixtures (gesture_fixtures.py).
@@ -291,3 +292,18 @@ def test_gesture_check_exits_1_on_an_unreachable_gesture(tmp_path, capsys):
     capsys.readouterr()
     assert main([*base, "--all"]) == 1
     assert "far_from_palm: index_tip" in capsys.readouterr().out
+
+
+def test_the_model_folder_carries_every_gesture_as_a_keyframe(solver, library):
+    """``models/child_hand/scene.xml`` holds, after ``home``, one keyframe per gesture (the
+    Menagerie convention: a viewer shows each from the model alone): its qpos the solved
+    pose, its ctrl the actuator targets that hold it."""
+    model = mujoco.MjModel.from_xml_path(str(REPO / "models" / "child_hand" / "scene.xml"))
+    gestures = library[0]
+    assert [model.key(i).name for i in range(model.nkey)] == ["home", *gestures]
+    for name, gesture in gestures.items():
+        q = solver.pose(gesture)
+        np.testing.assert_allclose(model.key(name).qpos, q, atol=1e-9, err_msg=name)
+        np.testing.assert_allclose(
+            model.key(name).ctrl, solver.actuator_targets(q), atol=1e-9, err_msg=name
+        )

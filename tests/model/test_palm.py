@@ -58,23 +58,27 @@ def test_the_web_space_follows_any_base_of_the_search_space(spec):
 
 
 def test_a_column_the_cut_misses_stays_one_box(spec):
-    """The middle, ring and little columns are boxes; the index column, cut, is two convex
-    prisms whose area is the column's less the notch (no piece overlaps another)."""
+    """The ring and little columns, which the web space misses, stay boxes; what is left of
+    the index and middle columns tiles each column less the notch: full-thickness pieces and
+    relieved ones (palmar face raised), with no overlap (their areas add up)."""
     geometry = hand_geometry(spec)
-    pieces = {p.name: p for p in geometry.palm}
-    assert [p.is_box for p in geometry.palm if p.finger != "index"] == [True, True, True]
-    index = [p for p in geometry.palm if p.finger == "index"]
-    assert len(index) == 2 and not any(p.is_box for p in index)
-    uncut = palm_pieces(spec.with_thumb_base(-100.0, -100.0, -5.0, -135.0), 0.0, 0.01)
-    column = next(p for p in uncut if p.finger == "index")
-    web = web_space(spec)
-    # The cut area, by sampling the column on a 0.2 mm grid.
-    lo, hi = column.outline.min(axis=0), column.outline.max(axis=0)
-    xs, ys = np.meshgrid(*(np.arange(a, b, 2e-4) + 1e-4 for a, b in zip(lo, hi, strict=True)))
-    points = np.column_stack([xs.ravel(), ys.ravel()])
-    cut = web.contains(points).mean() * column.area
-    assert sum(p.area for p in index) == pytest.approx(column.area - cut, rel=0.01)
-    assert "palm_index_thenar" in pieces
+    assert [p.is_box for p in geometry.palm if p.finger in ("ring", "little")] == [True, True]
+    far = spec.with_thumb_base(-100.0, -100.0, -5.0, -135.0)  # a thumb far from the palm
+    top = max(p.top for p in geometry.palm)
+    uncut = palm_pieces(far, hand_geometry(far).chain("thumb"), geometry.palm_face, top)
+    assert all(p.is_box for p in uncut) and len(uncut) == 4
+    columns = [p.outline for p in uncut]
+    web = web_space(spec, geometry.chain("thumb"), columns, geometry.palm_face, top)
+    for finger in ("index", "middle"):
+        column = next(p for p in uncut if p.finger == finger)
+        pieces = [p for p in geometry.palm if p.finger == finger]
+        assert len(pieces) >= 2 and not any(p.is_box for p in pieces)
+        assert {p.bottom for p in pieces} == {geometry.palm_face, max(p.bottom for p in pieces)}
+        lo, hi = column.outline.min(axis=0), column.outline.max(axis=0)
+        grid = np.meshgrid(*(np.arange(a, b, 2e-4) + 1e-4 for a, b in zip(lo, hi, strict=True)))
+        points = np.column_stack([g.ravel() for g in grid])
+        notch = web.notch.contains(points).mean() * column.area
+        assert sum(p.area for p in pieces) == pytest.approx(column.area - notch, rel=0.01)
 
 
 def test_numpy_distances_match_mujoco(hand):

@@ -33,10 +33,10 @@ def test_a_model_fault_is_no_verdict_on_the_base(spec, monkeypatch):
     from mjhand.errors import ModelError
     from mjhand.search import task
 
-    def broken(spec, base):
+    def broken(spec):
         raise ModelError("hand.xml: does not compile")
 
-    monkeypatch.setattr(task, "_model_on", broken)
+    monkeypatch.setattr(task, "build_model", broken)
     check = VerifyTask(0, spec, (12.0, 2.0, -5.0, 45.0), 1.0, 0.5, 0, TARGETS, None)
     with pytest.raises(ModelError, match="does not compile"):
         verify_task(check)

@@ -12,6 +12,8 @@ from mjhand.names import ACTUATOR_NAMES, FINGERS
 from mjhand.spec.reader import builtin_spec_names, default_spec, load_spec, parse_spec
 from mjhand.spec.writer import spec_text
 
+from conftest import run_cli
+
 
 def test_default_is_the_papers_child_hand(spec):
     assert spec.name == "child_hand"
@@ -197,5 +199,7 @@ def test_cli_bad_spec_has_no_traceback(tmp_path, spec):
 
 
 def test_missing_spec_file(tmp_path, capsys):
-    assert main(["build", "--spec", str(tmp_path / "nope.toml"), "--out", str(tmp_path / "o")]) == 2
-    assert "no such file" in capsys.readouterr().err
+    status, err = run_cli(
+        ["build", "--spec", str(tmp_path / "nope.toml"), "--out", str(tmp_path / "o")], capsys
+    )
+    assert status == 2 and "no such file" in err
