@@ -33,18 +33,38 @@
     <material name="palm" class="/" specular="0.3" shininess="0.4" rgba="0.85 0.86 0.88 1"/>
     <material name="joint" class="/" specular="0.3" shininess="0.4" rgba="0.25 0.27 0.3 1"/>
     <material name="pad" class="/" specular="0.3" shininess="0.4" rgba="0.12 0.12 0.13 1"/>
+    <mesh name="palm_index" class="/" vertex="0.04636061377 0.00905 -0.0104 0.0518 0.00905 -0.0104 0.0518 0.01448938623 -0.0104 0.04636061377 0.00905 0.01 0.0518 0.00905 0.01 0.0518 0.01448938623 0.01"/>
+    <mesh name="palm_index_thenar" class="/" vertex="0 0.00905 -0.0104 0.02732087461 0.00905 -0.0104 0.01077087461 0.0256 -0.0104 0 0.0256 -0.0104 0 0.00905 0.01 0.02732087461 0.00905 0.01 0.01077087461 0.0256 0.01 0 0.0256 0.01"/>
+    <mesh name="palm_index_web0" class="/" vertex="0.03248502884 0.00905 -0.002316213704 0.04636061377 0.00905 -0.002316213704 0.0518 0.01448938623 -0.002316213704 0.0518 0.0256 -0.002316213704 0.04903502884 0.0256 -0.002316213704 0.03248502884 0.00905 0.01 0.04636061377 0.00905 0.01 0.0518 0.01448938623 0.01 0.0518 0.0256 0.01 0.04903502884 0.0256 0.01"/>
+    <mesh name="palm_index_web1" class="/" vertex="0.02732087461 0.00905 -0.002316213704 0.03248502884 0.00905 -0.002316213704 0.03377888886 0.01034386002 -0.002316213704 0.01852274888 0.0256 -0.002316213704 0.01077087461 0.0256 -0.002316213704 0.02732087461 0.00905 0.01 0.03248502884 0.00905 0.01 0.03377888886 0.01034386002 0.01 0.01852274888 0.0256 0.01 0.01077087461 0.0256 0.01"/>
+    <mesh name="palm_middle" class="/" vertex="0.02871061377 -0.0086 -0.0104 0.053 -0.0086 -0.0104 0.053 0.00905 -0.0104 0.04636061377 0.00905 -0.0104 0.02871061377 -0.0086 0.01 0.053 -0.0086 0.01 0.053 0.00905 0.01 0.04636061377 0.00905 0.01"/>
+    <mesh name="palm_middle_thenar" class="/" vertex="0 -0.0086 -0.0104 0.02871061377 -0.0086 -0.0104 0.03684074419 -0.000469869583 -0.0104 0.02732087461 0.00905 -0.0104 0 0.00905 -0.0104 0 -0.0086 0.01 0.02871061377 -0.0086 0.01 0.03684074419 -0.000469869583 0.01 0.02732087461 0.00905 0.01 0 0.00905 0.01"/>
+    <mesh name="palm_middle_web0" class="/" vertex="0.03684074419 -0.000469869583 -0.002316213704 0.04636061377 0.00905 -0.002316213704 0.03248502884 0.00905 -0.002316213704 0.02990295173 0.006467922882 -0.002316213704 0.03684074419 -0.000469869583 0.01 0.04636061377 0.00905 0.01 0.03248502884 0.00905 0.01 0.02990295173 0.006467922882 0.01"/>
+    <mesh name="palm_middle_web1" class="/" vertex="0.03248502884 0.00905 -0.002316213704 0.02732087461 0.00905 -0.002316213704 0.02990295173 0.006467922882 -0.002316213704 0.03248502884 0.00905 0.01 0.02732087461 0.00905 0.01 0.02990295173 0.006467922882 0.01"/>
   </asset>
   <worldbody>
     <body name="palm" childclass="child_hand" pos="0 0 0.1" xyaxes="0 0 1 1 0 0">
-      <geom name="palm_index_collision" class="palm_collision" size="0.0259 0.008275 0.0102" pos="0.0259 0.017325 -0.0002"/>
-      <geom name="palm_index_visual" class="visual" type="box" size="0.0259 0.008275 0.0102" material="palm" pos="0.0259 0.017325 -0.0002"/>
-      <geom name="palm_middle_collision" class="palm_collision" size="0.0265 0.008825 0.0102" pos="0.0265 0.000225 -0.0002"/>
-      <geom name="palm_middle_visual" class="visual" type="box" size="0.0265 0.008825 0.0102" material="palm" pos="0.0265 0.000225 -0.0002"/>
-      <geom name="palm_ring_collision" class="palm_collision" size="0.0243 0.007775 0.0102" pos="0.0243 -0.016375 -0.0002"/>
+      <geom name="palm_index_collision" class="palm_collision" type="mesh" mesh="palm_index"/>
+      <geom name="palm_index_visual" class="visual" type="mesh" material="palm" mesh="palm_index"/>
+      <geom name="palm_index_thenar_collision" class="palm_collision" type="mesh" mesh="palm_index_thenar"/>
+      <geom name="palm_index_thenar_visual" class="visual" type="mesh" material="palm" mesh="palm_index_thenar"/>
+      <geom name="palm_index_web0_collision" class="palm_collision" type="mesh" mesh="palm_index_web0"/>
+      <geom name="palm_index_web0_visual" class="visual" type="mesh" material="palm" mesh="palm_index_web0"/>
+      <geom name="palm_index_web1_collision" class="palm_collision" type="mesh" mesh="palm_index_web1"/>
+      <geom name="palm_index_web1_visual" class="visual" type="mesh" material="palm" mesh="palm_index_web1"/>
+      <geom name="palm_middle_collision" class="palm_collision" type="mesh" mesh="palm_middle"/>
+      <geom name="palm_middle_visual" class="visual" type="mesh" material="palm" mesh="palm_middle"/>
+      <geom name="palm_middle_thenar_collision" class="palm_collision" type="mesh" mesh="palm_middle_thenar"/>
+      <geom name="palm_middle_thenar_visual" class="visual" type="mesh" material="palm" mesh="palm_middle_thenar"/>
+      <geom name="palm_middle_web0_collision" class="palm_collision" type="mesh" mesh="palm_middle_web0"/>
+      <geom name="palm_middle_web0_visual" class="visual" type="mesh" material="palm" mesh="palm_middle_web0"/>
+      <geom name="palm_middle_web1_collision" class="palm_collision" type="mesh" mesh="palm_middle_web1"/>
+      <geom name="palm_middle_web1_visual" class="visual" type="mesh" material="palm" mesh="palm_middle_web1"/>
+      <geom name="palm_ring_collision" class="palm_collision" type="box" size="0.0243 0.007775 0.0102" pos="0.0243 -0.016375 -0.0002"/>
       <geom name="palm_ring_visual" class="visual" type="box" size="0.0243 0.007775 0.0102" material="palm" pos="0.0243 -0.016375 -0.0002"/>
-      <geom name="palm_little_collision" class="palm_collision" size="0.0198 0.006725 0.0102" pos="0.0198 -0.030875 -0.0002"/>
+      <geom name="palm_little_collision" class="palm_collision" type="box" size="0.0198 0.006725 0.0102" pos="0.0198 -0.030875 -0.0002"/>
       <geom name="palm_little_visual" class="visual" type="box" size="0.0198 0.006725 0.0102" material="palm" pos="0.0198 -0.030875 -0.0002"/>
-      <geom name="wrist_visual" class="visual" type="cylinder" size="0.01632 0.01" material="joint" pos="-0.01 -0.007425 0" zaxis="1 0 0"/>
+      <geom name="wrist_visual" class="visual" type="cylinder" size="0.01632 0.01" material="joint" pos="-0.01 -0.006 0" zaxis="1 0 0"/>
       <geom name="motors_fingers" class="lumped_mass" size="0.013 0.02 0.006" mass="0.042" pos="0.0266 -0.006 -0.0002"/>
       <geom name="motors_thumb" class="lumped_mass" size="0.013 0.015 0.006" mass="0.0315" pos="0.013 -0.006 -0.0002"/>
       <geom name="electronics" class="lumped_mass" size="0.01584 0.02 0.001" mass="0.025" pos="0.0198 -0.006 0.008"/>
@@ -55,6 +75,7 @@
       <camera name="side" fovy="45" pos="0.06375 0.1959027644 -0.02529245936" xyaxes="0 0.04993761694 0.9987523389 1 0 0"/>
       <camera name="back" fovy="45" pos="0.06375 0.006842216549 0.1734572941" xyaxes="0 -1 0 1 0 0"/>
       <camera name="perspective" fovy="45" pos="0.01658928765 0.1640445911 -0.1101608567" xyaxes="0 0.5144957554 0.8574929257 0.9684683962 0.2136327345 -0.1281796407"/>
+      <camera name="radial_up" fovy="45" pos="0.06375 0.006842216549 -0.205136158" xyaxes="-1 0 0 0 1 0"/>
       <body name="index_proximal" pos="0.0593 0.0181 -0.0018" xyaxes="0.9924822049 0.1223890226 0 -0.1223890226 0.9924822049 0">
         <joint name="index_mcp" class="range_0_90" axis="0 1 0"/>
         <geom name="index_proximal_collision" class="collision" size="0.0075" fromto="0 0 0 0.0264 0 0"/>
