@@ -223,7 +223,8 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
     with stage("gestures"):
         from mjhand.gestures import GestureSolver, load_library, write_gesture_renders
 
-        solver = GestureSolver(hand.compile(scene=False))
+        # The scene (floor, light, skybox) as `mjhand gesture` uses: the renders show it.
+        solver = GestureSolver(hand.compile(scene=True))
         gestures, sequences = load_library(solver.model)
         checks = [solver.check(g) for g in gestures.values()]
         write_gesture_renders(

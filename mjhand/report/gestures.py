@@ -74,12 +74,14 @@ def gestures_section(p: Page) -> str:
 
 
 def _meaning(p: Page, g: tuple) -> str:
-    """The thumb's declared meaning and the measures that judge it."""
+    """The thumb's declared meaning and the measures that judge it, one per line."""
     m = ("kinematic", "meaning")
     judged = isinstance(p.get(*g, *m, "thumb"), str)
-    return (
-        f"thumb {p.v(*g, *m, 'thumb') if judged else '(not judged)'}: tip "
-        f"{p.v(*g, *m, 'thumb_outside_mm')} mm outside the outline, distal link "
-        f"{p.v(*g, *m, 'thumb_distal_to_plane_deg')} deg from the palm plane, "
-        f"{p.v(*g, *m, 'thumb_beyond_radial_edge_mm')} mm beyond the radial edge"
+    return "<br>".join(
+        [
+            f"thumb {p.v(*g, *m, 'thumb') if judged else '(not judged)'}",
+            f"tip outside the outline: {p.v(*g, *m, 'thumb_outside_mm')} mm",
+            f"distal link to the palm plane: {p.v(*g, *m, 'thumb_distal_to_plane_deg')} deg",
+            f"beyond the radial edge: {p.v(*g, *m, 'thumb_beyond_radial_edge_mm')} mm",
+        ]
     )
