@@ -46,14 +46,27 @@ def play_sequence(
             start = data.ctrl.copy()
             pose = poses[step.gesture]
             target = solver.actuator_targets(solver.lifted(pose) if step.lifted else pose)
+            now = data.qpos.copy()
+            # A thumb leaving the web space sideways goes lifted for the first half of the
+            # transition (about its CMC flexion alone), then on.
+            via = None
+            if solver.leaves_web_space(now, pose):
+                via = solver.actuator_targets(solver.lifted(now))
             begin = t
             end = begin + step.transition_s + step.hold_s
             while t < end - 1e-9:
                 if renderer is not None and t >= next_frame - 1e-9:
                     frames.append(renderer.render(data, GESTURE_CAMERA))
                     next_frame += frame_dt
-                s = min_jerk((t - begin) / step.transition_s)
-                data.ctrl[:] = start + s * (target - start)
+                if via is None:
+                    s = min_jerk((t - begin) / step.transition_s)
+                    data.ctrl[:] = start + s * (target - start)
+                elif t - begin < step.transition_s / 2:
+                    s = min_jerk((t - begin) / (step.transition_s / 2))
+                    data.ctrl[:] = start + s * (via - start)
+                else:
+                    s = min_jerk((t - begin - step.transition_s / 2) / (step.transition_s / 2))
+                    data.ctrl[:] = via + s * (target - via)
                 mujoco.mj_step(m, data)
                 t += m.opt.timestep
                 if unstable is None and (reason := unstable_reason(data)) is not None:

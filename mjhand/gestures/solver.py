@@ -36,6 +36,8 @@ given by its meaning [deg]."""
 MAX_RELAX_DEG = 30.0
 """The most they curl less [deg] (the meaning check fails them sooner if they stop reading
 curled)."""
+LIFT_S = 0.5
+"""How long a thumb leaving the web space is lifted before it goes [s]."""
 DYNAMIC_TOL_DEG = 3.0
 REACH_S = 1.0
 HOLD_S = 1.0
@@ -305,6 +307,16 @@ class GestureSolver:
             best = min(best, distance)
         return best * 1e3
 
+    def leaves_web_space(self, start: np.ndarray, target: np.ndarray) -> bool:
+        """Whether a move from ``start`` to ``target`` takes the thumb out of the web space
+        sideways: it starts below its full CMC flexion (the swing into the web space is
+        about CMC flexion alone) and its CMC abduction changes. Such a move goes through
+        :meth:`lifted` first."""
+        flex, abd = self.model.joint("thumb_cmc_flex"), self.model.joint("thumb_cmc_abd")
+        low = start[flex.qposadr[0]] < flex.range[1] - rad_from_deg(1.0)
+        turns = abs(target[abd.qposadr[0]] - start[abd.qposadr[0]]) > rad_from_deg(1.0)
+        return bool(low and turns)
+
     def lifted(self, q: np.ndarray) -> np.ndarray:
         """``q`` with the thumb's CMC flexion at its upper limit: the thumb swung in front of
         the palm, the way into and out of the web space (a sequence's ``thumb = "lifted"``)."""
@@ -323,7 +335,8 @@ class GestureSolver:
         )
 
     def _dynamic(self, q: np.ndarray, failures: list[str]) -> dict:
-        """From home, command the pose; reach it within REACH_S, hold it HOLD_S."""
+        """From home, command the pose; reach it within REACH_S, hold it HOLD_S (after
+        :data:`LIFT_S` lifted, when the thumb leaves the web space)."""
         m = self.model
         data = mujoco.MjData(m)
         data.qpos[:] = self.home
@@ -333,6 +346,14 @@ class GestureSolver:
         joints = m.actuator_trnid[:, 0]
         adr = m.jnt_qposadr[joints]
         tol = np.radians(DYNAMIC_TOL_DEG)
+        lifted = None
+        if self.leaves_web_space(self.home, q):
+            # A home with the thumb extended in the web space: it leaves lifted (about its
+            # CMC flexion alone) before it goes.
+            lifted = self.actuator_targets(self.lifted(self.home))
+            data.ctrl[:] = lifted
+            for _ in range(round(LIFT_S / m.opt.timestep)):
+                mujoco.mj_step(m, data)
         data.ctrl[:] = target
         steps = round((REACH_S + HOLD_S) / m.opt.timestep)
         settle = None
@@ -369,6 +390,7 @@ class GestureSolver:
         return {
             "max_error_deg": round(float(np.degrees(worst_hold)), 3),
             "settle_s": None if settle is None else round(settle, 3),
+            "lifted_s": LIFT_S if lifted is not None else 0.0,
             "warnings": warnings,
             "unstable": unstable,
         }
