@@ -106,3 +106,23 @@ def test_every_gesture_means_what_it_declares_at_the_search_best_base(spec):
         check = at_best.check(gesture)
         meanings[name] = [f for f in check.failures if f.startswith("meaning")]
     assert not any(meanings.values()), meanings
+
+
+def test_the_gestures_hold_their_meaning_on_a_190_mm_hand():
+    """A 190 x 85 mm hand, whose home is the extended thumb in its web space: the thumb-out
+    and thumbs-up gestures are solved for it and mean what they say, and the folded ones are
+    reached from that home, the thumb leaving the web space lifted. Mutation checked:
+    ``leaves_web_space`` returning False leaves the pointing thumb caught on the palm (its
+    abduction 82.5 deg short)."""
+    from mjhand.placement import place_fingers
+
+    model = build_model(place_fingers(190.0, 85.0).spec).compile(scene=True)
+    big = GestureSolver(model)
+    gestures, _ = load_library(model)
+    assert np.allclose(
+        big.home[[model.joint(f"thumb_{d}").qposadr[0] for d in ("cmc_abd", "cmc_flex", "mcp")]],
+        0.0,
+    )
+    for name in ("count_eu_1", "thumb_up", "pointing"):
+        check = big.check(gestures[name])
+        assert check.reachable, (name, check.failures)
