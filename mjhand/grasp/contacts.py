@@ -86,7 +86,10 @@ def hand_forces(
         count[scene.chain_of_geom[g1]] += 1
         if g1 in scene.thumb_link_of_geom:
             body, link, palmar = scene.thumb_link_of_geom[g1]
-            side = contact_side(normal, data.xmat[body].reshape(3, 3), palmar)
+            R_world_link = data.xmat[body].reshape(3, 3)
+            if scene.link_frames is not None:
+                R_world_link = R_world_link @ scene.link_frames[g1]
+            side = contact_side(normal, R_world_link, palmar)
             thumb.append({"link": link, "side": side, "normal_force_n": float(force[0])})
     return count, per_chain, thumb
 

@@ -95,8 +95,11 @@ def _warnings(data: mujoco.MjData) -> dict[str, int]:
 def controls(scene: Scene, times: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Actuator targets [rad] and mocap wrist positions [m] at ``times`` [s], one row each."""
     s = scene.scenario
-    preshape = np.array([s.preshape[a] for a in ACTUATOR_NAMES])
-    close = np.array([s.close[a] for a in ACTUATOR_NAMES])
+    if scene.targets is not None:
+        preshape, close = scene.targets
+    else:
+        preshape = np.array([s.preshape[a] for a in ACTUATOR_NAMES])
+        close = np.array([s.close[a] for a in ACTUATOR_NAMES])
     timeline = {p.name: p for p in phases(s)}
     ramp = np.clip((times - timeline["close"].start) / s.close_time, 0.0, 1.0)
     ctrl = preshape + np.outer(ramp, close - preshape)

@@ -10,6 +10,7 @@ scenario with a ``[pinch]`` is first made concrete on the hand (:func:`resolve_p
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, replace
 
 import mujoco
@@ -21,6 +22,7 @@ from mjhand.grasp.pads import Pinch
 from mjhand.grasp.pinch import solve_pinch
 from mjhand.grasp.scenario import Scenario
 from mjhand.grasp.timeline import LIFT_HEIGHT
+from mjhand.hand import PreparedHand
 from mjhand.model import HandModel
 from mjhand.model.geometry import HandGeometry
 from mjhand.model.kinematics import expand_actuated
@@ -59,7 +61,7 @@ class Scene:
 
     model: mujoco.MjModel
     scenario: Scenario
-    hand: HandModel
+    hand: HandModel | PreparedHand
     p_world_grasp: np.ndarray
     """Wrist (hand frame origin) at the grasp [m]."""
     object_body: int
@@ -79,6 +81,14 @@ class Scene:
     qpos_start: np.ndarray
     pinch: Pinch | None = None
     """The pinch solved on this hand, for a scenario with ``[pinch]``."""
+    targets: tuple[np.ndarray, np.ndarray] | None = None
+    """The preshape and close controls of every actuator of ``model`` [rad], for a hand
+    whose actuators are not mjhand's seven (a described hand,
+    :func:`mjhand.grasp.described.build_described_scene`); ``None``: the scenario's
+    ``preshape`` and ``close`` by :data:`~mjhand.names.ACTUATOR_NAMES`."""
+    link_frames: dict[int, np.ndarray] | None = None
+    """Thumb collision geom id -> the rotation from its link's frame (x along the link) to
+    its body's frame, for a hand whose bodies do not run along x (``None``: they do)."""
 
 
 def resolve_pinch(s: Scenario, geometry: HandGeometry) -> tuple[Scenario, Pinch | None]:
@@ -119,10 +129,54 @@ def build_scene(
         with_object: ``False`` leaves the object out (a negative control).
     """
     s, pinch = resolve_pinch(scenario, hand.geometry)
+
+    def attach_hand(arena: mjcf.RootElement, p_world_start: np.ndarray, xyaxes) -> None:
+        hand_root = mjcf.from_xml_string(hand.hand_xml, escape_separators=True)
+        hand_root.model = _PREFIX[:-1]
+        hand_root.option.impratio = IMPRATIO
+        palm = hand_root.find("body", "palm")
+        palm.pos = [0.0, 0.0, 0.0]
+        palm.xyaxes = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0]
+        for key in list(hand_root.keyframe.all_children()):
+            key.remove()
+        for geom in hand_root.find_all("geom"):
+            if geom.name and geom.name.endswith("_collision"):
+                geom.solref = list(HAND_SOLREF)
+                if geom.name.endswith("distal_collision"):
+                    geom.friction = [PAD_FRICTION, 0.005, 0.0001]
+                if friction is not None:
+                    geom.friction = [friction, 0.005, 0.0001]
+        wrist = arena.attach(hand_root)
+        wrist.pos = p_world_start
+        wrist.xyaxes = xyaxes
+        wrist.add("freejoint", name="wrist")
+        arena.equality.add(
+            "weld", name="wrist", body1="wrist_mocap", body2=wrist, solref=list(MOCAP_WELD_SOLREF)
+        )
+
+    timestep = hand.compile(scene=False).opt.timestep
+    arena, p_world_grasp = compose_arena(s, timestep, friction, with_object, attach_hand)
+    model = mujoco.MjModel.from_xml_string(arena.to_xml_string(), arena.get_assets())
+    return replace(_scene(model, hand, s, p_world_grasp, with_object), pinch=pinch)
+
+
+def compose_arena(
+    s: Scenario,
+    timestep: float,
+    friction: float | None,
+    with_object: bool,
+    attach_hand: Callable[[mjcf.RootElement, np.ndarray, np.ndarray], None],
+) -> tuple[mjcf.RootElement, np.ndarray]:
+    """The arena of scenario ``s`` (a concrete one: its object pose known): the backdrop,
+    the mocap wrist ``wrist_mocap`` at the start pose, the object (``with_object``) on its
+    support, the cameras. ``attach_hand(arena, p_world_start, xyaxes)`` puts the hand in
+    (its frame at the mocap's pose, welded to it); it may do nothing, the caller attaching
+    the hand after compiling the arena some other way. Returns the arena and the wrist
+    position at the grasp [m]."""
     arena = mjcf.RootElement(model=f"grasp_{s.name}")
     arena.compiler.angle = "radian"
     arena.compiler.autolimits = True
-    arena.option.timestep = hand.compile(scene=False).opt.timestep
+    arena.option.timestep = timestep
     arena.option.integrator = "implicitfast"
     arena.option.cone = "elliptic"
     arena.option.impratio = IMPRATIO
@@ -140,32 +194,11 @@ def build_scene(
     p_world_grasp = p_world_object - s.R_world_hand @ s.p_hand_object
     p_world_start = p_world_grasp + s.R_world_hand @ s.start_offset
 
-    hand_root = mjcf.from_xml_string(hand.hand_xml, escape_separators=True)
-    hand_root.model = _PREFIX[:-1]
-    hand_root.option.impratio = IMPRATIO
-    palm = hand_root.find("body", "palm")
-    palm.pos = [0.0, 0.0, 0.0]
-    palm.xyaxes = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0]
-    for key in list(hand_root.keyframe.all_children()):
-        key.remove()
-    for geom in hand_root.find_all("geom"):
-        if geom.name and geom.name.endswith("_collision"):
-            geom.solref = list(HAND_SOLREF)
-            if geom.name.endswith("distal_collision"):
-                geom.friction = [PAD_FRICTION, 0.005, 0.0001]
-            if friction is not None:
-                geom.friction = [friction, 0.005, 0.0001]
     xyaxes = np.concatenate([s.R_world_hand[:, 0], s.R_world_hand[:, 1]])
     mocap = arena.worldbody.add(
         "body", name="wrist_mocap", mocap=True, pos=p_world_start, xyaxes=xyaxes
     )
-    wrist = arena.attach(hand_root)
-    wrist.pos = p_world_start
-    wrist.xyaxes = xyaxes
-    wrist.add("freejoint", name="wrist")
-    arena.equality.add(
-        "weld", name="wrist", body1=mocap, body2=wrist, solref=list(MOCAP_WELD_SOLREF)
-    )
+    attach_hand(arena, p_world_start, xyaxes)
 
     if with_object:
         if friction is not None:
@@ -196,9 +229,7 @@ def build_scene(
             solref=list(HAND_SOLREF),
         )
     _add_cameras(arena, mocap, s, p_world_object)
-
-    model = mujoco.MjModel.from_xml_string(arena.to_xml_string(), arena.get_assets())
-    return replace(_scene(model, hand, s, p_world_grasp, with_object), pinch=pinch)
+    return arena, p_world_grasp
 
 
 def _add_cameras(
@@ -269,6 +300,30 @@ def _scene(
             if chain_of_geom[g] == "thumb":
                 link = link_of_body[name]
                 thumb_link_of_geom[g] = (int(model.geom_bodyid[g]), name, link.palmar.copy())
+    qpos = model.qpos0.copy()
+    q_hand = expand_actuated(geometry, [s.preshape[a] for a in ACTUATOR_NAMES])[0]
+    for name, q in zip(geometry.joint_names, q_hand, strict=True):
+        qpos[model.jnt_qposadr[model.joint(_PREFIX + name).id]] = q
+    limits = np.array([geometry.spec.actuators.force_limit_nm[a] for a in ACTUATOR_NAMES])
+    return assemble_scene(
+        model, hand, s, p_world_grasp, has_object, chain_of_geom, thumb_link_of_geom, limits, qpos
+    )
+
+
+def assemble_scene(
+    model,
+    hand,
+    s,
+    p_world_grasp,
+    has_object,
+    chain_of_geom,
+    thumb_link_of_geom,
+    limits,
+    qpos,
+    **extra,
+) -> Scene:
+    """The :class:`Scene` of a compiled arena ``model`` (:func:`compose_arena`) with the hand
+    in it: the object's, the supports' and the fixture's ids found here, the hand's given."""
     object_body = model.body(f"{_OBJECT_PREFIX}object").id if has_object else -1
     object_geoms = frozenset(
         g for g in range(model.ngeom) if has_object and model.geom_bodyid[g] == object_body
@@ -279,11 +334,6 @@ def _scene(
     fixture = None
     if has_object and s.support == "fixture":
         fixture = model.equality("fixture").id
-    qpos = model.qpos0.copy()
-    q_hand = expand_actuated(geometry, [s.preshape[a] for a in ACTUATOR_NAMES])[0]
-    for name, q in zip(geometry.joint_names, q_hand, strict=True):
-        qpos[model.jnt_qposadr[model.joint(_PREFIX + name).id]] = q
-    limits = np.array([geometry.spec.actuators.force_limit_nm[a] for a in ACTUATOR_NAMES])
     return Scene(
         model=model,
         scenario=s,
@@ -298,4 +348,5 @@ def _scene(
         fixture=fixture,
         force_limits=limits,
         qpos_start=qpos,
+        **extra,
     )

@@ -39,6 +39,9 @@ class PreparedHand:
     model: mujoco.MjModel
     renamed: dict[str, str] = field(default_factory=dict)
     """source name -> mjhand name, for joints and bodies."""
+    spec: mujoco.MjSpec | None = field(default=None, repr=False, compare=False)
+    """The spec ``model`` was compiled from, for scenes that put the hand in a world (the
+    grasp arena, :mod:`mjhand.grasp.described`); copy it before changing it."""
 
     @property
     def name(self) -> str:
@@ -143,7 +146,7 @@ def prepare(description: HandDescription) -> PreparedHand:
     if d.collision_geoms is not None:
         model.tendon_rgba[:, 3] = 0.0  # muscle paths hide the contacts in renders
     renamed = {**renames["joint"], **renames["body"]}
-    return PreparedHand(d, model, {k: v for k, v in renamed.items() if k != v})
+    return PreparedHand(d, model, {k: v for k, v in renamed.items() if k != v}, spec)
 
 
 def prepared(name_or_path: str | Path) -> PreparedHand:
