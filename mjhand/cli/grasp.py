@@ -10,10 +10,11 @@ from mjhand.cli.parsers import (
     json_option,
     parent,
     selection_options,
-    spec_option,
+    sources,
     thumb_base_option,
 )
 from mjhand.cli.values import Name, Number, OutputPath
+from mjhand.errors import MjhandError
 
 
 def add_parser(commands) -> None:
@@ -45,7 +46,12 @@ def add_parser(commands) -> None:
                 help="scenario names (default: all)",
                 type=Name("grasp scenario", _scenarios),
             ),
-            spec_option(),
+            sources(
+                "spec",
+                "hand",
+                hand_help="a described hand to grasp with through its own position actuators "
+                "(the can and the phone; e.g. adroit, needs mjhand[robots])",
+            ),
             thumb_base_option(
                 "thumb base position [mm] and orientation about z [deg], overriding the spec "
                 "(to compare two bases on the repertoire)"
@@ -74,6 +80,8 @@ def run(args: argparse.Namespace) -> int:
     """Simulate the scenarios (or write their renders); print one line each (or JSON)."""
     from mjhand.grasp import run_grasps, write_grasp_renders
 
+    if args.hand is not None:
+        return _run_hand(args)
     spec = load_spec(args.spec, args.thumb_base)
     if args.renders is not None:
         paths = write_grasp_renders(spec, args.renders)
@@ -83,12 +91,43 @@ def run(args: argparse.Namespace) -> int:
     results = run_grasps(
         spec, names, args.force_scale, args.friction, args.video, not args.no_margin
     )
+    return _report(args, results)
+
+
+def _run_hand(args: argparse.Namespace) -> int:
+    """The scenarios on a described hand, through its own actuators; with ``--renders``,
+    each one's still (PNG) beside its result."""
+    from mjhand.grasp import check_grasp
+    from mjhand.grasp.described import SOLVED, position_actuators
+    from mjhand.hand import prepared
+
+    if args.thumb_base is not None:
+        raise MjhandError(
+            "--thumb-base: accepted only with --spec (a described hand fixes its base)"
+        )
+    hand = prepared(args.hand)
+    position_actuators(hand)
+    names = list(SOLVED) if args.all or not args.names else args.names
+    results = []
+    for name in names:
+        image = None if args.renders is None else args.renders / f"{name}.png"
+        if image is not None:
+            image.parent.mkdir(parents=True, exist_ok=True)
+        results.append(
+            check_grasp(hand, name, args.force_scale, args.friction, None, False, image=image)
+        )
+    return _report(args, results)
+
+
+def _report(args: argparse.Namespace, results) -> int:
     if args.json:
         print(json.dumps([r.as_dict() for r in results], indent=2))
     else:
         for r in results:
             d = r.as_dict()
             verdict = "PASSED" if d["passed"] else f"FAILED: {d.get('failure')}"
+            if not d["passed"] and d["held"]:
+                verdict = f"held, {verdict}"
             torque = (
                 f", holds down to {d['min_force_scale']:.3f} x the force limits"
                 if d["min_force_scale"] is not None

@@ -11,6 +11,7 @@ import math
 from dataclasses import replace
 from pathlib import Path
 
+from mjhand.grasp.described import build_described_scene, position_actuators
 from mjhand.grasp.margins import min_common_scale, min_torques
 from mjhand.grasp.pads import PinchError
 from mjhand.grasp.protocol import simulate
@@ -18,6 +19,7 @@ from mjhand.grasp.renders import run_rendered
 from mjhand.grasp.result import GraspResult
 from mjhand.grasp.scenario import CHAINS, GraspError, load_scenario, scenario_names
 from mjhand.grasp.scene import build_scene
+from mjhand.hand import PreparedHand
 from mjhand.model import HandModel, build_model
 from mjhand.names import ACTUATOR_NAMES
 from mjhand.spec import HandSpec
@@ -46,7 +48,7 @@ def _check_inputs(names: list[str] | None, force_scale: float, friction: float |
 
 
 def check_grasp(
-    spec: HandSpec | HandModel,
+    spec: HandSpec | HandModel | PreparedHand,
     name: str,
     force_scale: float = 1.0,
     friction: float | None = None,
@@ -56,19 +58,29 @@ def check_grasp(
     image: Path | None = None,
 ) -> GraspResult:
     """Run one scenario; see :func:`run_grasps`. ``with_object=False`` is a negative control.
+    A described hand (:class:`~mjhand.hand.PreparedHand`) runs through its own position
+    actuators (:mod:`mjhand.grasp.described`), without the torque bisections; one without
+    them is a :class:`GraspError`.
     ``image``: also write the still of :func:`~mjhand.grasp.renders.held_image` there (PNG),
     from the same run."""
     (name,) = _check_inputs([name], force_scale, friction)
-    hand = spec if isinstance(spec, HandModel) else build_model(spec)
     scenario = load_scenario(name)
+    described = isinstance(spec, PreparedHand)
+    if described:
+        position_actuators(spec)  # a hand without them: one line, before any scenario
+    hand = spec if isinstance(spec, HandModel | PreparedHand) else build_model(spec)
     try:
-        scene = build_scene(hand, scenario, friction, with_object)
+        if described:
+            scene = build_described_scene(hand, scenario, friction, with_object)
+        else:
+            scene = build_scene(hand, scenario, friction, with_object)
     except PinchError as exc:
         return replace(_without_pose(name, exc), design_goal=scenario.design_goal)
     result = run_rendered(scene, force_scale, image, video)
     result.design_goal = scenario.design_goal
     result.pinch = None if scene.pinch is None else scene.pinch.as_dict()
-    if torque_margin and with_object:
+    # The torque bisections know mjhand's seven actuators only: not run on a described hand.
+    if torque_margin and with_object and not described:
         # The full-force run above is the bisection's upper end and gives its static
         # estimate: reuse it.
         full = result if force_scale == 1.0 else simulate(scene, 1.0)

@@ -119,9 +119,12 @@ def position_actuators(hand: PreparedHand) -> dict[int, int]:
     """
     model = hand.model
     driven = {int(model.actuator_trnid[a, 0]): a for a in range(model.nu) if _is_position(model, a)}
+    # A joint that follows another by a coupling (an equality) needs no actuator of its own.
+    followers = {f for f, _, _ in joint_couplings(model)}
     for chain in CHAIN_JOINTS.values():
         for name in chain:
-            if model.joint(name).id not in driven:
+            j = model.joint(name).id
+            if j not in driven and model.jnt_qposadr[j] not in followers:
                 kinds: dict[str, int] = {}
                 for a in range(model.nu):
                     kinds[_kind(model, a)] = kinds.get(_kind(model, a), 0) + 1
@@ -465,6 +468,7 @@ def build_described_scene(
         part.delete(key)
     # The arena's solver and sizes, not the hand file's (the attach keeps the parent's).
     part.option.iterations = world.option.iterations
+    part.option.impratio = world.option.impratio
     part.option.noslip_iterations = world.option.noslip_iterations
     part.njmax = part.nconmax = -1
     for field in ("body", "jnt", "geom", "site", "cam", "tendon", "actuator", "sensor"):
