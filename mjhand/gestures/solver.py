@@ -101,9 +101,13 @@ class GestureSolver:
         self.home = model.key_qpos[key].copy()
         self.home_ctrl = model.key_ctrl[key].copy()
         followers = {f for f, _, _ in self.ik.couplings}
-        self.free_fingers = {f for f in FINGERS if self._qadr(f"{f}_pip") not in followers}
-        """Fingers whose PIP and DIP do not follow the MCP: a gesture's finger state (one
-        flexion) is given to all three joints, 1:1 as on mjhand's fingers."""
+        self.leading = {
+            f: [j for j in ("mcp", "pip", "dip") if self._qadr(f"{f}_{j}") not in followers]
+            for f in FINGERS
+        }
+        """Per finger, the joints that follow no other: a gesture's finger state (one flexion)
+        is given to them, the couplings set the rest (mjhand's fingers: the MCP; MyoHand's:
+        all three; Adroit's: the MCP and the DIP, which its PIP follows)."""
 
     def _qadr(self, joint: str) -> int:
         return int(self.model.jnt_qposadr[self.model.joint(joint).id])
@@ -136,8 +140,7 @@ class GestureSolver:
         their full flexion."""
         q = self.home.copy()
         for finger, state in gesture.fingers.items():
-            joints = ["mcp", "pip", "dip"] if finger in self.free_fingers else ["mcp"]
-            for joint in joints:
+            for joint in self.leading[finger]:
                 lo, hi = self.model.joint(f"{finger}_{joint}").range
                 angle = {"extended": lo, "flexed": hi - relax, "contact": (lo + hi) / 2}.get(state)
                 angle = angle if angle is not None else rad_from_deg(state)
