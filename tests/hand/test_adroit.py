@@ -54,3 +54,20 @@ def test_every_answer_passes_an_independent_replay(adroit, adroit_kapandji):
         q = assert_replays(adroit, row, adroit_kapandji.tol_mm, adroit_kapandji.eps_mm, pairs)
         for follower, leader, ratio in couplings:
             assert q[follower] == pytest.approx(ratio * q[leader], abs=np.radians(2e-4))
+
+
+def test_a_curled_adroit_finger_curls_all_its_joints_and_the_thumb_out_gestures_mean_it(adroit):
+    """A gesture's finger state goes to the joints that follow no other: Adroit's MCP and DIP
+    (its PIP follows the DIP by its own tendon), so a fist's fingers read curled (bend >= 120
+    deg); the European one, solved on Adroit's thumb by its meaning, passes every pose and
+    meaning check. Mutation checked: setting the MCP alone (the old rule for a finger whose
+    PIP follows a joint) leaves the fingers bent 90 deg and fails."""
+    from mjhand.gestures import GestureSolver, map_library
+
+    solver = GestureSolver(adroit.model, dynamic=False)
+    gestures, _ = map_library(adroit.model)
+    check = solver.check(gestures["count_eu_1"])
+    assert check.reachable, check.failures
+    bends = check.kinematic["meaning"]["finger_bend_deg"]
+    assert min(bends.values()) >= 120.0, bends
+    assert check.kinematic["meaning"]["thumb_outside_mm"] > 15.0
