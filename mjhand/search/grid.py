@@ -19,8 +19,17 @@ The *fast* path gives the same answer with three shortcuts, none of which can ch
    the test runs in descending TOI order among those under the sigma_r threshold, only
    until ``top`` bases pass. Each target draws its random IK starts from its own stream, so
    a base verified here gets exactly the verdict the exact path gives it.
-3. A verified base stops at its first unreached target, tried hardest first (by the
-   screen's bound); a base that passes runs all 16 either way.
+3. A verified base stops at its first unreached target, tried hardest first: the targets
+   that failed most often on the bases verified before it, then by the screen's bound (a
+   failed target costs every IK start; each target keeps its own random stream, so the
+   order changes the cost, never the verdict); a base that passes runs all 16 either way.
+
+Two limits end the fast path before it has its ``top`` bases, each a stated reason in the
+result (:attr:`SearchResult.stopped`): the ``budget`` of Kapandji tests, and ``patience``:
+that many tests in a row failed while none has passed (the bases are tried best TOI first;
+when the best of them all fail, the space or the hand needs changing, not more tests).
+Either way the bases left are ``unverified`` and the result says which targets failed, how
+often, how close, and against what (:attr:`SearchResult.failures`).
 
 Each candidate's status says how far it went: ``rejected`` (by the screen), ``pass`` and
 ``fail`` (verified), ``not_needed`` (screened in, but verifying it cannot change the best
@@ -65,6 +74,7 @@ def run_search(
     opposability: Opposability | None = None,
     progress: Callable[[str, int], Any] | None = None,
     budget: int | None = None,
+    patience: int | None = None,
     runner: Runner | None = None,
     journal: str | Path | None = None,
 ) -> SearchResult:
@@ -85,6 +95,8 @@ def run_search(
         budget: at most this many Kapandji tests on the fast path (bases without a home
             pose do not count); the bases left that could change the answer are marked
             ``unverified``.
+        patience: on the fast path, stop when this many Kapandji tests in a row have failed
+            and none has passed (None: never); the bases left are ``unverified``.
         runner: where the verifications run (default: this process).
         journal: an SQLite file that keeps each verification as it is known; a search run
             again with the same journal reads them back (see :mod:`mjhand.search.journal`).
@@ -116,6 +128,10 @@ def run_search(
     threshold = space.rsd_threshold_percent
     progress = progress or Silent
     runner = runner or Runner(1)
+    # target -> how often it was a verified base's first unreached target, and those misses.
+    failures: dict[str, int] = {}
+    misses: dict[str, list[dict]] = {}
+    stopped = ""
 
     def verified(ks: list[int], stop: bool) -> Iterator[tuple[int, dict]]:
         """Each candidate's verification, in order: from the journal, else computed."""
@@ -131,7 +147,7 @@ def run_search(
                 eps_mm,
                 seed,
                 tuple(targets),
-                hardest_first(targets, bounds[k]) if stop else None,
+                hardest_first(targets, bounds[k], failures) if stop else None,
             )
             for k in ks
         )
@@ -139,6 +155,9 @@ def run_search(
             if store is not None and k not in known:
                 store.put(k, result)
             rows[k].record(result)
+            if (miss := result.get("failed")) is not None:
+                failures[miss["target"]] = failures.get(miss["target"], 0) + 1
+                misses.setdefault(miss["target"], []).append(miss)
             yield k, result
 
     def opposes(ks: list[int], measured: list | None = None) -> None:
@@ -176,7 +195,7 @@ def run_search(
             )
             # The budget counts Kapandji tests: a base found to have no home pose costs a
             # fraction of one and does not spend it.
-            found, spent, done = 0, 0, 0
+            found, spent, done, failed_run = 0, 0, 0, 0
             with progress("kapandji", len(order)) as bar:
                 stream = verified(order, stop=True)
                 for k, result in stream:
@@ -186,9 +205,24 @@ def run_search(
                     if rows[k].passed:
                         rows[k].kept = True
                         found += 1
-                    if found >= top or (budget is not None and spent >= budget):
+                    elif result["checked"] > 0:
+                        failed_run += 1
+                    if found >= top:
+                        break
+                    if budget is not None and spent >= budget:
+                        stopped = f"the budget of {budget} Kapandji tests is spent"
+                    elif patience is not None and found == 0 and failed_run >= patience:
+                        stopped = (
+                            f"{failed_run} Kapandji tests in a row failed, none passed "
+                            f"(patience {patience})"
+                        )
+                    if stopped:
+                        if done < len(order):
+                            bar.stop(stopped)
                         break
                 stream.close()
+            if done >= len(order):
+                stopped = ""
             if found < top:
                 for k in order[done:]:
                     rows[k].status = "unverified"
@@ -196,5 +230,38 @@ def run_search(
         if store is not None:
             store.close()
     return SearchResult.of(
-        spec, space, rows, began, exact=exact, tol_mm=tol_mm, eps_mm=eps_mm, seed=seed, top=top
+        spec,
+        space,
+        rows,
+        began,
+        exact=exact,
+        tol_mm=tol_mm,
+        eps_mm=eps_mm,
+        seed=seed,
+        top=top,
+        stopped=stopped,
+        failures=_failures(failures, misses),
     )
+
+
+def _failures(counts: dict[str, int], misses: dict[str, list[dict]]) -> list[dict]:
+    """Each target that was a verified base's first failure, most often first: how often,
+    its smallest error, and the geom pairs closest at the failed poses, most often first."""
+    out = []
+    for target in sorted(counts, key=lambda t: -counts[t]):
+        pairs: dict[tuple[str, ...], int] = {}
+        for miss in misses[target]:
+            pair = tuple(miss["closest_pair"])
+            pairs[pair] = pairs.get(pair, 0) + 1
+        out.append(
+            {
+                "target": target,
+                "bases": counts[target],
+                "min_error_mm": min(m["error_mm"] for m in misses[target]),
+                "closest_pairs": [
+                    {"pair": list(p), "bases": n}
+                    for p, n in sorted(pairs.items(), key=lambda item: -item[1])[:3]
+                ],
+            }
+        )
+    return out

@@ -76,6 +76,12 @@ class SearchResult:
     rows: list[Row]
     seconds: float
     method: str = "grid"
+    stopped: str = ""
+    """Why the fast path stopped before it had its ``top`` bases (the budget, or patience
+    with failing bases), or empty."""
+    failures: list[dict] = field(default_factory=list)
+    """Each target that was a verified base's first failure: ``target``, ``bases`` (how
+    often), ``min_error_mm``, ``closest_pairs`` (``pair``, ``bases``), most often first."""
 
     @classmethod
     def of(
@@ -91,6 +97,8 @@ class SearchResult:
         seed: int,
         top: int,
         method: str = "grid",
+        stopped: str = "",
+        failures: list[dict] | None = None,
     ) -> SearchResult:
         """The result of a search of ``space`` for ``spec`` that began at ``began`` (a
         :func:`time.perf_counter` reading) and ends now, ranking its ``top`` best rows."""
@@ -105,6 +113,8 @@ class SearchResult:
             rows=rows,
             seconds=time.perf_counter() - began,
             method=method,
+            stopped=stopped,
+            failures=failures or [],
         )
 
     @property
@@ -150,4 +160,35 @@ class SearchResult:
                 },
             },
             "top": [r.summary() for r in self.ranking],
+            "stopped": self.stopped,
+            "failing_targets": self.failures,
+            "advice": self.advice(),
         }
+
+    def advice(self) -> list[str]:
+        """What to change when the search established no base, or stopped short; empty
+        when its answer is complete."""
+        if self.best is not None and self.complete:
+            return []
+        counts = self.counts()
+        out = []
+        if self.best is None and self.failures:
+            worst = self.failures[0]
+            pair = worst["closest_pairs"][0]["pair"] if worst["closest_pairs"] else []
+            against = f" ({' against '.join(pair)})" if pair else ""
+            out.append(
+                f"{worst['target']} failed first on {worst['bases']} of the "
+                f"{counts['fail']} bases that failed{against}: change the space (--space) "
+                f"toward bases where the thumb clears it, or the hand's proportions"
+            )
+        if counts["unverified"]:
+            out.append(
+                f"{counts['unverified']} bases left unverified ({self.stopped or 'stopped'}): "
+                f"a larger --budget (or --patience) verifies more of them, best TOI first"
+            )
+        if self.best is None and not counts["fail"] and not counts["pass"]:
+            out.append(
+                "no base was verified: the screen rejected them all or none had a home "
+                "pose; the space (--space) does not hold this hand's thumb"
+            )
+        return out

@@ -35,7 +35,9 @@ class VerifyTask:
 
 def verify_task(check: VerifyTask) -> tuple[int, dict]:
     """Run ``check``: its ``k`` and the figures a :class:`~mjhand.search.results.Row` records
-    (``checked``, ``reached``, ``passed``, and a ``note`` when the test could not start)."""
+    (``checked``, ``reached``, ``passed``, and a ``note`` when the test could not start), and
+    for a failed test ``failed``: its first unreached target, that target's error [mm] and
+    its closest geom pair."""
     try:
         model = build_model(check.spec.with_thumb_base(*check.base)).compile(scene=True)
     except HomePoseError as exc:
@@ -56,14 +58,31 @@ def verify_task(check: VerifyTask) -> tuple[int, dict]:
         stop_on_failure=check.order is not None,
     )
     reached = result.reached
-    return check.k, {
+    out = {
         "checked": len(result.targets),
         "reached": reached,
         "passed": reached == len(check.targets),
     }
+    missed = [t for t in result.targets if not t.reached]
+    if missed:
+        # What the search says when no base passes: the target, how far, and what is in the way.
+        first = missed[0]
+        out["failed"] = {
+            "target": f"{first.finger}_{first.position}",
+            "error_mm": round(first.error_mm, 2),
+            "closest_pair": list(first.closest_pair),
+        }
+    return check.k, out
 
 
-def hardest_first(targets: tuple[str, ...], bound: np.ndarray) -> tuple[str, ...]:
-    """``targets`` ordered by the screen's lower bound on their error (``bound``, one per
-    target [mm]), largest first (ties: in their order): a :attr:`VerifyTask.order`."""
-    return tuple(targets[j] for j in np.argsort(-bound, kind="stable"))
+def hardest_first(
+    targets: tuple[str, ...], bound: np.ndarray, failures: dict[str, int] | None = None
+) -> tuple[str, ...]:
+    """``targets`` ordered by how likely they are to fail: most often failed on the bases
+    verified so far (``failures``, target -> count), then by the screen's lower bound on their
+    error (``bound``, one per target [mm]), largest first (ties: in their order): a
+    :attr:`VerifyTask.order`. A failed target costs every IK start, a reached one usually
+    one: a failing base is cheapest when its failing target comes first."""
+    failures = failures or {}
+    key = [(-failures.get(t, 0), -float(b)) for t, b in zip(targets, bound, strict=True)]
+    return tuple(targets[j] for j in sorted(range(len(targets)), key=key.__getitem__))

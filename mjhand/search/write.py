@@ -64,12 +64,13 @@ def top_table(result: SearchResult) -> str:
     threshold = result.space.rsd_threshold_percent
     if not result.complete:
         lines.append(
-            f"incomplete: the budget of verifications ran out; {counts['unverified']} bases "
-            "that could change the answer were not verified"
+            f"incomplete: {result.stopped or 'the budget of verifications ran out'}; "
+            f"{counts['unverified']} bases that could change the answer were not verified"
         )
     if best is None:
         verified = "verified " if not result.complete else ""
         lines.append(f"no {verified}base passes the Kapandji test with sigma_r < {threshold:g} %")
+        lines += failure_lines(result)
         return "\n".join(lines)
     lines.append(
         f"best base: ({best.x_mm:g}, {best.y_mm:g}, {best.z_mm:g}) mm, {best.theta_deg:g} deg: "
@@ -81,3 +82,17 @@ def top_table(result: SearchResult) -> str:
         cells = (str(k), *(f"{v:g}" for v in r.base), f"{r.toi:.4f}", f"{r.rsd_percent:.1f}")
         lines.append(" ".join(f"{c:>9s}" for c in cells))
     return "\n".join(lines)
+
+
+def failure_lines(result: SearchResult, most: int = 4) -> list[str]:
+    """Why no base passed, a person's lines: the targets that failed, how often, how close,
+    against what, and what to change (:meth:`SearchResult.advice`)."""
+    lines = []
+    for f in result.failures[:most]:
+        pairs = "; ".join(f"{' / '.join(p['pair'])} ({p['bases']})" for p in f["closest_pairs"][:2])
+        lines.append(
+            f"  {f['target']} failed first on {f['bases']} bases, closest {f['min_error_mm']:g} "
+            f"mm; closest pair: {pairs or 'none'}"
+        )
+    lines += [f"  to change: {a}" for a in result.advice()]
+    return lines

@@ -109,4 +109,50 @@ def test_a_spent_budget_leaves_unverified_rows_and_an_incomplete_result(
     write_search(result, tmp_path)
     best = json.loads((tmp_path / "best.json").read_text())
     assert best["complete"] is False and best["statuses"]["unverified"] == counts["unverified"]
-    assert "incomplete: the budget of verifications ran out" in top_table(result)
+    assert "incomplete: the budget of 1 Kapandji tests is spent" in top_table(result)
+
+
+def test_a_search_whose_bases_all_fail_stops_early_and_says_why(
+    spec, small, reach_screen, monkeypatch, tmp_path
+):
+    """Every verified base fails (a stand-in for the Kapandji test: the middle tip, the thumb
+    distal against the palm): with a patience of 3 the search stops after 3 tests, leaves
+    the rest ``unverified``, and its result, best.json and table say why: the target, how
+    often, how close, against what, and what to change. The failing target is tried first
+    on the bases after the first (learnt), so a failing base costs one target.
+
+    Mutations checked: ignoring ``patience`` (``patience is not None and False``), and
+    ``hardest_first`` ignoring the failures seen, both fail this test.
+    """
+    import mjhand.search.grid as grid
+
+    orders = []
+
+    def fails(task):
+        orders.append(task.order)
+        miss = {"target": "middle_tip", "error_mm": 4.25, "closest_pair": ["palm", "thumb_distal"]}
+        return task.k, {"checked": 1, "reached": 0, "passed": False, "failed": miss}
+
+    monkeypatch.setattr(grid.ReachScreen, "of", classmethod(lambda cls, *a, **k: reach_screen))
+    monkeypatch.setattr(grid, "verify_task", fails)
+    result = run_search(spec, small, patience=3, budget=60, **PADS)
+    assert len(orders) == 3
+    assert all(order[0] == "middle_tip" for order in orders[1:])
+    assert result.best is None and result.counts()["unverified"] > 0
+    assert result.stopped == "3 Kapandji tests in a row failed, none passed (patience 3)"
+    assert result.failures == [
+        {
+            "target": "middle_tip",
+            "bases": 3,
+            "min_error_mm": 4.25,
+            "closest_pairs": [{"pair": ["palm", "thumb_distal"], "bases": 3}],
+        }
+    ]
+    advice = " ".join(result.advice())
+    assert "--space" in advice and "--budget" in advice and "palm against thumb_distal" in advice
+    write_search(result, tmp_path)
+    best = json.loads((tmp_path / "best.json").read_text())
+    assert best["stopped"] == result.stopped and best["failing_targets"] == result.failures
+    table = top_table(result)
+    assert "middle_tip failed first on 3 bases, closest 4.25 mm" in table
+    assert "to change:" in table
