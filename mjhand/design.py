@@ -44,13 +44,19 @@ from mjhand.io import atomic_path
 from mjhand.model import CAMERAS, build_model
 from mjhand.model.geometry import hand_geometry
 from mjhand.paper import PAPER
-from mjhand.progress import Progress
+from mjhand.progress import Progress, Ticker
 from mjhand.search import SearchSpace, default_space, run_search, write_search
+from mjhand.search.write import failure_lines
 from mjhand.spec import HandSpec, default_spec, spec_text
 from mjhand.units import mm_from_m
 
 DEFAULT_BUDGET = 60
 """Kapandji verifications the search may spend (the fast path, highest TOI first)."""
+
+DEFAULT_PATIENCE = 12
+"""Kapandji verifications in a row that may fail, none passing, before the search stops:
+the bases are tried best TOI first, so when the best dozen that have a home pose all fail
+the space or the hand is what needs changing (the child hand's first test passes)."""
 
 STAGES = (
     "placement",
@@ -69,6 +75,7 @@ class DesignOptions:
     space: SearchSpace | None = None
     """The thumb-base search space (default: mjhand's, scaled to the hand length)."""
     budget: int | None = DEFAULT_BUDGET
+    patience: int | None = DEFAULT_PATIENCE
     workers: int | None = None
     tol_mm: float = 1.0
     eps_mm: float = 0.5
@@ -85,7 +92,13 @@ class DesignOptions:
     (``mjhand grasp --all`` bisects every scenario)."""
     log: Callable[[str], Any] = print
     progress: Callable = Progress
+    ticker: Callable = Ticker
+    """``ticker(label)``: a context manager that reports a stage without a count."""
     seconds: dict[str, float] = field(default_factory=dict)
+    beside: dict[str, list[str]] = field(default_factory=dict)
+    """Stage -> the stages it ran beside (its time overlaps theirs)."""
+    began: float = 0.0
+    """When the run began (:func:`time.perf_counter`)."""
 
 
 def run_design(
@@ -104,6 +117,7 @@ def run_design(
     from mjhand.runner import Runner
 
     options = options or DesignOptions()
+    options.began = time.perf_counter()
     out = Path(out_dir)
     if spec is not None and (length_mm is not None or breadth_mm is not None):
         raise MjhandError("design: give a spec or a length and breadth, not both")
@@ -142,6 +156,7 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
             eps_mm=options.eps_mm,
             seed=options.seed,
             budget=options.budget,
+            patience=options.patience,
             runner=runner,
             journal=out / "search" / JOURNAL,
             progress=options.progress,
@@ -162,9 +177,16 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
             f"  {sum(found.counts()[s] for s in ('pass', 'fail'))} verified, "
             f"best: {'none' if found.best is None else found.best.base}; using {chosen}"
         )
+        if found.stopped:
+            options.log(f"  stopped: {found.stopped}")
+        for line in failure_lines(found) if found.best is None else []:
+            options.log(line)
+        if found.best is not None and not found.complete:
+            options.log(f"  to change: {found.advice()[-1]}")
     # The grasp checks need only the chosen base: they start now on the workers, which
     # the next stages (in this process) leave idle, and are collected in their own stage.
     grasp_tasks = _grasp_tasks(spec, out / "grasps", options)
+    grasps_began = time.time()
     pending_grasps = runner.start(_grasp, grasp_tasks)
     thumb = spec.thumb
     summary["placement"] = {
@@ -177,7 +199,7 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
         "source": source,
     }
 
-    with stage("model"):
+    with stage("model", ticks=True):
         hand = build_model(spec)
         _, figures = build_model_dir(spec, out / "model", hand)
         model = hand.compile(scene=True)
@@ -198,7 +220,7 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
         summary["model_check"] = steps.as_dict()
         summary["images"]["cameras"] = _camera_renders(model, out / "model" / "cameras")
 
-    with stage("kapandji"):
+    with stage("kapandji", ticks=True):
         from mjhand.metrics.kapandji import render_kapandji, run_kapandji, thumb_base_of
 
         kapandji = run_kapandji(
@@ -220,12 +242,16 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
         summary["toi"] = toi.as_dict()
         options.log(f"  TOI {toi.toi:.4f}, sigma_r {toi.rsd_percent:.1f} %")
 
-    with stage("gestures"):
+    with stage("gestures", ticks=True):
         from mjhand.gestures import GestureSolver, load_library, write_gesture_renders
 
         solver = GestureSolver(hand.compile(scene=False))
         gestures, sequences = load_library(solver.model)
-        checks = [solver.check(g) for g in gestures.values()]
+        checks = []
+        with options.progress("  checks", len(gestures)) as bar:
+            for g in gestures.values():
+                checks.append(solver.check(g))
+                bar.advance()
         write_gesture_renders(
             solver, gestures, sequences if options.videos else {}, out / "gestures"
         )
@@ -233,20 +259,23 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
         summary["images"]["gesture_gallery"] = "gestures/gallery.png"
         options.log(f"  {sum(c.reachable for c in checks)}/{len(checks)} reachable")
 
-    with stage("grasps"):
-        grasps = [task.result() for task in pending_grasps]
+    with stage("grasps", ticks=True):
+        finished = [task.result() for task in pending_grasps]
+        grasps = [g for g, _ in finished]
         summary["grasps"] = [g.as_dict() for g in grasps]
         summary["images"]["grasps"] = {
             g.object: f"grasps/{g.object}.png" for g in grasps if g.duration_s > 0
         }
-        options.log(
-            "  "
-            + ", ".join(
-                f"{g.object}{' (goal)' if g.design_goal else ''} "
-                f"{'passed' if g.passed else 'FAILED'}"
-                for g in grasps
-            )
-        )
+        for line in grasp_lines(grasps):
+            options.log(line)
+    # The grasps ran on the workers from the end of the search on: their time is from then
+    # to the last one's end, beside the stages this process ran meanwhile.
+    if runner.workers > 1:
+        last = max((t for _, t in finished), default=grasps_began)
+        options.seconds["grasps"] = round(max(last - grasps_began, 0.0), 1)
+        options.beside["grasps"] = [
+            n for n in ("model", "kapandji", "opposability", "gestures") if n in options.seconds
+        ]
 
     threshold = space.rsd_threshold_percent
     summary["checks"] = {
@@ -260,10 +289,34 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
         with atomic_path(out / "spec.toml") as tmp:
             tmp.write_text(spec_text(spec), encoding="utf-8")
         summary["seconds"] = dict(options.seconds)
+        summary["beside"] = dict(options.beside)
+        summary["wall_seconds"] = round(time.perf_counter() - options.began, 1)
         index = write_report(json.loads(json.dumps(summary)), out)
     summary["seconds"] = dict(options.seconds)
+    summary["wall_seconds"] = round(time.perf_counter() - options.began, 1)
     summary["report"] = str(index)
     return summary
+
+
+def grasp_lines(grasps) -> list[str]:
+    """The grasp stage's verdict: the design goals decide the check; the rest of the
+    repertoire is reported beside it, held or not, and does not."""
+    goals = [g for g in grasps if g.design_goal]
+    others = [g for g in grasps if not g.design_goal]
+
+    def verdicts(gs) -> str:
+        return ", ".join(f"{g.object} {'held' if g.passed else 'NOT held'}" for g in gs)
+
+    ok = all(g.passed for g in goals)
+    lines = [
+        f"  design goals (decide the grasps check: {'pass' if ok else 'FAIL'}): "
+        f"{verdicts(goals) or 'none'}"
+    ]
+    if others:
+        lines.append(
+            f"  the rest of the repertoire (reported, not part of the check): {verdicts(others)}"
+        )
+    return lines
 
 
 def _grasp_tasks(spec: HandSpec, out_dir: Path, options: DesignOptions) -> list[tuple]:
@@ -289,14 +342,16 @@ def _grasp(task: tuple[HandSpec, str, Path, bool, bool]):
     from mjhand.grasp import check_grasp
 
     spec, name, out_dir, torque_margins, videos = task
-    # The check's own run renders the image and the video.
-    return check_grasp(
+    # The check's own run renders the image and the video; its end time (wall clock, shared
+    # by the processes) gives the stage its true time.
+    result = check_grasp(
         spec,
         name,
         torque_margin=torque_margins,
         image=out_dir / f"{name}.png",
         video=out_dir / f"{name}.mp4" if videos else None,
     )
+    return result, time.time()
 
 
 def summary_lines(summary: dict) -> list[str]:
@@ -308,7 +363,10 @@ def summary_lines(summary: dict) -> list[str]:
     ]
     for name, ok in summary["checks"].items():
         lines.append(f"  {name:12s} {'pass' if ok else 'FAIL'}")
-    total = sum(summary["seconds"].values())
+    search = summary.get("search") or {}
+    for advice in search.get("advice", []) if isinstance(search, dict) else []:
+        lines.append(f"  search: {advice}")
+    total = summary.get("wall_seconds", sum(summary["seconds"].values()))
     lines.append(f"report: {summary['report']} ({total:.0f} s in all)")
     return lines
 
@@ -338,20 +396,25 @@ class _Stages:
     def __init__(self, options: DesignOptions):
         self.options = options
 
-    def __call__(self, name: str, detail: str = ""):
-        return _Stage(self.options, name, detail)
+    def __call__(self, name: str, detail: str = "", ticks: bool = False):
+        return _Stage(self.options, name, detail, ticks)
 
 
 class _Stage:
-    def __init__(self, options: DesignOptions, name: str, detail: str):
+    def __init__(self, options: DesignOptions, name: str, detail: str, ticks: bool):
         self.options, self.name, self.detail = options, name, detail
+        self.ticker = options.ticker(name) if ticks else None
 
     def __enter__(self):
         number = STAGES.index(self.name) + 1
         extra = f" ({self.detail})" if self.detail else ""
         self.options.log(f"[{number}/{len(STAGES)}] {self.name}{extra}")
         self.began = time.perf_counter()
+        if self.ticker is not None:
+            self.ticker.__enter__()
         return self
 
     def __exit__(self, *exc) -> None:
+        if self.ticker is not None:
+            self.ticker.__exit__(*exc)
         self.options.seconds[self.name] = round(time.perf_counter() - self.began, 1)

@@ -26,7 +26,14 @@ def add_parser(commands) -> None:
         "--budget",
         type=Number(0, 100_000, integer=True),
         help="Kapandji verifications the search may spend, highest TOI first "
-        "(default 60: mjhand.design.DEFAULT_BUDGET)",
+        "(default 60: mjhand.design.DEFAULT_BUDGET); raise it when the search stops "
+        "with bases unverified",
+    )
+    budget.add_argument(
+        "--patience",
+        type=Number(0, 100_000, integer=True),
+        help="stop the search after this many Kapandji verifications in a row fail with "
+        "none passed (default 12: mjhand.design.DEFAULT_PATIENCE; 0: never)",
     )
     videos = parent()
     videos.add_argument(
@@ -77,6 +84,8 @@ def run(args: argparse.Namespace) -> int:
     )
     if args.budget is not None:
         options.budget = args.budget
+    if args.patience is not None:
+        options.patience = args.patience or None
     name = spec.name if spec is not None else None
     if name is None:
         name = "child_hand" if args.length is None else f"hand_{args.length:g}x{args.breadth:g}"

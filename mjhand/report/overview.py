@@ -53,7 +53,14 @@ def summary_section(p: Page) -> str:
         if labels:
             css = "failed" if kind == "failed" else "notrun"
             out.append(note(css, f"Stages {kind}: {', '.join(labels)}."))
-    seconds = p.entries("seconds")
+    seconds = p.items("seconds")
     if seconds:
-        out.append(table(["stage", "time [s]"], seconds))
+        rows = []
+        for stage, _ in seconds:
+            beside = ", ".join(p.v("beside", stage, i) for i in range(p.length("beside", stage)))
+            ran = f"beside {beside}" if beside else ""
+            rows.append([p.name("seconds", stage), p.v("seconds", stage), ran])
+        if p.get("wall_seconds") is not MISSING:
+            rows.append(["in all (wall clock)", p.v("wall_seconds"), ""])
+        out.append(table(["stage", "time [s]", "ran"], rows))
     return "\n".join(out)

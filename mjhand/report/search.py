@@ -16,12 +16,15 @@ _SEARCH_FACTS = {
     "rsd_threshold_percent": "σ<sub>r</sub> threshold [%]",
     "seed": "seed",
     "seconds": "time [s]",
+    "stopped": "stopped before the top bases were found",
 }
 _STATUS_MEANING = {
     "rejected": "rejected by the screen: cannot pass",
     "fail": "verified: fails the Kapandji test",
     "pass": "verified: passes the Kapandji test",
     "not_needed": "screened in; verifying it cannot change the best or the ranking",
+    "unverified": "screened in, not verified: the search stopped first (see why above); "
+    "it could change the best or the ranking",
 }
 _SEARCH_COLUMNS = {
     "x_mm": "x [mm]",
@@ -59,7 +62,7 @@ def search_section(p: Page) -> str:
         )
     s = ("search",)
     facts = dict(p.items(*s))
-    rows = [[label, p.v(*s, k)] for k, label in _SEARCH_FACTS.items() if k in facts]
+    rows = [[label, p.v(*s, k)] for k, label in _SEARCH_FACTS.items() if facts.get(k, "") != ""]
     rows += [
         [p.name(*s, k), p.v(*s, k)]
         for k, v in facts.items()
@@ -84,6 +87,37 @@ def search_section(p: Page) -> str:
                 [
                     [p.name(*s, "statuses", k), p.v(*s, "statuses", k), _STATUS_MEANING.get(k, "")]
                     for k, _ in statuses
+                ],
+            )
+        )
+    if p.length(*s, "advice"):
+        out.append("<h3>What to change</h3>")
+        out.append(
+            "<ul>"
+            + "".join(f"<li>{p.v(*s, 'advice', i)}</li>" for i in range(p.length(*s, "advice")))
+            + "</ul>"
+        )
+    failing = p.length(*s, "failing_targets")
+    if failing:
+        out.append("<h3>Targets that failed (first failure of each verified base)</h3>")
+        out.append(
+            table(
+                ["target", "bases", "smallest error [mm]", "closest pairs (bases)"],
+                [
+                    [
+                        p.v(*s, "failing_targets", i, "target"),
+                        p.v(*s, "failing_targets", i, "bases"),
+                        p.v(*s, "failing_targets", i, "min_error_mm"),
+                        "; ".join(
+                            " / ".join(
+                                p.v(*s, "failing_targets", i, "closest_pairs", j, "pair", n)
+                                for n in range(2)
+                            )
+                            + f" ({p.v(*s, 'failing_targets', i, 'closest_pairs', j, 'bases')})"
+                            for j in range(p.length(*s, "failing_targets", i, "closest_pairs"))
+                        ),
+                    ]
+                    for i in range(failing)
                 ],
             )
         )
