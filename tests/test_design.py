@@ -137,3 +137,35 @@ def test_the_design_command_exits_0_only_when_every_check_passes(
     out = capsys.readouterr().out
     for name, ok in checks.items():
         assert f"  {name:12s} {'pass' if ok else 'FAIL'}" in out
+
+
+def test_the_design_goals_decide_the_grasp_verdict_and_the_lines_say_so():
+    """The can and the phone (the design goals) held, the card and the mug not: the lines
+    say the check passes and put the others apart as not part of it, never a bare FAILED
+    before "grasps pass".
+
+    Mutation checked: ``grasp_lines`` judging every scenario (``ok = all(g.passed for g in
+    grasps)``) fails this test.
+    """
+    from types import SimpleNamespace
+
+    from mjhand.design import grasp_lines
+
+    grasps = [
+        SimpleNamespace(object=name, design_goal=goal, passed=held)
+        for name, goal, held in (
+            ("can", True, True),
+            ("phone", True, True),
+            ("card", False, False),
+            ("mug", False, False),
+        )
+    ]
+    assert grasp_lines(grasps) == [
+        "  design goals (decide the grasps check: pass): can held, phone held",
+        "  the rest of the repertoire (reported, not part of the check): card NOT held, "
+        "mug NOT held",
+    ]
+    grasps[1].passed = False
+    assert grasp_lines(grasps)[0] == (
+        "  design goals (decide the grasps check: FAIL): can held, phone NOT held"
+    )
