@@ -133,9 +133,12 @@ def run_search(
     misses: dict[str, list[dict]] = {}
     stopped = ""
 
+    # Each verification known so far: the journal's (``put`` adds to it), or this run's.
+    known: dict[int, dict] = store.results if store is not None else {}
+    counted: set[int] = set()
+
     def verified(ks: list[int], stop: bool) -> Iterator[tuple[int, dict]]:
         """Each candidate's verification, in order: from the journal, else computed."""
-        known = store.results if store is not None else {}
         tasks = (
             Done((k, known[k]))
             if k in known
@@ -152,9 +155,15 @@ def run_search(
             for k in ks
         )
         for k, result in runner.imap(verify_task, tasks):
-            if store is not None and k not in known:
-                store.put(k, result)
+            if k not in known:
+                if store is not None:
+                    store.put(k, result)
+                known[k] = result
             rows[k].record(result)
+            if k in counted:
+                yield k, result
+                continue
+            counted.add(k)
             if (miss := result.get("failed")) is not None:
                 failures[miss["target"]] = failures.get(miss["target"], 0) + 1
                 misses.setdefault(miss["target"], []).append(miss)
@@ -179,48 +188,86 @@ def run_search(
             for row in rows:
                 if row.screen_mm > tol_mm:
                     row.status, row.passed = "rejected", False
+            # The budget counts Kapandji tests: a base found to have no home pose costs a
+            # fraction of one and does not spend it.
+            found, spent, done, failed_run, passes = 0, 0, 0, 0, 0
+
+            def tally(k: int, result: dict) -> None:
+                nonlocal spent, failed_run, passes, stopped
+                spent += result["checked"] > 0
+                passes += bool(rows[k].passed)
+                failed_run += result["checked"] > 0 and not rows[k].passed
+                if budget is not None and spent >= budget:
+                    stopped = f"the budget of {budget} Kapandji tests is spent"
+                elif patience is not None and passes == 0 and failed_run >= patience:
+                    stopped = (
+                        f"{failed_run} Kapandji tests in a row failed, none passed "
+                        f"(patience {patience})"
+                    )
+
+            # TOI in chunks spread over the whole space (every n-th base), in threads, one a
+            # core (numpy releases the GIL). With a patience, the best bases of each chunk
+            # measured are verified on the way: when they all fail, the search stops before
+            # it has measured the rest; once one passes, it verifies in TOI order as always.
+            probing = patience is not None
+            probed: set[int] = set()
+            n = max(1, -(-len(screened) // 1024))
+            parts = [screened[i::n] for i in range(n)]
             with (
                 progress("opposability", len(screened)) as bar,
                 ThreadPoolExecutor(local_cores()) as threads,
             ):
-                # Chunks in threads, one a core (numpy releases the GIL), written in order.
-                parts = [screened[i : i + 1024] for i in range(0, len(screened), 1024)]
-                measured = threads.map(lambda ks: measure.measure_many(bases[ks]), parts)
-                for part, results in zip(parts, measured, strict=True):
-                    opposes(part, results)
+                futures = [threads.submit(measure.measure_many, bases[ks]) for ks in parts]
+                for part, future in zip(parts, futures, strict=True):
+                    opposes(part, future.result())
                     bar.advance(len(part))
+                    if not probing:
+                        continue
+                    best = sorted(
+                        (k for k in part if rows[k].rsd_percent < threshold and k not in known),
+                        key=lambda k: -rows[k].toi,
+                    )[:PROBES]
+                    for k, result in verified(best, stop=True):
+                        probed.add(k)
+                        tally(k, result)
+                        probing = probing and not rows[k].passed
+                        if stopped:
+                            break
+                    if stopped:
+                        bar.stop(f"{stopped}, while measuring")
+                        for f in futures:
+                            f.cancel()
+                        break
+            measured = [k for k in screened if rows[k].toi is not None]
             order = sorted(
-                (k for k in screened if rows[k].rsd_percent < threshold),
+                (k for k in measured if rows[k].rsd_percent < threshold),
                 key=lambda k: -rows[k].toi,
             )
-            # The budget counts Kapandji tests: a base found to have no home pose costs a
-            # fraction of one and does not spend it.
-            found, spent, done, failed_run = 0, 0, 0, 0
-            with progress("kapandji", len(order)) as bar:
-                stream = verified(order, stop=True)
-                for k, result in stream:
-                    bar.advance()
-                    done += 1
-                    spent += result["checked"] > 0
-                    if rows[k].passed:
-                        rows[k].kept = True
-                        found += 1
-                    elif result["checked"] > 0:
-                        failed_run += 1
-                    if found >= top:
-                        break
-                    if budget is not None and spent >= budget:
-                        stopped = f"the budget of {budget} Kapandji tests is spent"
-                    elif patience is not None and found == 0 and failed_run >= patience:
-                        stopped = (
-                            f"{failed_run} Kapandji tests in a row failed, none passed "
-                            f"(patience {patience})"
-                        )
-                    if stopped:
-                        if done < len(order):
-                            bar.stop(stopped)
-                        break
-                stream.close()
+            if stopped:
+                # Stopped while measuring: the unmeasured bases could change the answer too.
+                done = 0
+                order = [k for k in order if k not in probed] + [
+                    k for k in screened if rows[k].toi is None
+                ]
+            else:
+                with progress("kapandji", len(order)) as bar:
+                    stream = verified(order, stop=True)
+                    for k, result in stream:
+                        bar.advance()
+                        done += 1
+                        if k not in probed:
+                            tally(k, result)
+                        if rows[k].passed:
+                            rows[k].kept = True
+                            found += 1
+                        if found >= top:
+                            stopped = ""
+                            break
+                        if stopped:
+                            if done < len(order):
+                                bar.stop(stopped)
+                            break
+                    stream.close()
             if done >= len(order):
                 stopped = ""
             if found < top:
@@ -242,6 +289,10 @@ def run_search(
         stopped=stopped,
         failures=_failures(failures, misses),
     )
+
+
+PROBES = 3
+"""With a patience, the best bases of each chunk of TOI measurements verified on the way."""
 
 
 def _failures(counts: dict[str, int], misses: dict[str, list[dict]]) -> list[dict]:
