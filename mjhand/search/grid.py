@@ -119,14 +119,14 @@ def run_search(
     geometry = hand_geometry(spec)
     measure = opposability or Opposability(geometry)
     bases = space.candidates()
+    progress = progress or Silent
     columns = [TARGETS.index(t) for t in targets]
-    bounds = ReachScreen.of(geometry).bounds(bases)[:, columns]
+    bounds = ReachScreen.of(geometry).bounds(bases, progress=progress)[:, columns]
     rows = [
         Row(*map(float, b), screen_mm=round(float(bound.max()), 4))
         for b, bound in zip(bases, bounds, strict=True)
     ]
     threshold = space.rsd_threshold_percent
-    progress = progress or Silent
     runner = runner or Runner(1)
     # target -> how often it was a verified base's first unreached target, and those misses.
     failures: dict[str, int] = {}
@@ -262,6 +262,8 @@ def run_search(
                             found += 1
                         if found >= top:
                             stopped = ""
+                            if done < len(order):
+                                bar.stop(f"{top} bases passed: the best and the ranking are known")
                             break
                         if stopped:
                             if done < len(order):

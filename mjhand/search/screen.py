@@ -127,15 +127,18 @@ class ReachScreen:
             distance, origin.astype(np.float64) * voxel, voxel, np.array(targets), np.array(slack)
         )
 
-    def bounds(self, bases: np.ndarray, chunk: int = 512) -> np.ndarray:
+    def bounds(self, bases: np.ndarray, chunk: int = 512, progress=None) -> np.ndarray:
         """(N, 16) lower bounds on the error [mm] for bases (N, 4): x, y, z [mm], theta [deg].
 
         In each base's frame a target is R(theta)^T (p - t): the rotated targets are shared
         by the bases of one theta, and a base only shifts them by R(theta)^T t. Voxel
         coordinates in float32 (a voxel's 1e-7 relative error is far inside the slack).
         Chunks of bases run in threads, one a core (numpy releases the GIL in them); each
-        writes its own rows, so the result does not depend on the threads.
+        writes its own rows, so the result does not depend on the threads. ``progress``: a
+        :class:`mjhand.progress.Progress` factory, advanced by bases.
         """
+        from mjhand.progress import Silent
+
         out = np.empty((len(bases), len(self.targets)))
         shape = np.array(self.field.shape)
         top = (shape - 1).astype(np.float32)
@@ -161,6 +164,10 @@ class ReachScreen:
             distance = np.maximum(outside, inside).min(axis=-1)  # over the flexion samples
             out[rows] = mm_from_m(distance - self.slack)
 
-        with ThreadPoolExecutor(local_cores()) as threads:
-            list(threads.map(bound, parts))
+        with (
+            (progress or Silent)("screen", len(bases)) as bar,
+            ThreadPoolExecutor(local_cores()) as threads,
+        ):
+            for part, _ in zip(parts, threads.map(bound, parts), strict=True):
+                bar.advance(len(part[2]))
         return out
