@@ -19,8 +19,17 @@ The *fast* path gives the same answer with three shortcuts, none of which can ch
    the test runs in descending TOI order among those under the sigma_r threshold, only
    until ``top`` bases pass. Each target draws its random IK starts from its own stream, so
    a base verified here gets exactly the verdict the exact path gives it.
-3. A verified base stops at its first unreached target, tried hardest first (by the
-   screen's bound); a base that passes runs all 16 either way.
+3. A verified base stops at its first unreached target, tried hardest first: the targets
+   that failed most often on the bases verified before it, then by the screen's bound (a
+   failed target costs every IK start; each target keeps its own random stream, so the
+   order changes the cost, never the verdict); a base that passes runs all 16 either way.
+
+Two limits end the fast path before it has its ``top`` bases, each a stated reason in the
+result (:attr:`SearchResult.stopped`): the ``budget`` of Kapandji tests, and ``patience``:
+that many tests in a row failed while none has passed (the bases are tried best TOI first;
+when the best of them all fail, the space or the hand needs changing, not more tests).
+Either way the bases left are ``unverified`` and the result says which targets failed, how
+often, how close, and against what (:attr:`SearchResult.failures`).
 
 Each candidate's status says how far it went: ``rejected`` (by the screen), ``pass`` and
 ``fail`` (verified), ``not_needed`` (screened in, but verifying it cannot change the best
@@ -65,6 +74,7 @@ def run_search(
     opposability: Opposability | None = None,
     progress: Callable[[str, int], Any] | None = None,
     budget: int | None = None,
+    patience: int | None = None,
     runner: Runner | None = None,
     journal: str | Path | None = None,
 ) -> SearchResult:
@@ -85,6 +95,8 @@ def run_search(
         budget: at most this many Kapandji tests on the fast path (bases without a home
             pose do not count); the bases left that could change the answer are marked
             ``unverified``.
+        patience: on the fast path, stop when this many Kapandji tests in a row have failed
+            and none has passed (None: never); the bases left are ``unverified``.
         runner: where the verifications run (default: this process).
         journal: an SQLite file that keeps each verification as it is known; a search run
             again with the same journal reads them back (see :mod:`mjhand.search.journal`).
@@ -107,19 +119,26 @@ def run_search(
     geometry = hand_geometry(spec)
     measure = opposability or Opposability(geometry)
     bases = space.candidates()
+    progress = progress or Silent
     columns = [TARGETS.index(t) for t in targets]
-    bounds = ReachScreen.of(geometry).bounds(bases)[:, columns]
+    bounds = ReachScreen.of(geometry).bounds(bases, progress=progress)[:, columns]
     rows = [
         Row(*map(float, b), screen_mm=round(float(bound.max()), 4))
         for b, bound in zip(bases, bounds, strict=True)
     ]
     threshold = space.rsd_threshold_percent
-    progress = progress or Silent
     runner = runner or Runner(1)
+    # target -> how often it was a verified base's first unreached target, and those misses.
+    failures: dict[str, int] = {}
+    misses: dict[str, list[dict]] = {}
+    stopped = ""
+
+    # Each verification known so far: the journal's (``put`` adds to it), or this run's.
+    known: dict[int, dict] = store.results if store is not None else {}
+    counted: set[int] = set()
 
     def verified(ks: list[int], stop: bool) -> Iterator[tuple[int, dict]]:
         """Each candidate's verification, in order: from the journal, else computed."""
-        known = store.results if store is not None else {}
         tasks = (
             Done((k, known[k]))
             if k in known
@@ -131,14 +150,23 @@ def run_search(
                 eps_mm,
                 seed,
                 tuple(targets),
-                hardest_first(targets, bounds[k]) if stop else None,
+                hardest_first(targets, bounds[k], failures) if stop else None,
             )
             for k in ks
         )
         for k, result in runner.imap(verify_task, tasks):
-            if store is not None and k not in known:
-                store.put(k, result)
+            if k not in known:
+                if store is not None:
+                    store.put(k, result)
+                known[k] = result
             rows[k].record(result)
+            if k in counted:
+                yield k, result
+                continue
+            counted.add(k)
+            if (miss := result.get("failed")) is not None:
+                failures[miss["target"]] = failures.get(miss["target"], 0) + 1
+                misses.setdefault(miss["target"], []).append(miss)
             yield k, result
 
     def opposes(ks: list[int], measured: list | None = None) -> None:
@@ -160,35 +188,90 @@ def run_search(
             for row in rows:
                 if row.screen_mm > tol_mm:
                     row.status, row.passed = "rejected", False
+            # The budget counts Kapandji tests: a base found to have no home pose costs a
+            # fraction of one and does not spend it.
+            found, spent, done, failed_run, passes = 0, 0, 0, 0, 0
+
+            def tally(k: int, result: dict) -> None:
+                nonlocal spent, failed_run, passes, stopped
+                spent += result["checked"] > 0
+                passes += bool(rows[k].passed)
+                failed_run += result["checked"] > 0 and not rows[k].passed
+                if budget is not None and spent >= budget:
+                    stopped = f"the budget of {budget} Kapandji tests is spent"
+                elif patience is not None and passes == 0 and failed_run >= patience:
+                    stopped = (
+                        f"{failed_run} Kapandji tests in a row failed, none passed "
+                        f"(patience {patience})"
+                    )
+
+            # TOI in chunks spread over the whole space (every n-th base), in threads, one a
+            # core (numpy releases the GIL). With a patience, the best bases of each chunk
+            # measured are verified on the way: when they all fail, the search stops before
+            # it has measured the rest; once one passes, it verifies in TOI order as always.
+            probing = patience is not None
+            probed: set[int] = set()
+            n = max(1, -(-len(screened) // 1024))
+            parts = [screened[i::n] for i in range(n)]
             with (
                 progress("opposability", len(screened)) as bar,
                 ThreadPoolExecutor(local_cores()) as threads,
             ):
-                # Chunks in threads, one a core (numpy releases the GIL), written in order.
-                parts = [screened[i : i + 1024] for i in range(0, len(screened), 1024)]
-                measured = threads.map(lambda ks: measure.measure_many(bases[ks]), parts)
-                for part, results in zip(parts, measured, strict=True):
-                    opposes(part, results)
+                futures = [threads.submit(measure.measure_many, bases[ks]) for ks in parts]
+                for part, future in zip(parts, futures, strict=True):
+                    opposes(part, future.result())
                     bar.advance(len(part))
+                    if not probing:
+                        continue
+                    best = sorted(
+                        (k for k in part if rows[k].rsd_percent < threshold and k not in known),
+                        key=lambda k: -rows[k].toi,
+                    )[:PROBES]
+                    for k, result in verified(best, stop=True):
+                        probed.add(k)
+                        tally(k, result)
+                        probing = probing and not rows[k].passed
+                        if stopped:
+                            break
+                    if stopped:
+                        bar.stop(f"{stopped}, while measuring")
+                        for f in futures:
+                            f.cancel()
+                        break
+            measured = [k for k in screened if rows[k].toi is not None]
             order = sorted(
-                (k for k in screened if rows[k].rsd_percent < threshold),
+                (k for k in measured if rows[k].rsd_percent < threshold),
                 key=lambda k: -rows[k].toi,
             )
-            # The budget counts Kapandji tests: a base found to have no home pose costs a
-            # fraction of one and does not spend it.
-            found, spent, done = 0, 0, 0
-            with progress("kapandji", len(order)) as bar:
-                stream = verified(order, stop=True)
-                for k, result in stream:
-                    bar.advance()
-                    done += 1
-                    spent += result["checked"] > 0
-                    if rows[k].passed:
-                        rows[k].kept = True
-                        found += 1
-                    if found >= top or (budget is not None and spent >= budget):
-                        break
-                stream.close()
+            if stopped:
+                # Stopped while measuring: the unmeasured bases could change the answer too.
+                done = 0
+                order = [k for k in order if k not in probed] + [
+                    k for k in screened if rows[k].toi is None
+                ]
+            else:
+                with progress("kapandji", len(order)) as bar:
+                    stream = verified(order, stop=True)
+                    for k, result in stream:
+                        bar.advance()
+                        done += 1
+                        if k not in probed:
+                            tally(k, result)
+                        if rows[k].passed:
+                            rows[k].kept = True
+                            found += 1
+                        if found >= top:
+                            stopped = ""
+                            if done < len(order):
+                                bar.stop(f"{top} bases passed: the best and the ranking are known")
+                            break
+                        if stopped:
+                            if done < len(order):
+                                bar.stop(stopped)
+                            break
+                    stream.close()
+            if done >= len(order):
+                stopped = ""
             if found < top:
                 for k in order[done:]:
                     rows[k].status = "unverified"
@@ -196,5 +279,42 @@ def run_search(
         if store is not None:
             store.close()
     return SearchResult.of(
-        spec, space, rows, began, exact=exact, tol_mm=tol_mm, eps_mm=eps_mm, seed=seed, top=top
+        spec,
+        space,
+        rows,
+        began,
+        exact=exact,
+        tol_mm=tol_mm,
+        eps_mm=eps_mm,
+        seed=seed,
+        top=top,
+        stopped=stopped,
+        failures=_failures(failures, misses),
     )
+
+
+PROBES = 3
+"""With a patience, the best bases of each chunk of TOI measurements verified on the way."""
+
+
+def _failures(counts: dict[str, int], misses: dict[str, list[dict]]) -> list[dict]:
+    """Each target that was a verified base's first failure, most often first: how often,
+    its smallest error, and the geom pairs closest at the failed poses, most often first."""
+    out = []
+    for target in sorted(counts, key=lambda t: -counts[t]):
+        pairs: dict[tuple[str, ...], int] = {}
+        for miss in misses[target]:
+            pair = tuple(miss["closest_pair"])
+            pairs[pair] = pairs.get(pair, 0) + 1
+        out.append(
+            {
+                "target": target,
+                "bases": counts[target],
+                "min_error_mm": min(m["error_mm"] for m in misses[target]),
+                "closest_pairs": [
+                    {"pair": list(p), "bases": n}
+                    for p, n in sorted(pairs.items(), key=lambda item: -item[1])[:3]
+                ],
+            }
+        )
+    return out
