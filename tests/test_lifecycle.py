@@ -93,8 +93,13 @@ def test_sigterm_stops_the_whole_group_and_the_rerun_resumes(tmp_path, space_fil
     began = time.monotonic()
     _, err = process.communicate(timeout=30)
     assert process.returncode == 143
-    one_line(err)
-    assert "interrupted (SIGTERM)" in err
+    # Off a terminal the progress bars print their plain lines, each ending with how it
+    # ended; then the one line of the interruption, and no traceback.
+    *bars, last = err.splitlines()
+    one_line(last + "\n")
+    assert "interrupted (SIGTERM)" in last
+    assert all(" done in " in b or " stopped after " in b or "%" in b for b in bars), err
+    assert "Traceback" not in err
     wait_gone([process.pid, *group(process.pid)], 5.0 - (time.monotonic() - began))
     assert group(process.pid) == []
     assert not (out / "best.json").exists() and not (out / ".mjhand.lock").exists()

@@ -224,7 +224,8 @@ def run_search(
                     if not probing:
                         continue
                     best = sorted(
-                        (k for k in part if rows[k].rsd_percent < threshold and k not in known),
+                        # The journal's bases too (served from it): a rerun probes the same ones.
+                        (k for k in part if rows[k].rsd_percent < threshold),
                         key=lambda k: -rows[k].toi,
                     )[:PROBES]
                     for k, result in verified(best, stop=True):
