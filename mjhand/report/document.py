@@ -68,6 +68,7 @@ img { max-width: 100%; border: 1px solid #ddd; }
 svg.chart text { font: 12px system-ui, sans-serif; fill: #222; }
 details summary { cursor: pointer; color: #555; font-size: 0.85em; }
 table.gestures td { font-size: 0.9em; }
+table.gestures td:nth-child(7) { min-width: 14em; }
 footer { margin-top: 3em; color: #666; font-size: 0.85em; }
 """
 
