@@ -13,6 +13,9 @@ Run: python benchmarks/search.py [exact|medium|workers|full|sample|optimiser ...
 - sample: 300 bases spread over the default space, exact against fast on 2 workers (same
   best, top 10 and statuses?), then the full space on the fast path against the exact
   path scaled by the sample's per-base rate.
+- grain: the TOI on a 190 x 85 mm hand's space, its steps scaled as they are (1.49 mm: the
+  baseline) and rounded up to half-cells of the TOI grid (2 mm): seconds per base on 280
+  bases of each, and the ratio.
 - optimiser: the evaluations differential evolution needs to reach a TOI within 1 % of the
   grid's best (median over 5 seeds), against the grid's candidate count, on the pads test.
 """
@@ -217,6 +220,35 @@ def optimiser(spec, seeds: int = 5) -> None:
     print(f"[optimiser] DE wall time per run: median {statistics.median(times):.1f} s")
 
 
+def grain(spec) -> None:
+    """The TOI's cost per base on an adult hand's space: steps as scaled, then in half-cells."""
+    from mjhand.metrics.opposability import Opposability
+    from mjhand.model.geometry import hand_geometry
+    from mjhand.paper import CHILD_LENGTH_MM
+    from mjhand.placement import hand_length_mm, place_fingers
+    from mjhand.search.space import DEFAULT_SPACE, STEP_GRAIN_MM, load_space
+
+    adult = place_fingers(190.0, 85.0).spec
+    measure = Opposability(hand_geometry(adult))
+    factor = hand_length_mm(adult) / CHILD_LENGTH_MM
+    child = load_space(DEFAULT_SPACE)
+    rates = {}
+    for name, space in (
+        ("as scaled", child.scaled(factor)),
+        ("half-cells", child.scaled(factor, STEP_GRAIN_MM)),
+    ):
+        bases = space.candidates()
+        picked = bases[:: max(1, len(bases) // 280)][:280]
+        began = time.perf_counter()
+        measure.measure_many(picked)
+        rates[name] = (time.perf_counter() - began) / len(picked)
+        print(
+            f"[grain] steps {name} ({space.x_mm.step:.2f} mm): {space.size} bases, "
+            f"{rates[name] * 1e3:.1f} ms a base; the whole space {rates[name] * space.size:.0f} s"
+        )
+    print(f"[grain] per base: {rates['as scaled'] / rates['half-cells']:.1f}x faster in half-cells")
+
+
 def main(parts: list[str]) -> None:
     spec = default_spec()
     table = {
@@ -226,6 +258,7 @@ def main(parts: list[str]) -> None:
         "full": full,
         "sample": sample,
         "optimiser": optimiser,
+        "grain": grain,
     }
     for part in parts or list(table):
         table[part](spec)

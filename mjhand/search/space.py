@@ -17,6 +17,7 @@ import numpy as np
 from mjhand import data as shipped
 from mjhand.config import Reader, read_text
 from mjhand.errors import MjhandError
+from mjhand.metrics.opposability import DEFAULT_CELL_MM
 from mjhand.paper import CHILD_LENGTH_MM
 from mjhand.placement import hand_length_mm
 from mjhand.spec import HandSpec
@@ -58,11 +59,16 @@ class SearchSpace:
     def size(self) -> int:
         return math.prod(len(getattr(self, a).values()) for a in AXES)
 
-    def scaled(self, factor: float) -> SearchSpace:
-        """The lengths (bounds and steps) times ``factor``; theta kept."""
+    def scaled(self, factor: float, grain: float | None = None) -> SearchSpace:
+        """The lengths (bounds and steps) times ``factor``; theta kept. ``grain`` [mm]: each
+        scaled step rounded up to a whole number of grains (so the space has at most as many
+        bases as before)."""
+
+        def step(value: float) -> float:
+            return value if grain is None else max(1, math.ceil(value / grain - 1e-9)) * grain
 
         def scale(i: Interval) -> Interval:
-            return Interval(i.min * factor, i.max * factor, i.step * factor)
+            return Interval(i.min * factor, i.max * factor, step(i.step * factor))
 
         return replace(self, x_mm=scale(self.x_mm), y_mm=scale(self.y_mm), z_mm=scale(self.z_mm))
 
@@ -114,8 +120,17 @@ def load_space(path: str | Path) -> SearchSpace:
     return parse_space(read_text(path, "space", SpaceError), source=str(path))
 
 
+STEP_GRAIN_MM = DEFAULT_CELL_MM / 2.0
+"""A scaled space steps in whole half-cells of the TOI's grid [mm]: the TOI counts cells of
+:data:`~mjhand.metrics.opposability.DEFAULT_CELL_MM`, and bases whose offsets from that grid
+repeat share one swept thumb volume, so a base costs what it costs on the child hand. With
+the child's 1 mm steps scaled as they are (1.58 mm for a 190 mm hand) every base has its own
+offset and the TOI costs about 15 times as much (``benchmarks/search.py``)."""
+
+
 def default_space(spec: HandSpec) -> SearchSpace:
-    """The default space, scaled by the ratio of ``spec``'s hand length to the child hand's."""
+    """The default space, scaled by the ratio of ``spec``'s hand length to the child hand's,
+    its steps in whole :data:`STEP_GRAIN_MM`."""
     space = load_space(DEFAULT_SPACE)
     factor = hand_length_mm(spec) / CHILD_LENGTH_MM
-    return space if abs(factor - 1.0) < 1e-9 else space.scaled(factor)
+    return space if abs(factor - 1.0) < 1e-9 else space.scaled(factor, STEP_GRAIN_MM)

@@ -31,3 +31,19 @@ def test_bad_spaces_exit_2_with_one_line(tmp_path, capsys, text, message):
     assert status == 2
     assert err.count("\n") == 1 and message in err, err
     assert not (tmp_path / "candidates.csv").exists()
+
+
+def test_a_scaled_space_steps_in_half_cells_of_the_toi_grid(adult):
+    """A hand of another length gets the default space scaled, its steps rounded up to whole
+    half-cells of the TOI's grid (so bases share their swept thumb volumes), never more
+    bases than the child's; theta is kept. Mutation checked: ``scaled(factor)`` without the
+    grain gives 1.41 mm steps and fails."""
+    from mjhand.metrics.opposability import DEFAULT_CELL_MM
+
+    space = default_space(adult.spec)
+    for axis in (space.x_mm, space.y_mm, space.z_mm):
+        grains = axis.step / (DEFAULT_CELL_MM / 2.0)
+        assert grains == pytest.approx(round(grains)) and grains >= 1.0
+    assert space.z_mm.min < -12.0  # the range scales with the hand
+    assert space.size <= 40131
+    assert space.theta_deg.step == 5.0
