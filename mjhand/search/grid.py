@@ -218,27 +218,34 @@ def run_search(
                 ThreadPoolExecutor(local_cores()) as threads,
             ):
                 futures = [threads.submit(measure.measure_many, bases[ks]) for ks in parts]
-                for part, future in zip(parts, futures, strict=True):
-                    opposes(part, future.result())
-                    bar.advance(len(part))
-                    if not probing:
-                        continue
-                    best = sorted(
-                        # The journal's bases too (served from it): a rerun probes the same ones.
-                        (k for k in part if rows[k].rsd_percent < threshold),
-                        key=lambda k: -rows[k].toi,
-                    )[:PROBES]
-                    for k, result in verified(best, stop=True):
-                        probed.add(k)
-                        tally(k, result)
-                        probing = probing and not rows[k].passed
+                try:
+                    for part, future in zip(parts, futures, strict=True):
+                        opposes(part, future.result())
+                        bar.advance(len(part))
+                        if not probing:
+                            continue
+                        best = sorted(
+                            # The journal's bases too (served from it): a rerun probes them.
+                            (k for k in part if rows[k].rsd_percent < threshold),
+                            key=lambda k: -rows[k].toi,
+                        )[:PROBES]
+                        for k, result in verified(best, stop=True):
+                            probed.add(k)
+                            tally(k, result)
+                            probing = probing and not rows[k].passed
+                            if stopped:
+                                break
                         if stopped:
+                            bar.stop(f"{stopped}, while measuring")
+                            for f in futures:
+                                f.cancel()
                             break
-                    if stopped:
-                        bar.stop(f"{stopped}, while measuring")
-                        for f in futures:
-                            f.cancel()
-                        break
+                except BaseException:
+                    # Interrupted (a signal, an error): the chunks not started yet are
+                    # dropped, so leaving the pool waits for the running ones only.
+                    for f in futures:
+                        f.cancel()
+                    raise
             measured = [k for k in screened if rows[k].toi is not None]
             order = sorted(
                 (k for k in measured if rows[k].rsd_percent < threshold),
