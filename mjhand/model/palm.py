@@ -1,23 +1,29 @@
-"""The palm's shape: convex prisms, one or two per finger metacarpal, with a first web space.
+"""The palm's shape: convex prisms per finger metacarpal, with a first web space.
 
 The palm is the hand's frame between the wrist (x = 0) and the finger bases. Each finger's
 metacarpal column is a box from the wrist to one proximal radius behind its MCP (so the MCP
 target on the palmar surface stays exposed), spanning in y to halfway to its neighbours and
 in z from the palmar face to the dorsal face.
 
-**The first web space.** The paper's zero pose lays the thumb flat beside the palm, turned
-theta from the fingers (design-method 5a, "Extension"). The palm leaves room for it: every
-point within ``r + clearance`` of the extended thumb's proximal and distal links (r their
-largest radius), or beyond them, is cut away. In the palm plane that region is a quadrant
-in the thumb's own frame, u along the extended thumb and v across it toward the radial
-side: ``u >= u_MCP - w`` and ``v >= -w`` with ``w = r + clearance``; through the whole
-thickness of the palm, since the extended thumb lies inside its z slab. What is left of
-each column is one or two convex prisms (a polygon in the palm plane between the two faces):
-``v <= -w`` (the fingers' side of the thumb, named for the column) and
-``v >= -w, u <= u_MCP - w`` (behind the thumb's MCP: ``_thenar``). A column the cut misses
-stays one box. The metacarpal is the thumb's root link, hinged inside the palm like the
-human thenar eminence; its contacts with the palm are excluded, so it does not shape the
-cut.
+**The first web space** (:func:`web_space`). The paper's zero pose lays the thumb flat beside
+the palm, turned theta from the fingers (design-method 5a, "Extension"); the palm leaves
+room for it, and for the thumb to swing there:
+
+- the **notch**: every point within ``w = r + clearance`` of the extended thumb's proximal
+  and distal links (r their largest radius), or beyond them, is cut away. In the palm plane
+  that is a quadrant in the thumb's own frame, u along the extended thumb and v across it
+  toward the radial side: ``u >= u_MCP - w`` and ``v >= -w``; through the whole thickness
+  of the palm, since the extended thumb lies inside its z slab;
+- the **relief**: where the thumb's links pass as the thumb swings into the notch about its
+  CMC flexion alone (its oblique axis carries them across the neighbouring columns), a
+  larger quadrant about the same axes in which the palmar face rises above their path.
+
+What is left of each column is convex prisms (a polygon in the palm plane between two
+faces): outside the relief, full thickness (named for the column, and ``_thenar`` for the
+part behind the thumb's MCP); between the relief and the notch, the raised pieces
+(``_web0``, ``_web1``). A column the web space misses stays one box. The metacarpal is the
+thumb's root link, hinged inside the palm like the human thenar eminence; its contacts with
+the palm are excluded, so it does not shape the cut.
 
 One shape, used everywhere the palm counts: the MJCF's collision and visual geoms (a box
 where a piece is still a rectangle, else a convex mesh), the mass and inertia (MuJoCo's,
@@ -98,8 +104,7 @@ class PalmPiece:
     @property
     def area(self) -> float:
         """Its area in the palm plane [m^2]."""
-        x, y = self.outline.T
-        return float(0.5 * (x * np.roll(y, -1) - np.roll(x, -1) * y).sum())
+        return _area(self.outline)
 
     @property
     def volume(self) -> float:
@@ -299,6 +304,7 @@ def _clip(polygon: np.ndarray, normal: np.ndarray, offset: float) -> np.ndarray:
 
 
 def _area(polygon: np.ndarray) -> float:
+    """The area of a counter-clockwise polygon (K, 2) (the shoelace formula) [m^2]."""
     x, y = polygon.T
     return float(0.5 * (x * np.roll(y, -1) - np.roll(x, -1) * y).sum())
 
