@@ -110,22 +110,15 @@ def why(hand, missed: list[str]) -> None:
 def replay(hand, kapandji: dict) -> tuple[int, float, float, int]:
     """Every answer of a Kapandji JSON replayed from its joint values in a fresh MjData with
     mj_forward: (answers, largest error and distance differences [mm], verdict mismatches)."""
-    from mjhand.model.contacts import collision_pairs, pair_distances
+    from mjhand.metrics.kapandji_results import replay as replay_answer
+    from mjhand.model.contacts import collision_pairs
 
     model = hand.model
     pairs = collision_pairs(model)
     d_error = d_distance = 0.0
     mismatches = 0
     for row in kapandji["targets"]:
-        q = hand.home()
-        for joint, value in row["joints_deg"].items():
-            q[model.joint(joint).qposadr[0]] = np.radians(value)
-        data = mujoco.MjData(model)
-        data.qpos[:] = q
-        mujoco.mj_forward(model, data)
-        target = target_point(model, f"{row['finger']}_{row['position']}_target")
-        error = np.linalg.norm(data.site("thumb_pulp").xpos - target.position(model, data)) * 1e3
-        deepest = pair_distances(model, data, pairs, 0.05).min() * 1e3
+        _, error, deepest = replay_answer(model, hand.home(), row, pairs)
         d_error = max(d_error, abs(error - row["error_mm"]))
         d_distance = max(d_distance, abs(deepest - row["min_distance_mm"]))
         reached = error <= kapandji["tol_mm"] and deepest >= -kapandji["eps_mm"]

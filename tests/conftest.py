@@ -256,26 +256,17 @@ def assert_replays(hand, row: dict, tol_mm: float, eps_mm: float, pairs) -> np.n
     ``mj_forward``: the pulp-to-target distance and the deepest of ``pairs`` are the
     reported ones, every joint inside its range, the held joints where the description
     holds them, and the verdict follows those figures. Returns the replayed qpos."""
-    from mjhand.metrics.targets import target_point
-    from mjhand.model.contacts import pair_distances
+    from mjhand.metrics.kapandji_results import replay
 
     model = hand.model
-    q = hand.home()
-    for joint, value in row["joints_deg"].items():
-        q[model.joint(joint).qposadr[0]] = np.radians(value)
-    data = mujoco.MjData(model)
-    data.qpos[:] = q
-    mujoco.mj_forward(model, data)
-    target = target_point(model, f"{row['finger']}_{row['position']}_target")
-    error = np.linalg.norm(data.site("thumb_pulp").xpos - target.position(model, data))
-    deepest = pair_distances(model, data, pairs, 0.05).min()
-    assert error * 1e3 == pytest.approx(row["error_mm"], abs=0.01)
-    assert deepest * 1e3 == pytest.approx(row["min_distance_mm"], abs=0.01)
+    q, error, deepest = replay(model, hand.home(), row, pairs)
+    assert error == pytest.approx(row["error_mm"], abs=0.01)
+    assert deepest == pytest.approx(row["min_distance_mm"], abs=0.01)
     lo, hi = model.jnt_range.T
     rounding = np.radians(1e-4)  # the JSON's degrees have 4 decimals
     inside = (q[model.jnt_qposadr] >= lo - rounding) & (q[model.jnt_qposadr] <= hi + rounding)
     assert inside.all()
     for joint, value in hand.description.fixed.items():
         assert np.degrees(q[model.joint(joint).qposadr[0]]) == pytest.approx(value)
-    assert row["reached"] == (error * 1e3 <= tol_mm and deepest * 1e3 >= -eps_mm)
+    assert row["reached"] == (error <= tol_mm and deepest >= -eps_mm)
     return q

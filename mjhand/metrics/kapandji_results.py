@@ -183,3 +183,25 @@ class KapandjiResult:
                 f"clinical Kapandji score {self.kapandji_score}/10; positions: " + ", ".join(cells)
             )
         return "\n".join(lines)
+
+
+def replay(model, home: np.ndarray, row: dict, pairs: list) -> tuple[np.ndarray, float, float]:
+    """One answer of a Kapandji JSON (a ``targets`` row) replayed from its joint values on
+    ``home`` in a fresh ``MjData`` with ``mj_forward``: (its qpos, the pulp-to-target
+    distance [mm], the deepest of ``pairs`` [mm]), for a reader to set beside the reported
+    ``error_mm`` and ``min_distance_mm``."""
+    import mujoco
+
+    from mjhand.metrics.targets import target_point
+    from mjhand.model.contacts import pair_distances
+
+    q = home.copy()
+    for joint, value in row["joints_deg"].items():
+        q[model.joint(joint).qposadr[0]] = np.radians(value)
+    data = mujoco.MjData(model)
+    data.qpos[:] = q
+    mujoco.mj_forward(model, data)
+    target = target_point(model, f"{row['finger']}_{row['position']}_target")
+    error = np.linalg.norm(data.site("thumb_pulp").xpos - target.position(model, data))
+    deepest = pair_distances(model, data, pairs, 0.05).min()
+    return q, float(error) * 1e3, float(deepest) * 1e3
