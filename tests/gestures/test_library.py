@@ -49,6 +49,11 @@ BAD = {
         'touch = [["index_tip", "index_mcp_target"]]',
         "both sites are on the index, which cannot touch itself",
     ),
+    "unknown thumb meaning": (
+        'using = "thumb_pulp"',
+        'using = "thumb_pulp"\nmeaning = "sideways"',
+        "thumb.meaning = 'sideways': accepted: out, folded, up",
+    ),
 }
 
 
@@ -83,6 +88,11 @@ BAD_SEQUENCE = {
         "steps[0].hold_s = 0.0: out of range; accepted: > 0 and <= 60 s",
     ),
     "no steps": (STEPS, "[]", "steps: empty; accepted: at least one step"),
+    "unknown thumb": (
+        "hold_s = 1.0",
+        'hold_s = 1.0, thumb = "raised"',
+        "steps[0].thumb = 'raised': accepted: 'lifted'",
+    ),
 }
 
 
