@@ -142,7 +142,9 @@ class HandGeometry:
     fingertip_plane: float
     """z of the plane where the fully flexed fingertips land (highest of the four) [m]."""
     palm_face: float
-    """z of the palm's palmar face: the fingertip plane plus the clearance [m]."""
+    """z of the palm's palmar face [m]: the clearance above the fingertip plane (curled
+    fingers clear the palm) or above the lowest MCP's palmar surface (every MCP target stands
+    out of the palm), whichever is higher."""
     palm_sites: tuple[Site, ...]
     """``palm_center`` (middle of the palmar face) and ``palm_crease_target`` (the distal
     palmar crease, Kapandji position 10: on the palmar face between the ring and little
@@ -203,7 +205,8 @@ def hand_geometry(spec: HandSpec) -> HandGeometry:
 
     tops = {f.name: _flexed_top(f) for f in spec.fingers}
     plane = max(tops.values())
-    bottom = plane + m_from_mm(spec.palm.clearance_mm)
+    clearance = m_from_mm(spec.palm.clearance_mm)
+    bottom = max(plane, _lowest_mcp_surface(spec)) + clearance
     top = m_from_mm(spec.palm.dorsal_mm)
     pieces = palm_pieces(spec, chains[-1], bottom, top)
     return HandGeometry(
@@ -327,6 +330,13 @@ def _serial_chain(
             )
         )
     return Chain(name, tuple(links))
+
+
+def _lowest_mcp_surface(spec: HandSpec) -> float:
+    """z of the lowest palmar surface of a finger's MCP (its base minus the proximal
+    radius) [m]: the palmar face stays above it, so every MCP target stands out of the palm,
+    even one behind its neighbour's column front (a little finger set back and low)."""
+    return min(m_from_mm(f.base_mm[2] - f.width_mm.proximal / 2.0) for f in spec.fingers)
 
 
 def _flexed_top(finger: FingerSpec) -> float:

@@ -2,13 +2,14 @@
 
 A space gives each of x, y, z [mm] and theta [deg] an interval (min, max, step) and the
 sigma_r threshold a kept base must stay under; its candidates are the grid of every
-combination. :func:`default_space` is mjhand's shipped space, scaled to the hand.
+combination. :func:`default_space` is mjhand's: the palm's thenar region measured on the hand
+itself, by the rules of ``mjhand/data/spaces/default.toml``.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
@@ -18,9 +19,11 @@ from mjhand import data as shipped
 from mjhand.config import Reader, read_text
 from mjhand.errors import MjhandError
 from mjhand.metrics.opposability import DEFAULT_CELL_MM
+from mjhand.model.geometry import hand_geometry
 from mjhand.paper import CHILD_LENGTH_MM
 from mjhand.placement import hand_length_mm
 from mjhand.spec import HandSpec
+from mjhand.units import mm_from_m
 
 DEFAULT_SPACE = shipped.path("spaces", "default")
 AXES = ("x_mm", "y_mm", "z_mm", "theta_deg")
@@ -58,19 +61,6 @@ class SearchSpace:
     @property
     def size(self) -> int:
         return math.prod(len(getattr(self, a).values()) for a in AXES)
-
-    def scaled(self, factor: float, grain: float | None = None) -> SearchSpace:
-        """The lengths (bounds and steps) times ``factor``; theta kept. ``grain`` [mm]: each
-        scaled step rounded up to a whole number of grains (so the space has at most as many
-        bases as before)."""
-
-        def step(value: float) -> float:
-            return value if grain is None else max(1, math.ceil(value / grain - 1e-9)) * grain
-
-        def scale(i: Interval) -> Interval:
-            return Interval(i.min * factor, i.max * factor, step(i.step * factor))
-
-        return replace(self, x_mm=scale(self.x_mm), y_mm=scale(self.y_mm), z_mm=scale(self.z_mm))
 
     def as_dict(self) -> dict:
         out: dict[str, Any] = {a: asdict(getattr(self, a)) for a in AXES}
@@ -121,16 +111,73 @@ def load_space(path: str | Path) -> SearchSpace:
 
 
 STEP_GRAIN_MM = DEFAULT_CELL_MM / 2.0
-"""A scaled space steps in whole half-cells of the TOI's grid [mm]: the TOI counts cells of
-:data:`~mjhand.metrics.opposability.DEFAULT_CELL_MM`, and bases whose offsets from that grid
-repeat share one swept thumb volume, so a base costs what it costs on the child hand. With
-the child's 1 mm steps scaled as they are (1.58 mm for a 190 mm hand) every base has its own
-offset and the TOI costs about 15 times as much (``benchmarks/search.py``)."""
+"""A hand of another length steps in whole half-cells of the TOI's grid [mm]: the TOI counts
+cells of :data:`~mjhand.metrics.opposability.DEFAULT_CELL_MM`, and bases whose offsets from
+that grid repeat share one swept thumb volume, so a base costs what it costs on the child
+hand. With the child's 1 mm steps scaled as they are (1.58 mm for a 190 mm hand) every base
+has its own offset and the TOI costs about 15 times as much (``benchmarks/search.py``)."""
+
+
+@dataclass(frozen=True)
+class SpaceRules:
+    """How :func:`default_space` measures the space on a hand (``spaces/default.toml``):
+    fractions of the middle MCP's x and of the index base's y, the step for a hand of the
+    paper's length, theta and the sigma_r threshold as written."""
+
+    x_fraction: tuple[float, float]
+    y_fraction: tuple[float, float]
+    step_mm: float
+    theta_deg: Interval
+    rsd_threshold_percent: float
+
+
+class _RulesReader(_SpaceReader):
+    def rules(self, data: dict) -> SpaceRules:
+        keys = ("x_fraction", "y_fraction", "step_mm", "theta_deg", "rsd_threshold_percent")
+        self.table(data, "", keys)
+
+        def pair(key: str) -> tuple[float, float]:
+            lo, hi = self.vector(data[key], key, 2, 1.0, "fraction")
+            if lo > hi:
+                raise self.fail(key, f" = {data[key]!r}: min > max; accepted: min <= max")
+            return lo, hi
+
+        return SpaceRules(
+            x_fraction=pair("x_fraction"),
+            y_fraction=pair("y_fraction"),
+            step_mm=self.number(data["step_mm"], "step_mm", 0.0, 50.0, lo_open=True, unit="mm"),
+            theta_deg=self.interval(data["theta_deg"], "theta_deg", 180.0, "deg"),
+            rsd_threshold_percent=self.number(
+                data["rsd_threshold_percent"],
+                "rsd_threshold_percent",
+                0.0,
+                1000.0,
+                lo_open=True,
+                unit="%",
+            ),
+        )
 
 
 def default_space(spec: HandSpec) -> SearchSpace:
-    """The default space, scaled by the ratio of ``spec``'s hand length to the child hand's,
-    its steps in whole :data:`STEP_GRAIN_MM`."""
-    space = load_space(DEFAULT_SPACE)
+    """mjhand's space for ``spec``, measured on the hand (``spaces/default.toml`` says how):
+    x over the proximal part of the palm, y about the index side of the middle finger's
+    axis, z from the fully flexed fingertips' plane up to the finger base plane. The step is
+    the rules' for the paper's hand length, scaled to this hand's and rounded up to whole
+    :data:`STEP_GRAIN_MM`; the bounds lie on the grid (nearest step, z's floor outward)."""
+    reader = _RulesReader(str(DEFAULT_SPACE))
+    rules = reader.rules(reader.loads(read_text(DEFAULT_SPACE, "space", SpaceError)))
     factor = hand_length_mm(spec) / CHILD_LENGTH_MM
-    return space if abs(factor - 1.0) < 1e-9 else space.scaled(factor, STEP_GRAIN_MM)
+    step = rules.step_mm
+    if abs(factor - 1.0) > 1e-9:
+        step = max(1, math.ceil(step * factor / STEP_GRAIN_MM - 1e-9)) * STEP_GRAIN_MM
+    middle = next(f for f in spec.fingers if f.name == "middle").base_mm
+    index = next(f for f in spec.fingers if f.name == "index").base_mm
+    plane = mm_from_m(hand_geometry(spec).fingertip_plane)
+
+    def interval(lo: float, hi: float) -> Interval:
+        return Interval(step * round(lo / step), step * round(hi / step), step)
+
+    x = interval(*(middle[0] * f for f in rules.x_fraction))
+    y = interval(*((index[1] - middle[1]) * f for f in rules.y_fraction))
+    z = Interval(step * math.floor(min(plane, 0.0) / step + 1e-9), 0.0, step)
+    return SearchSpace(x, y, z, rules.theta_deg, rules.rsd_threshold_percent)

@@ -121,7 +121,7 @@ class PalmSpec:
 
     Attributes:
         clearance_mm: gap between the palmar face and the plane where the fully flexed
-            fingertips land [mm].
+            fingertips land, or the lowest MCP's palmar surface where that is higher [mm].
         dorsal_mm: height of the dorsal face above the finger base plane z = 0 [mm].
         web_clearance_mm: how far the palm keeps from the extended thumb's proximal and
             distal links, the first web space (:mod:`mjhand.model.palm`) [mm].

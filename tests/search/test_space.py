@@ -33,17 +33,28 @@ def test_bad_spaces_exit_2_with_one_line(tmp_path, capsys, text, message):
     assert not (tmp_path / "candidates.csv").exists()
 
 
-def test_a_scaled_space_steps_in_half_cells_of_the_toi_grid(adult):
-    """A hand of another length gets the default space scaled, its steps rounded up to whole
-    half-cells of the TOI's grid (so bases share their swept thumb volumes), never more
-    bases than the child's; theta is kept. Mutation checked: ``scaled(factor)`` without the
-    grain gives 1.41 mm steps and fails."""
+def test_the_default_space_is_measured_on_the_hand(adult):
+    """The default space is the thenar region measured on the hand: x over a third of the
+    way to the middle MCP, y about the index side, z from the fingertip plane up to the
+    finger base plane; another length steps in whole half-cells of the TOI's grid (so bases
+    share their swept thumb volumes). Mutation checked: scaling the child's box instead gives
+    a floor of -17.9 mm on a 190 mm hand, above its fingertip plane, and fails."""
     from mjhand.metrics.opposability import DEFAULT_CELL_MM
+    from mjhand.model.geometry import hand_geometry
+    from mjhand.units import mm_from_m
 
-    space = default_space(adult.spec)
+    spec = adult.spec
+    space = default_space(spec)
     for axis in (space.x_mm, space.y_mm, space.z_mm):
         grains = axis.step / (DEFAULT_CELL_MM / 2.0)
         assert grains == pytest.approx(round(grains)) and grains >= 1.0
-    assert space.z_mm.min < -12.0  # the range scales with the hand
-    assert space.size <= 40131
+    step = space.z_mm.step
+    plane = mm_from_m(hand_geometry(spec).fingertip_plane)
+    assert plane - step < space.z_mm.min <= plane and space.z_mm.max == 0.0
+    middle, index = (
+        next(f.base_mm for f in spec.fingers if f.name == n) for n in ("middle", "index")
+    )
+    assert space.x_mm.max == pytest.approx(middle[0] / 3.0, abs=step / 2 + 0.01)
+    assert space.y_mm.max == pytest.approx(0.75 * index[1], abs=step / 2 + 0.01)
+    assert space.y_mm.min == pytest.approx(-index[1] / 3.0, abs=step / 2 + 0.01)
     assert space.theta_deg.step == 5.0
