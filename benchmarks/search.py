@@ -222,21 +222,28 @@ def optimiser(spec, seeds: int = 5) -> None:
 
 def grain(spec) -> None:
     """The TOI's cost per base on an adult hand's space: steps as scaled, then in half-cells."""
+    from dataclasses import replace
+
     from mjhand.metrics.opposability import Opposability
     from mjhand.model.geometry import hand_geometry
     from mjhand.paper import CHILD_LENGTH_MM
     from mjhand.placement import hand_length_mm, place_fingers
-    from mjhand.search.space import DEFAULT_SPACE, STEP_GRAIN_MM, load_space
+    from mjhand.search.space import Interval
 
     adult = place_fingers(190.0, 85.0).spec
     measure = Opposability(hand_geometry(adult))
     factor = hand_length_mm(adult) / CHILD_LENGTH_MM
-    child = load_space(DEFAULT_SPACE)
+    derived = default_space(adult)
+
+    def stepped(step: float):
+        def axis(i: Interval) -> Interval:
+            return Interval(i.min, i.max, step)
+
+        d = derived
+        return replace(d, x_mm=axis(d.x_mm), y_mm=axis(d.y_mm), z_mm=axis(d.z_mm))
+
     rates = {}
-    for name, space in (
-        ("as scaled", child.scaled(factor)),
-        ("half-cells", child.scaled(factor, STEP_GRAIN_MM)),
-    ):
+    for name, space in (("as scaled", stepped(factor)), ("half-cells", derived)):
         bases = space.candidates()
         picked = bases[:: max(1, len(bases) // 280)][:280]
         began = time.perf_counter()

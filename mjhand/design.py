@@ -73,7 +73,7 @@ STAGES = (
 @dataclass
 class DesignOptions:
     space: SearchSpace | None = None
-    """The thumb-base search space (default: mjhand's, scaled to the hand length)."""
+    """The thumb-base search space (default: mjhand's, measured on the hand)."""
     budget: int | None = DEFAULT_BUDGET
     patience: int | None = DEFAULT_PATIENCE
     workers: int | None = None
