@@ -20,10 +20,13 @@ from mjhand.metrics.ik import ContactIK, IKSettings, palm_bodies
 from mjhand.model.contacts import DistanceProbe, pair_distances
 from mjhand.model.stability import unstable_reason
 from mjhand.names import FINGERS
-from mjhand.units import deg_from_rad, rad_from_deg
+from mjhand.units import deg_from_rad, mm_from_m, rad_from_deg
 
-FAR_MM = 30.0
-"""A site ``far_from_palm`` is at least this far from every palm geom [mm]."""
+FAR_FRACTION = 0.5
+"""A site ``far_from_palm`` is at least this fraction of its chain's reach from every palm
+geom: the straight length from the chain's MCP to the site (a finger's whole length, the
+thumb's two phalanges), so the rule holds for a hand of any size. The child hand: the hooked
+index of Chinese 9 keeps its tip 37.7 mm off the palm against 30.2 mm needed."""
 NEAR_MM = 8.0
 """A site ``near_palm`` is at most this far from the nearest palm geom [mm]."""
 THUMB_GRID_DEG = 10.0
@@ -248,10 +251,11 @@ class GestureSolver:
             for site in (*gesture.far_from_palm, *gesture.near_palm)
         }
         for site in gesture.far_from_palm:
-            if palm_distance[site] < FAR_MM:
+            far = FAR_FRACTION * self._reach_mm(site)
+            if palm_distance[site] < far:
                 failures.append(
                     f"far_from_palm: {site} is {palm_distance[site]:.1f} mm from the palm "
-                    f"(needs >= {FAR_MM:g})"
+                    f"(needs >= {far:.1f}: {FAR_FRACTION:g} of its reach)"
                 )
         for site in gesture.near_palm:
             if palm_distance[site] > NEAR_MM:
@@ -286,6 +290,16 @@ class GestureSolver:
             "touch_mm": touch,
             "meaning": {"thumb": gesture.thumb_meaning, **meaning},
         }
+
+    def _reach_mm(self, site: str) -> float:
+        """The straight distance [mm] from the MCP of the site's chain (``index_tip``: the
+        index; ``thumb_pulp``: the thumb) to the site, every joint at zero."""
+        m = self.model
+        data = mujoco.MjData(m)
+        mujoco.mj_kinematics(m, data)
+        chain = site.split("_")[0]
+        anchor = data.xanchor[m.joint(f"{chain}_mcp").id]
+        return mm_from_m(float(np.linalg.norm(data.site(site).xpos - anchor)))
 
     def _palm_distance(self, data: mujoco.MjData, site: str) -> float:
         """Distance [mm] from a site to the nearest palm collision geom."""
