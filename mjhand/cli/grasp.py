@@ -98,7 +98,8 @@ def _run_hand(args: argparse.Namespace) -> int:
     """The scenarios on a described hand, through its own actuators; with ``--renders``,
     each one's still (PNG) beside its result."""
     from mjhand.grasp import check_grasp
-    from mjhand.grasp.described import SOLVED, position_actuators
+    from mjhand.grasp.described import position_actuators
+    from mjhand.grasp.power import solved_names
     from mjhand.hand import prepared
 
     if args.thumb_base is not None:
@@ -107,7 +108,7 @@ def _run_hand(args: argparse.Namespace) -> int:
         )
     hand = prepared(args.hand)
     position_actuators(hand)
-    names = list(SOLVED) if args.all or not args.names else args.names
+    names = solved_names() if args.all or not args.names else args.names
     results = []
     for name in names:
         image = None if args.renders is None else args.renders / f"{name}.png"

@@ -1,4 +1,4 @@
-"""The can and the phone on a described hand: a grasp solved from the hand's own geometry.
+"""The power grasps on a described hand: a grasp solved from the hand's own geometry.
 
 A described hand (:class:`~mjhand.hand.PreparedHand`, any MuJoCo hand under mjhand's names)
 has its own actuators, not mjhand's seven. :func:`build_described_scene` puts its compiled
@@ -9,29 +9,11 @@ its own position actuators (:func:`position_actuators`: one on each joint it mov
 without them, MyoHand's muscles, is refused in one line), its fixed joints held at their
 values, its couplings (:func:`mjhand.metrics.ik.joint_couplings`) applied to the targets.
 
-Nothing is typed for one hand (:func:`plan_grasp`). Measured on the hand at home, in its
-hand frame (body ``palm``): the fingers' MCPs and tips and the palmar surfaces of the palm
-and of the fingers. The object's size is its collision geom's.
-
-- ``can`` (a power wrap, the can's axis across the palm): the can just clear of the palm
-  (:data:`GAP`), its centre half a radius beyond the MCPs' mean (the fingers' proximal
-  phalanges over it, as on the child hand), centred on the MCPs across the palm; the
-  fingers open, then closed to their upper limits (the can stops them); the thumb's pulp on
-  the can's near, palmar side (within :data:`SECTOR_DEG` of the direction toward the wrist
-  and the palm's front).
-- ``phone`` (the reading hold): its back :data:`GAP` from the straight fingers' palmar
-  surfaces, centred on the fingers between their MCPs and tips; the fingers straight; the
-  thumb's pulp on the screen, :data:`INSET` inside its edges.
-
-The thumb's pose is solved on a grid of its mapped joints (:data:`GRID_DEG`, then
-:data:`FINE_DEG` about the best): the close pose puts the pulp :data:`PRESS` inside the
-object's surface (the position actuators press toward it; the object stops them), its
-surface normal within :data:`PAD_CONE_DEG` of facing the object; the preshape puts it
-:data:`CLEAR` outside, the thumb's capsules clear of the object and of the hand, nearest
-the close pose in joint space (within half :data:`CLEAR`). A pose the thumb cannot take
-(the close within :data:`REACH_TOL`) is a grasp the hand cannot make:
-:class:`~mjhand.grasp.pads.PinchError`, a failed grasp with its reason
-(:func:`mjhand.grasp.check.check_grasp`).
+Nothing is typed for one hand: the power grasps (``[power]`` in the scenario: the can, the
+phone) are solved on it from its own geometry by the planner mjhand's own hands use
+(:func:`mjhand.grasp.power.plan_grasp`; its docstring says what is measured and how). A grasp
+the hand cannot make is a :class:`~mjhand.grasp.pads.PinchError`, a failed grasp with its
+reason (:func:`mjhand.grasp.check.check_grasp`).
 """
 
 from __future__ import annotations
@@ -39,14 +21,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from mjhand.grasp.described_plan import (
-    PREFIX,
-    Plan,
-    chain_of_body,
-    hand_frame_of,
-    plan_grasp,
-    position_actuators,
-)
+from mjhand.grasp.power import Plan, chain_of_body, hand_frame_of, plan_grasp
 from mjhand.grasp.scenario import GraspError, Scenario
 from mjhand.grasp.scene import (
     HAND_SOLREF,
@@ -57,7 +32,56 @@ from mjhand.grasp.scene import (
     compose_arena,
 )
 from mjhand.hand import PreparedHand
+from mjhand.metrics.ik import joint_couplings
 from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, PULP
+
+PREFIX = "hand/"
+"""The prefix the described hand's names take in the grasp arena."""
+
+
+def _kind(model: mujoco.MjModel, a: int) -> str:
+    gain = mujoco.mjtGain(int(model.actuator_gaintype[a])).name[len("mjGAIN_") :].lower()
+    trn = mujoco.mjtTrn(int(model.actuator_trntype[a])).name[len("mjTRN_") :].lower()
+    return f"{gain} on a {trn}"
+
+
+def _is_position(model: mujoco.MjModel, a: int) -> bool:
+    kp = model.actuator_gainprm[a, 0]
+    return (
+        model.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_JOINT
+        and model.actuator_gaintype[a] == mujoco.mjtGain.mjGAIN_FIXED
+        and model.actuator_biastype[a] == mujoco.mjtBias.mjBIAS_AFFINE
+        and kp > 0
+        and abs(model.actuator_biasprm[a, 1] + kp) <= 1e-9 * kp
+        and model.actuator_biasprm[a, 0] == 0
+    )
+
+
+def position_actuators(hand: PreparedHand) -> dict[int, int]:
+    """Joint id -> the position actuator that drives it, for every hinge that has one.
+
+    Raises:
+        GraspError: a joint of mjhand's chains has none (one line, naming the joint and what
+            the hand's actuators are instead).
+    """
+    model = hand.model
+    driven = {int(model.actuator_trnid[a, 0]): a for a in range(model.nu) if _is_position(model, a)}
+    # A joint that follows another by a coupling (an equality) needs no actuator of its own.
+    followers = {f for f, _, _ in joint_couplings(model)}
+    for chain in CHAIN_JOINTS.values():
+        for name in chain:
+            j = model.joint(name).id
+            if j not in driven and model.jnt_qposadr[j] not in followers:
+                kinds: dict[str, int] = {}
+                for a in range(model.nu):
+                    kinds[_kind(model, a)] = kinds.get(_kind(model, a), 0) + 1
+                have = ", ".join(f"{n} {k}" for k, n in kinds.items()) or "none"
+                raise GraspError(
+                    f"hand {hand.name!r}: joint {name!r} has no position actuator (its "
+                    f"actuators: {have}); accepted: a hand with a position actuator on "
+                    "each joint of its fingers and thumb"
+                )
+    return driven
 
 
 def _quat(R: np.ndarray) -> np.ndarray:
@@ -78,7 +102,7 @@ def build_described_scene(
     driven = position_actuators(hand)
     if hand.spec is None:
         raise GraspError(f"hand {hand.name!r}: accepted: a hand from mjhand.hand.prepare")
-    plan = plan_grasp(hand, scenario)
+    plan = plan_grasp(hand.model, hand.home(), scenario)
     s = plan.scenario
     model = hand.model
 

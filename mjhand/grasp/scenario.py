@@ -28,6 +28,12 @@ CHAINS = ("index", "middle", "ring", "little", "thumb", "palm")
 """Per-finger force report: the hand's bodies grouped by the chain they belong to."""
 
 
+GRASPS = ("wrap", "flat")
+"""The power grasps solved on each hand (``[power] grasp``, :mod:`mjhand.grasp.power`): a
+cylinder wrapped by the fingers against the palm, the thumb opposite; a flat object held
+against the straight fingers by the thumb's pad."""
+
+
 class GraspError(MjhandError):
     """A grasp scenario or a grasp check was asked for with bad values."""
 
@@ -59,6 +65,9 @@ class Scenario:
         design_goal: the hand is designed to make this grasp (``design_goal = true``): the
             grasps check of ``mjhand design`` needs it to pass; the others are the
             repertoire, reported whatever their outcome.
+        power: a power grasp solved on each hand (``[power] grasp``, one of
+            :data:`GRASPS`); until :func:`~mjhand.grasp.power.resolve_power`,
+            ``p_hand_object`` is ``None`` and ``preshape`` and ``close`` are empty.
         pinch: a pad-to-pad pinch solved on each hand (``[pinch]``); until
             :func:`~mjhand.grasp.scene.resolve_pinch`, ``p_hand_object`` is ``None`` and
             ``preshape`` and ``close`` hold only the actuators that do not move the pads.
@@ -82,6 +91,7 @@ class Scenario:
     forbidden: tuple[str, ...] = ()
     pinch: PinchPlan | None = None
     design_goal: bool = False
+    power: str | None = None
 
 
 @dataclass(frozen=True)
@@ -130,11 +140,12 @@ class ScenarioReader(Reader):
         """The scenario of the parsed TOML ``data``."""
         name = self.source
         keys = ("name", "description", "object", "support", "hand", "approach")
-        optional = ("view", "contacts", "pinch", "design_goal", "object_pose")
+        optional = ("view", "contacts", "pinch", "design_goal", "object_pose", "power")
+        power = self.power(data["power"]) if "power" in data else None
         self.table(
             {k: v for k, v in data.items() if k not in optional},
             "scenario",
-            (*keys, "preshape", "close"),
+            (*keys, "close") if power else (*keys, "preshape", "close"),
         )
         view = None
         if "view" in data:
@@ -159,7 +170,9 @@ class ScenarioReader(Reader):
         plan, moved = None, ()
         if "pinch" in data:
             plan, moved = self.pinch(data["pinch"], data["object"])
-        rest = tuple(a for a in ACTUATOR_NAMES if a not in moved)
+        rest = () if power else tuple(a for a in ACTUATOR_NAMES if a not in moved)
+        if power and plan:
+            raise self.fail("power", ": accepted: [power] or [pinch], not both")
         # A tripod solves the pen's whole pose (its axis along the pads): no [object_pose].
         # A sphere pinch solves the centre: the axes only. Otherwise: the centre and the axes.
         solved = plan is not None and len(plan.pads) == 3
@@ -171,7 +184,7 @@ class ScenarioReader(Reader):
             )
         if not solved and "object_pose" not in data:
             raise self.fail("object_pose", ": missing; required: the object's pose")
-        pose_keys = ("xaxis", "zaxis") if plan else ("pos_mm", "xaxis", "zaxis")
+        pose_keys = ("xaxis", "zaxis") if plan or power else ("pos_mm", "xaxis", "zaxis")
         pose = None if solved else self.table(data["object_pose"], "object_pose", pose_keys)
         approach = self.table(data["approach"], "approach", ("start_offset_mm", "duration_s"))
         close = data["close"]
@@ -188,7 +201,9 @@ class ScenarioReader(Reader):
                 "hand",
                 other_is_y=True,
             ),
-            p_hand_object=None if plan else self.position(pose["pos_mm"], "object_pose.pos_mm"),
+            p_hand_object=None
+            if plan or power
+            else self.position(pose["pos_mm"], "object_pose.pos_mm"),
             R_hand_object=None
             if solved
             else self.frame(
@@ -199,7 +214,7 @@ class ScenarioReader(Reader):
             ),
             start_offset=self.position(approach["start_offset_mm"], "approach.start_offset_mm"),
             approach_time=self.seconds(approach["duration_s"], "approach.duration_s", 0.0),
-            preshape=self.targets(data["preshape"], "preshape", names=rest),
+            preshape={} if power else self.targets(data["preshape"], "preshape", names=rest),
             close=self.targets(close, "close", ("duration_s", "squeeze_s"), names=rest),
             close_time=self.seconds(close["duration_s"], "close.duration_s", 0.01),
             squeeze_time=self.seconds(close["squeeze_s"], "close.squeeze_s", 0.0),
@@ -208,7 +223,15 @@ class ScenarioReader(Reader):
             forbidden=forbidden,
             pinch=plan,
             design_goal=goal,
+            power=power,
         )
+
+    def power(self, value: Any) -> str:
+        """``[power]``: the power grasp solved on each hand, one of :data:`GRASPS`."""
+        grasp = self.table(value, "power", ("grasp",))["grasp"]
+        if grasp not in GRASPS:
+            raise self.fail("power.grasp", f" = {grasp!r}: accepted: {', '.join(GRASPS)}")
+        return grasp
 
     def contacts(self, value: Any) -> tuple[tuple[str, ...], tuple[str, ...]]:
         """``[contacts]``: the chains required and the chains forbidden, two disjoint lists."""

@@ -4,7 +4,8 @@
 attached to a free body welded to a mocap body (the robot's wrist), the object gets a free
 joint, and a pedestal under the object (``support = "table"``) or a weld to the world that
 is released once the hand has closed (``support = "fixture"``) holds it at first. A
-scenario with a ``[pinch]`` is first made concrete on the hand (:func:`resolve_pinch`).
+scenario with a ``[pinch]`` is first made concrete on the hand (:func:`resolve_pinch`), one
+with a ``[power]`` grasp too (:func:`mjhand.grasp.power.resolve_power`).
 :class:`Scene` is the compiled model and the ids the protocol needs.
 """
 
@@ -20,6 +21,7 @@ from dm_control import mjcf
 from mjhand.grasp.objects import object_extent, object_xml
 from mjhand.grasp.pads import Pinch
 from mjhand.grasp.pinch import solve_pinch
+from mjhand.grasp.power import resolve_power
 from mjhand.grasp.scenario import Scenario
 from mjhand.grasp.timeline import LIFT_HEIGHT
 from mjhand.hand import PreparedHand
@@ -128,7 +130,7 @@ def build_scene(
             the larger of two), overriding :data:`PAD_FRICTION` and the objects' values.
         with_object: ``False`` leaves the object out (a negative control).
     """
-    s, pinch = resolve_pinch(scenario, hand.geometry)
+    s, pinch = resolve_pinch(resolve_power(scenario, hand), hand.geometry)
 
     def attach_hand(arena: mjcf.RootElement, p_world_start: np.ndarray, xyaxes) -> None:
         hand_root = mjcf.from_xml_string(hand.hand_xml, escape_separators=True)

@@ -8,6 +8,7 @@ import mujoco
 import pytest
 
 from mjhand.grasp import quality
+from mjhand.grasp.power import resolve_power
 from mjhand.grasp.protocol import simulate
 from mjhand.grasp.scenario import load_scenario
 from mjhand.grasp.scene import build_scene
@@ -22,7 +23,7 @@ def test_a_thumb_left_flat_is_seen(hand):
     """The thumb report is not a constant: with the thumb left flat beside the palm (its
     targets 0 on the approach and the close), the can gets no force from it and the
     fingers alone push it away."""
-    s = load_scenario("can")
+    s = resolve_power(load_scenario("can"), hand)
     thumb = ("thumb_abd", "thumb_flex", "thumb_curl")
     preshape = {a: (0.0 if a in thumb else v) for a, v in s.preshape.items()}
     close = {a: (0.0 if a in thumb else v) for a, v in s.close.items()}

@@ -128,3 +128,28 @@ def test_a_sphere_pinch_still_needs_its_object_axes():
     with pytest.raises(GraspError, match="object_pose: missing") as info:
         parse_scenario(data, "table_tennis_ball")
     assert "\n" not in str(info.value)
+
+
+@pytest.mark.parametrize(
+    "changes, match",
+    [
+        ({"power.grasp": "pinch"}, r"power.grasp = 'pinch': accepted: wrap, flat"),
+        ({"object_pose.pos_mm": [72.0, -6.0, -45.0]}, "object_pose.pos_mm: unknown key"),
+        ({"close.index": 90.0}, "close.index: unknown key"),
+        ({"preshape": {"index": 0.0}}, "preshape: unknown key"),
+    ],
+)
+def test_a_power_grasp_types_no_pose_for_one_hand(changes, match):
+    """A ``[power]`` scenario (the can) is solved on each hand: an object position or an
+    actuator target in it is refused in one line, as is a grasp the planner does not know."""
+    data = tomllib.loads(shipped.path("grasps", "can").read_text())
+    for path, value in changes.items():
+        table, _, key = path.partition(".")
+        if key:
+            data[table][key] = value
+        else:
+            data[table] = value
+    with pytest.raises(GraspError, match=match) as info:
+        parse_scenario(data, "can")
+    assert "\n" not in str(info.value)
+    assert load_scenario("can").power == "wrap" and load_scenario("phone").power == "flat"

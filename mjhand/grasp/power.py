@@ -1,8 +1,37 @@
-"""The grasp plan of a described hand: where the can or the phone sits, and the preshape
-and closing pose of its fingers and thumb, from the hand's own geometry.
+"""The power grasps solved on any hand from its own geometry: where the object sits, and the
+preshape and closing pose of its fingers and thumb.
 
-:func:`plan_grasp` measures the hand at home (:mod:`mjhand.grasp.described`'s docstring says
-what, for each object); :func:`position_actuators` finds the actuators that drive it.
+One planner serves mjhand's own hands (:func:`resolve_power`, the scene's actuator targets)
+and the described ones (:mod:`mjhand.grasp.described`): :func:`plan_grasp` reads a compiled
+hand under mjhand's names (joints, bodies, sites; the hand frame is body ``palm``) at its
+``home`` pose. A scenario says which grasp it is (``[power] grasp``, :data:`GRASPS`); the
+rest is measured on the hand, in its hand frame: the fingers' MCPs and tips and the palmar
+surfaces of the palm and of the fingers. The object's size is its collision geom's.
+
+- ``wrap`` (the can: a cylinder, its axis across the palm): the object just clear of the
+  palm (:data:`GAP`), its centre half a radius beyond the MCPs' mean (the fingers' proximal
+  phalanges over it), centred on the MCPs across the palm; the fingers open, then closed to
+  their upper limits (the object stops them); the thumb's pulp on the object's near, palmar
+  side (within :data:`SECTOR_DEG` of the direction toward the wrist and the palm's front),
+  opposite the fingers (between the index's and the little finger's MCP along the axis).
+- ``flat`` (the phone's reading hold: a box): its back :data:`GAP` from the straight
+  fingers' palmar surfaces, centred on the fingers between their MCPs and tips; the fingers
+  straight; the thumb's pulp on the screen, :data:`INSET` inside its edges and opposite the
+  fingers (between the index's and the little finger's MCP).
+
+The thumb's pose is solved on a grid of its joints (:data:`GRID_DEG`, then :data:`FINE_DEG`
+about the best), a follower set by its coupling: the close pose puts the pulp :data:`PRESS`
+inside the object's surface, its surface normal within :data:`PAD_CONE_DEG` of facing the
+object, the thumb clear of the rest of the hand; the preshape puts it :data:`CLEAR` outside,
+the thumb's capsules clear of the object and of the hand, nearest the close pose in joint
+space (within half :data:`CLEAR`; facing the object if the thumb can, else in any
+orientation: a short thumb stands beside a large can as a post). The closing command then
+goes on past the close pose, along the way from the preshape, by the error at which the
+thumb's position actuators reach their force limit (:func:`press_angle`): the object stops
+the thumb and it presses with its full force, whatever the hand's size. A pose the thumb
+cannot take (the close within :data:`REACH_TOL`) is a grasp the hand cannot make:
+:class:`~mjhand.grasp.pads.PinchError`, a failed grasp with its reason
+(:func:`mjhand.grasp.check.check_grasp`).
 """
 
 from __future__ import annotations
@@ -15,21 +44,19 @@ import numpy as np
 
 from mjhand.grasp.objects import object_xml
 from mjhand.grasp.pads import PinchError
-from mjhand.grasp.scenario import GraspError, Scenario
-from mjhand.hand import PreparedHand
+from mjhand.grasp.scenario import GRASPS, Scenario, load_scenario, scenario_names
 from mjhand.metrics.ik import joint_couplings
+from mjhand.model import HandModel
 from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, FINGER_JOINTS, FINGERS, PULP
 from mjhand.units import mm_from_m
 
-SOLVED = ("can", "phone")
-"""The scenarios whose grasp :func:`plan_grasp` solves on a described hand."""
 GAP = 0.002
-"""Between the object and the palm (the can) or the straight fingers (the phone) [m]."""
+"""Between the object and the palm (a wrap) or the straight fingers (a flat hold) [m]."""
 CLEAR = 0.012
 """The thumb's pulp outside the object's surface in the preshape [m]."""
 PRESS = 0.015
-"""The thumb's pulp target inside the object's surface in the close pose [m]: the error the
-position actuators press with once the object stops the thumb."""
+"""The thumb's pulp target inside the object's surface in the close pose [m]; the command
+goes on past it by :func:`press_angle`."""
 INSET = 0.010
 """The thumb's pulp at least this far inside the phone's edges and the can's ends [m]."""
 SECTOR_DEG = 45.0
@@ -42,63 +69,22 @@ GRID_DEG = 7.5
 FINE_DEG = 2.5
 LINK_CLEARANCE = 0.002
 """The thumb's capsules this clear of the object in the preshape [m]."""
-PREFIX = "hand/"
-"""The prefix the described hand's names take in the grasp arena."""
+PRESHAPE_TOL = CLEAR
+"""The preshape's pulp within this of its goal [m] (:data:`CLEAR` off the object): the
+nearest pose clear of the object all along the approach."""
+APPROACH_SAMPLES = 13
+"""Points of the approach at which the preshape must be clear of the object."""
 
 
 @dataclass(frozen=True)
 class Plan:
-    """A grasp made concrete on a described hand: the scenario with the object's pose, and
-    the hand's preshape and close poses (qpos of the hand's own model)."""
+    """A grasp made concrete on a hand: the scenario with the object's pose, and the hand's
+    preshape and close poses (qpos of the hand's own model; the close pose is the closing
+    command, past where the object stops the thumb)."""
 
     scenario: Scenario
     preshape: np.ndarray
     close: np.ndarray
-
-
-def _kind(model: mujoco.MjModel, a: int) -> str:
-    gain = mujoco.mjtGain(int(model.actuator_gaintype[a])).name[len("mjGAIN_") :].lower()
-    trn = mujoco.mjtTrn(int(model.actuator_trntype[a])).name[len("mjTRN_") :].lower()
-    return f"{gain} on a {trn}"
-
-
-def _is_position(model: mujoco.MjModel, a: int) -> bool:
-    kp = model.actuator_gainprm[a, 0]
-    return (
-        model.actuator_trntype[a] == mujoco.mjtTrn.mjTRN_JOINT
-        and model.actuator_gaintype[a] == mujoco.mjtGain.mjGAIN_FIXED
-        and model.actuator_biastype[a] == mujoco.mjtBias.mjBIAS_AFFINE
-        and kp > 0
-        and abs(model.actuator_biasprm[a, 1] + kp) <= 1e-9 * kp
-        and model.actuator_biasprm[a, 0] == 0
-    )
-
-
-def position_actuators(hand: PreparedHand) -> dict[int, int]:
-    """Joint id -> the position actuator that drives it, for every hinge that has one.
-
-    Raises:
-        GraspError: a joint of mjhand's chains has none (one line, naming the joint and what
-            the hand's actuators are instead).
-    """
-    model = hand.model
-    driven = {int(model.actuator_trnid[a, 0]): a for a in range(model.nu) if _is_position(model, a)}
-    # A joint that follows another by a coupling (an equality) needs no actuator of its own.
-    followers = {f for f, _, _ in joint_couplings(model)}
-    for chain in CHAIN_JOINTS.values():
-        for name in chain:
-            j = model.joint(name).id
-            if j not in driven and model.jnt_qposadr[j] not in followers:
-                kinds: dict[str, int] = {}
-                for a in range(model.nu):
-                    kinds[_kind(model, a)] = kinds.get(_kind(model, a), 0) + 1
-                have = ", ".join(f"{n} {k}" for k, n in kinds.items()) or "none"
-                raise GraspError(
-                    f"hand {hand.name!r}: joint {name!r} has no position actuator (its "
-                    f"actuators: {have}); accepted: a hand with a position actuator on "
-                    "each joint of its fingers and thumb"
-                )
-    return driven
 
 
 def hand_frame_of(data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
@@ -132,13 +118,16 @@ def _object_shape(name: str) -> tuple[int, np.ndarray]:
 class _Thumb:
     """The thumb's pulp and its surface normal in the hand frame over a grid of its joints."""
 
-    def __init__(self, hand: PreparedHand, q: np.ndarray):
-        self.model = model = hand.model
+    def __init__(self, model: mujoco.MjModel, q: np.ndarray):
+        self.model = model
         self.data = mujoco.MjData(model)
         self.q = q.copy()
-        self.joints = [model.joint(j).id for j in CHAIN_JOINTS["thumb"]]
-        self.adr = model.jnt_qposadr[self.joints]
         self.couplings = joint_couplings(model)
+        followers = {f for f, _, _ in self.couplings}
+        # The joints a coupling sets need no axis of the grid.
+        joints = [model.joint(j).id for j in CHAIN_JOINTS["thumb"]]
+        self.joints = [j for j in joints if model.jnt_qposadr[j] not in followers]
+        self.adr = model.jnt_qposadr[self.joints]
         site = model.site(PULP)
         self.site, self.body = site.id, int(model.site_bodyid[site.id])
         # The pulp's outward normal, in the distal body: from the nearest point of the
@@ -186,15 +175,16 @@ class _Thumb:
                 axes.append(np.linspace(lo, hi, max(2, round((hi - lo) / step) + 1)))
             else:
                 axes.append(np.clip(around[i] + step * np.arange(-3, 4), lo, hi))
-        return np.unique(np.stack(np.meshgrid(*axes, indexing="ij"), -1).reshape(-1, 4), axis=0)
+        grid = np.stack(np.meshgrid(*axes, indexing="ij"), -1)
+        return np.unique(grid.reshape(-1, len(axes)), axis=0)
 
 
-def _goal_cylinder(pulp, c, axis, u, radius, half):
+def _goal_cylinder(pulp, c, axis, u, radius, span):
     """The nearest goal point of each pulp on the can's near sector (radius ``radius`` from
-    the axis), and the direction into the can there."""
+    the axis, ``span`` its (lo, hi) along the axis), and the direction into the can there."""
     w = np.cross(axis, u)
     rel = pulp - c
-    t = np.clip(rel @ axis, -half, half)
+    t = np.clip(rel @ axis, *span)
     phi = np.arctan2(rel @ w, rel @ u)
     phi = np.clip(phi, -math.radians(SECTOR_DEG), math.radians(SECTOR_DEG))
     radial = np.cos(phi)[:, None] * u + np.sin(phi)[:, None] * w
@@ -203,16 +193,17 @@ def _goal_cylinder(pulp, c, axis, u, radius, half):
 
 def _goal_plane(pulp, c, n, ex, ey, ax, ay, offset):
     rel = pulp - c
-    a = np.clip(rel @ ex, -ax, ax)
-    b = np.clip(rel @ ey, -ay, ay)
+    a = np.clip(rel @ ex, *ax)
+    b = np.clip(rel @ ey, *ay)
     goal = c + offset * n + a[:, None] * ex + b[:, None] * ey
     return goal, np.broadcast_to(-n, goal.shape)
 
 
-def _solve(thumb: _Thumb, goal, weight=None, accept=None) -> tuple[np.ndarray, float]:
-    """The grid pose whose pulp is nearest its goal with the pulp facing the object (plus
-    ``weight(angles)``), refined once on the fine grid; (angles, distance to goal [m])."""
-    cone = math.cos(math.radians(PAD_CONE_DEG))
+def _solve(thumb: _Thumb, goal, weight=None, accept=None, cone_deg=PAD_CONE_DEG):
+    """The grid pose whose pulp is nearest its goal with the pulp facing the object within
+    ``cone_deg`` (plus ``weight(angles)``), refined once on the fine grid; (angles, distance
+    to goal [m])."""
+    cone = math.cos(math.radians(cone_deg))
     best = None
     for step, around in ((GRID_DEG, None), (FINE_DEG, "best")):
         grid = thumb.grid(step, None if around is None else best)
@@ -235,18 +226,17 @@ def _solve(thumb: _Thumb, goal, weight=None, accept=None) -> tuple[np.ndarray, f
     return best, found
 
 
-def plan_grasp(hand: PreparedHand, scenario: Scenario) -> Plan:
-    """The scenario (``can`` or ``phone``) made concrete on ``hand`` from its geometry;
-    see the module docstring. Raises :class:`~mjhand.grasp.pads.PinchError` when the hand
-    cannot make it."""
+def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> Plan:
+    """The power grasp ``scenario`` (its ``[power]``) made concrete on the hand ``model`` at
+    its ``home`` qpos, from its geometry; see the module docstring. Raises
+    :class:`~mjhand.grasp.pads.PinchError` when the hand cannot make it."""
     s = scenario
-    if s.name not in SOLVED:
+    if s.power not in GRASPS:
         raise PinchError(
             f"scenario {s.name!r} is solved on mjhand's own hands only; on a described hand: "
-            f"{', '.join(SOLVED)}"
+            f"the power grasps ({', '.join(GRASPS)})"
         )
-    model = hand.model
-    home = hand.home()
+    wrap = s.power == "wrap"
     data = mujoco.MjData(model)
     data.qpos[:] = home
     mujoco.mj_forward(model, data)
@@ -272,7 +262,7 @@ def plan_grasp(hand: PreparedHand, scenario: Scenario) -> Plan:
             finger_z.append(z)
     _, size = _object_shape(s.object)
     R_ho = s.R_hand_object
-    if s.name == "can":
+    if wrap:
         radius, half = float(size[0]), float(size[1])
         centre = np.array(
             [mcp[:, 0].mean() + radius / 2, mcp[:, 1].mean(), min(palm_z) - GAP - radius]
@@ -285,26 +275,26 @@ def plan_grasp(hand: PreparedHand, scenario: Scenario) -> Plan:
         centre[2] -= GAP + thickness
     concrete = replace(s, p_hand_object=centre)
 
-    # The fingers: open for the approach; closed to their upper limits (the can) or kept
-    # straight (the phone); the fixed joints at home.
+    # The fingers: open for the approach; closed to their upper limits (a wrap) or kept
+    # straight (a flat hold); the fixed joints at home.
     q_open, q_shut = home.copy(), home.copy()
     for f in FINGERS:
         for j in FINGER_JOINTS:
             jid = model.joint(f"{f}_{j}").id
             lo, hi = model.jnt_range[jid]
             q_open[model.jnt_qposadr[jid]] = np.clip(0.0, lo, hi)
-            q_shut[model.jnt_qposadr[jid]] = hi if s.name == "can" else np.clip(0.0, lo, hi)
+            q_shut[model.jnt_qposadr[jid]] = hi if wrap else np.clip(0.0, lo, hi)
 
-    thumb = _Thumb(hand, q_open)
-    if s.name == "can":
+    thumb = _Thumb(model, q_open)
+    if wrap:
         axis = R_ho[:, 2]
         u = np.array([-1.0, 0.0, -1.0])
         u = u - (u @ axis) * axis
         u /= np.linalg.norm(u)
-        length = half - INSET
+        span = _between(mcp - centre, axis, (INSET - half, half - INSET))
 
         def goal(offset):
-            return lambda p: _goal_cylinder(p, centre, axis, u, radius + offset, length)
+            return lambda p: _goal_cylinder(p, centre, axis, u, radius + offset, span)
 
         def inside(points):
             rel = points - centre
@@ -314,6 +304,8 @@ def plan_grasp(hand: PreparedHand, scenario: Scenario) -> Plan:
     else:
         normal = R_ho[:, 2]
         ax, ay = float(size[0]) - INSET, float(size[1]) - INSET
+        ax = _between(mcp - centre, R_ho[:, 0], (-ax, ax))
+        ay = (-ay, ay)
 
         def goal(offset):
             return lambda p: _goal_plane(
@@ -324,30 +316,93 @@ def plan_grasp(hand: PreparedHand, scenario: Scenario) -> Plan:
             rel = (points - centre) @ R_ho
             return np.max(np.abs(rel) - size, axis=1)
 
-    close, reach = _solve(thumb, goal(-PRESS))
-    what = "the can's near side" if s.name == "can" else "the phone's screen"
+    free = _Clearance(model, None)
+    close, reach = _solve(thumb, goal(-PRESS), accept=lambda q: free.ok(thumb.pose(q)))
+    what = "the can's near side" if wrap else "the phone's screen"
     if reach > REACH_TOL:
         raise PinchError(
             f"the thumb's pulp comes no closer than {mm_from_m(reach):.1f} mm to {what} "
-            f"pressed {mm_from_m(PRESS):g} mm in, facing it within {PAD_CONE_DEG:g} deg "
-            f"(accepted: {mm_from_m(REACH_TOL):g} mm)"
+            f"pressed {mm_from_m(PRESS):g} mm in, facing it within {PAD_CONE_DEG:g} deg, "
+            f"the thumb clear of the hand (accepted: {mm_from_m(REACH_TOL):g} mm)"
         )
-    clear = _Clearance(hand, q_open, inside)
-    pre, reach = _solve(
-        thumb,
-        goal(CLEAR),
-        weight=lambda grid: 0.01 * np.linalg.norm(grid - close, axis=1),
-        accept=lambda angles: clear.ok(thumb.pose(angles)),
-    )
-    if reach > CLEAR / 2:
+    # The preshape clear of the object all along the approach (the hand comes from
+    # start_offset): the object swept back along it, in the hand frame.
+    sweep = np.linspace(0.0, 1.0, APPROACH_SAMPLES)
+
+    def swept(points):
+        return np.min([inside(points + f * s.start_offset) for f in sweep], axis=0)
+
+    clear = _Clearance(model, swept)
+    for cone in (PAD_CONE_DEG, 180.0):
+        pre, reach = _solve(
+            thumb,
+            goal(CLEAR),
+            weight=lambda grid: 0.01 * np.linalg.norm(grid - close, axis=1),
+            accept=lambda q: clear.ok(thumb.pose(q)),
+            cone_deg=cone,
+        )
+        if reach <= PRESHAPE_TOL:
+            break
+    if reach > PRESHAPE_TOL:
         raise PinchError(
             f"no preshape puts the thumb's pulp {mm_from_m(CLEAR):g} mm off {what} with the "
             f"thumb clear of it and of the hand (nearest {mm_from_m(reach):.1f} mm; "
-            f"accepted: {mm_from_m(CLEAR / 2):g} mm)"
+            f"accepted: {mm_from_m(PRESHAPE_TOL):g} mm)"
         )
+    # On past the close pose, away from the preshape, by the actuators' saturating error.
+    way = close - pre
+    if np.abs(way).max() > 0:
+        lo, hi = model.jnt_range[thumb.joints].T
+        close = np.clip(close + press_angle(model, thumb.joints) * way / np.abs(way).max(), lo, hi)
     q_pre = thumb.pose(pre)
     q_close = _couple(thumb.pose(close), q_shut, thumb.adr, thumb.couplings)
     return Plan(concrete, q_pre, q_close)
+
+
+def solved_names() -> list[str]:
+    """The shipped scenarios that are power grasps (``[power]``): the ones a described hand
+    makes."""
+    return [n for n in scenario_names() if load_scenario(n).power is not None]
+
+
+def resolve_power(s: Scenario, hand: HandModel) -> Scenario:
+    """The power grasp ``s`` made concrete on mjhand's own ``hand``: the object's centre and
+    the seven actuators' preshape and close targets (each its joint's planned angle), its
+    ``power`` then ``None`` (solved); ``s`` unchanged when it is not a power grasp."""
+    if s.power is None:
+        return s
+    model = mujoco.MjModel.from_xml_string(hand.hand_xml)
+    plan = plan_grasp(model, model.key_qpos[model.key("home").id], s)
+
+    def targets(q: np.ndarray) -> dict[str, float]:
+        return {
+            a.name: float(q[model.jnt_qposadr[model.joint(a.joint).id]])
+            for a in hand.geometry.actuators
+        }
+
+    return replace(
+        plan.scenario, preshape=targets(plan.preshape), close=targets(plan.close), power=None
+    )
+
+
+def _between(points: np.ndarray, direction: np.ndarray, limits: tuple[float, float]):
+    """``limits`` along ``direction`` narrowed to the span of ``points`` (the MCPs, from the
+    object's centre) where they overlap it."""
+    along = points @ direction
+    lo, hi = max(limits[0], along.min()), min(limits[1], along.max())
+    return (lo, hi) if lo < hi else limits
+
+
+def press_angle(model: mujoco.MjModel, joints) -> float:
+    """The error [rad] at which the position actuators of ``joints`` reach their force
+    limit (the largest of them; 0 for actuators without a limit)."""
+    out = 0.0
+    for a in range(model.nu):
+        if model.actuator_trnid[a, 0] in joints and model.actuator_forcelimited[a]:
+            kp = model.actuator_gainprm[a, 0]
+            if kp > 0:
+                out = max(out, float(model.actuator_forcerange[a, 1]) / kp)
+    return out
 
 
 def _couple(q_thumb: np.ndarray, q_fingers: np.ndarray, adr, couplings) -> np.ndarray:
@@ -359,11 +414,12 @@ def _couple(q_thumb: np.ndarray, q_fingers: np.ndarray, adr, couplings) -> np.nd
 
 
 class _Clearance:
-    """Whether the thumb, at a pose, is clear of the object (its capsules' axes sampled) and
-    of the rest of the hand (MuJoCo's own collision of the hand)."""
+    """Whether the thumb, at a pose, is clear of the object (its capsules' axes sampled;
+    ``inside`` ``None``: not checked) and of the rest of the hand (MuJoCo's own collision of
+    the hand)."""
 
-    def __init__(self, hand: PreparedHand, q: np.ndarray, inside):
-        self.model = model = hand.model
+    def __init__(self, model: mujoco.MjModel, inside):
+        self.model = model
         self.data = mujoco.MjData(model)
         self.inside = inside
         thumb = {model.body(b).id for b in CHAIN_BODIES["thumb"]}
@@ -382,6 +438,8 @@ class _Clearance:
             c = d.contact[i]
             if (c.geom1 in self.geoms or c.geom2 in self.geoms) and c.dist < -0.001:
                 return False
+        if self.inside is None:
+            return True
         origin, R = hand_frame_of(d)
         for g in self.geoms:
             points = _axis_points(m, d, g)
