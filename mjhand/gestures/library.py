@@ -17,9 +17,10 @@ A gesture is a TOML file in ``gestures/`` (one gesture per file):
     touch = [["thumb_pulp", "index_tip_target"]]
 
 ``far_from_palm``: the site is at least :data:`~mjhand.gestures.solver.FAR_FRACTION` of its
-chain's reach from every palm geom; ``near_palm``: within :data:`~mjhand.gestures.solver.NEAR_MM`; ``touch``: the two sites
-within ``tol``. A finger in ``contact`` state is moved by the contact IK together with the
-thumb (it must be the finger the contact site is on). What reachable means is
+chain's reach from every palm geom; ``near_palm``: within
+:data:`~mjhand.gestures.solver.NEAR_MM`; ``touch``: the two sites within ``tol``. A finger in
+``contact`` state is moved by the contact IK together with the thumb (it must be the finger
+the contact site is on). What reachable means is
 :mod:`mjhand.gestures.solver`'s.
 
 A sequence (``gestures/sequences/*.toml``) is a timeline of gestures with transition and

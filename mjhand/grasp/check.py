@@ -14,6 +14,7 @@ from pathlib import Path
 from mjhand.grasp.described import build_described_scene, position_actuators
 from mjhand.grasp.margins import min_common_scale, min_torques
 from mjhand.grasp.pads import PinchError
+from mjhand.grasp.power import WRAP_PLACES
 from mjhand.grasp.protocol import simulate
 from mjhand.grasp.renders import run_rendered
 from mjhand.grasp.result import GraspResult
@@ -23,6 +24,7 @@ from mjhand.hand import PreparedHand
 from mjhand.model import HandModel, build_model
 from mjhand.names import ACTUATOR_NAMES
 from mjhand.spec import HandSpec
+from mjhand.units import mm_from_m
 
 
 def _check_inputs(names: list[str] | None, force_scale: float, friction: float | None) -> list:
@@ -69,16 +71,34 @@ def check_grasp(
     if described:
         position_actuators(spec)  # a hand without them: one line, before any scenario
     hand = spec if isinstance(spec, HandModel | PreparedHand) else build_model(spec)
-    try:
-        if described:
-            scene = build_described_scene(hand, scenario, friction, with_object)
-        else:
-            scene = build_scene(hand, scenario, friction, with_object)
-    except PinchError as exc:
-        return replace(_without_pose(name, exc), design_goal=scenario.design_goal)
+    # A wrap may sit at several places in the hand (power.WRAP_PLACES): each is simulated in
+    # turn and the first the hand holds is kept (the last that has a pose when none does).
+    places = WRAP_PLACES if scenario.power == "wrap" and with_object else (None,)
+    scene = error = None
+    for place in places:
+        trial = scenario if place is None else replace(scenario, wrap_place=place)
+        try:
+            if described:
+                candidate = build_described_scene(hand, trial, friction, with_object)
+            else:
+                candidate = build_scene(hand, trial, friction, with_object)
+        except PinchError as exc:
+            error = exc
+            continue
+        scene = candidate
+        if place in (None, places[-1]) or simulate(scene, force_scale).passed:
+            break
+    if scene is None:
+        return replace(_without_pose(name, error), design_goal=scenario.design_goal)
     result = run_rendered(scene, force_scale, image, video)
     result.design_goal = scenario.design_goal
     result.pinch = None if scene.pinch is None else scene.pinch.as_dict()
+    if scenario.power is not None:
+        solved = scene.scenario
+        result.placement = {"object_pos_mm": [round(v, 2) for v in mm_from_m(solved.p_hand_object)]}
+        if scenario.power == "wrap":
+            offset, gap = solved.wrap_place or WRAP_PLACES[0]
+            result.placement.update(wrap_offset_radii=offset, wrap_gap_radii=gap)
     # The torque bisections know mjhand's seven actuators only: not run on a described hand.
     if torque_margin and with_object and not described:
         # The full-force run above is the bisection's upper end and gives its static

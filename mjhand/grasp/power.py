@@ -72,6 +72,17 @@ LINK_CLEARANCE = 0.002
 PRESHAPE_TOL = CLEAR
 """The preshape's pulp within this of its goal [m] (:data:`CLEAR` off the object): the
 nearest pose clear of the object all along the approach."""
+WRAP_PLACES = tuple(
+    (offset, gap) for gap in (0.0, 0.3, 0.6) for offset in (0.5, 0.75, 1.0, 1.25, 1.5)
+)
+"""Where a wrapped object may sit, in its radii: its centre ``offset`` beyond the MCPs' mean,
+and ``gap`` more below the palm than :data:`GAP`. The first puts the proximal phalanges over
+it, just clear of the palm (the child hand holds the can there); longer fingers wrap it
+further out and lower, where their closing does not push it away from the palm first.
+:func:`mjhand.grasp.check.check_grasp` simulates them in turn and keeps the first the hand
+holds."""
+LOWER_STEP = 0.001
+"""A wrapped object goes this much lower at a time until the open thumb clears it [m]."""
 APPROACH_SAMPLES = 13
 """Points of the approach at which the preshape must be clear of the object."""
 
@@ -264,8 +275,13 @@ def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> P
     R_ho = s.R_hand_object
     if wrap:
         radius, half = float(size[0]), float(size[1])
+        offset, gap = WRAP_PLACES[0] if s.wrap_place is None else s.wrap_place
         centre = np.array(
-            [mcp[:, 0].mean() + radius / 2, mcp[:, 1].mean(), min(palm_z) - GAP - radius]
+            [
+                mcp[:, 0].mean() + radius * offset,
+                mcp[:, 1].mean(),
+                min(palm_z) - GAP - radius * (1.0 + gap),
+            ]
         )
     else:
         thickness = float(size[2])
@@ -273,7 +289,6 @@ def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> P
             [(mcp[:, 0].mean() + tip[:, 0].mean()) / 2, mcp[:, 1].mean(), min(finger_z)]
         )
         centre[2] -= GAP + thickness
-    concrete = replace(s, p_hand_object=centre)
 
     # The fingers: open for the approach; closed to their upper limits (a wrap) or kept
     # straight (a flat hold); the fixed joints at home.
@@ -316,6 +331,23 @@ def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> P
             rel = (points - centre) @ R_ho
             return np.max(np.abs(rel) - size, axis=1)
 
+    # The preshape clear of the object all along the approach (the hand comes from
+    # start_offset): the object swept back along it, in the hand frame.
+    sweep = np.linspace(0.0, 1.0, APPROACH_SAMPLES)
+
+    def swept(points):
+        return np.min([inside(points + f * s.start_offset) for f in sweep], axis=0)
+
+    clear = _Clearance(model, swept)
+    if wrap:
+        # Just clear of the open thumb too: a thumb based below the palm's face lies, open,
+        # below it; the object goes lower until the open thumb clears its approach.
+        open_thumb = thumb.pose(model.jnt_range[thumb.joints][:, 0])
+        for _ in range(round(radius / LOWER_STEP)):
+            if clear.ok(open_thumb):
+                break
+            centre[2] -= LOWER_STEP
+    concrete = replace(s, p_hand_object=centre.copy())
     free = _Clearance(model, None)
     close, reach = _solve(thumb, goal(-PRESS), accept=lambda q: free.ok(thumb.pose(q)))
     what = "the can's near side" if wrap else "the phone's screen"
@@ -325,14 +357,6 @@ def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> P
             f"pressed {mm_from_m(PRESS):g} mm in, facing it within {PAD_CONE_DEG:g} deg, "
             f"the thumb clear of the hand (accepted: {mm_from_m(REACH_TOL):g} mm)"
         )
-    # The preshape clear of the object all along the approach (the hand comes from
-    # start_offset): the object swept back along it, in the hand frame.
-    sweep = np.linspace(0.0, 1.0, APPROACH_SAMPLES)
-
-    def swept(points):
-        return np.min([inside(points + f * s.start_offset) for f in sweep], axis=0)
-
-    clear = _Clearance(model, swept)
     for cone in (PAD_CONE_DEG, 180.0):
         pre, reach = _solve(
             thumb,
@@ -344,11 +368,16 @@ def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> P
         if reach <= PRESHAPE_TOL:
             break
     if reach > PRESHAPE_TOL:
-        raise PinchError(
-            f"no preshape puts the thumb's pulp {mm_from_m(CLEAR):g} mm off {what} with the "
-            f"thumb clear of it and of the hand (nearest {mm_from_m(reach):.1f} mm; "
-            f"accepted: {mm_from_m(PRESHAPE_TOL):g} mm)"
-        )
+        # No pose stands off the object where the thumb can close from: back the close pose
+        # off toward the open thumb (its joints at their lower limits, the paper's 0 deg pose
+        # lying in the web space) until the thumb is clear all along the approach.
+        pre = _backed_off(thumb, close, clear)
+        if pre is None:
+            raise PinchError(
+                f"no preshape puts the thumb's pulp {mm_from_m(CLEAR):g} mm off {what} with "
+                f"the thumb clear of it and of the hand (nearest {mm_from_m(reach):.1f} mm; "
+                f"accepted: {mm_from_m(PRESHAPE_TOL):g} mm), and the open thumb is not clear"
+            )
     # On past the close pose, away from the preshape, by the actuators' saturating error.
     way = close - pre
     if np.abs(way).max() > 0:
@@ -357,6 +386,18 @@ def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> P
     q_pre = thumb.pose(pre)
     q_close = _couple(thumb.pose(close), q_shut, thumb.adr, thumb.couplings)
     return Plan(concrete, q_pre, q_close)
+
+
+def _backed_off(thumb: _Thumb, close: np.ndarray, clear: _Clearance) -> np.ndarray | None:
+    """The first pose clear of the object and the hand on the way from ``close`` to the open
+    thumb (its joints at their lower limits), in :data:`FINE_DEG` steps; ``None`` if none."""
+    open_thumb = thumb.model.jnt_range[thumb.joints][:, 0]
+    steps = max(1, math.ceil(np.abs(open_thumb - close).max() / math.radians(FINE_DEG)))
+    for f in np.linspace(0.0, 1.0, steps + 1)[1:]:
+        q = close + f * (open_thumb - close)
+        if clear.ok(thumb.pose(q)):
+            return q
+    return None
 
 
 def solved_names() -> list[str]:

@@ -60,6 +60,10 @@ class GraspResult:
     pinch: dict | None = None
     """For a ``[pinch]`` scenario, the pinch solved on this hand
     (:meth:`~mjhand.grasp.pads.Pinch.as_dict`)."""
+    placement: dict | None = None
+    """For a power grasp (``[power]``), where it was solved on this hand: ``object_pos_mm``
+    (the object's centre in the hand frame) and, for a wrap, ``wrap_offset_radii`` and
+    ``wrap_gap_radii`` (:data:`~mjhand.grasp.power.WRAP_PLACES`)."""
     design_goal: bool = False
     """The scenario is one the hand is designed for
     (:attr:`~mjhand.grasp.scenario.Scenario.design_goal`)."""
@@ -88,6 +92,7 @@ class GraspResult:
             "contacts_per_chain": dict(self.per_chain_contacts),
             "quality": None if self.quality is None else self.quality.as_dict(),
             "pinch": self.pinch,
+            "placement": self.placement,
             "design_goal": self.design_goal,
             "thumb_force_share": round(self.thumb_force_share, 3),
             "thumb_contacts": [

@@ -92,6 +92,9 @@ class Scenario:
     pinch: PinchPlan | None = None
     design_goal: bool = False
     power: str | None = None
+    wrap_place: tuple[float, float] | None = None
+    """Where a wrap's object sits, in its radii: beyond the MCPs' mean and below the palm
+    (None: the first of :data:`~mjhand.grasp.power.WRAP_PLACES`)."""
 
 
 @dataclass(frozen=True)

@@ -69,7 +69,15 @@ from mjhand.placement.measures import (
 from mjhand.placement.results import FingerPlacement, Placement
 from mjhand.placement.text import provenance_lines
 from mjhand.placement.verify import verify_task
-from mjhand.spec import HandSpec, ThumbLinks, ThumbSpec, default_spec, parse_spec, spec_toml
+from mjhand.spec import (
+    ActuatorSpec,
+    HandSpec,
+    ThumbLinks,
+    ThumbSpec,
+    default_spec,
+    parse_spec,
+    spec_toml,
+)
 
 
 def place_fingers(
@@ -168,6 +176,7 @@ def place_fingers(
         name=name,
         thumb=_scaled_thumb(base, length, breadth) if thumb == "scaled" else base.thumb,
         fingers=tuple(fingers[n] for n in FINGERS),
+        actuators=scaled_actuators(base, length),
         source="<placement>",
     )
     scans = scan_inclinations(
@@ -225,6 +234,20 @@ def place_fingers(
     spec = parse_spec(text, source=source)
     verify_task(spec, scans, flexion_step, clearance)
     return dataclasses.replace(figures, spec=spec, text=text)
+
+
+def scaled_actuators(base: HandSpec, length_mm: float) -> ActuatorSpec:
+    """The motors of ``base`` for a hand ``length_mm`` long: torque limits and stiffness times
+    the ratio of the hand lengths, so the fingertips press as hard as ``base``'s (a link
+    1.5 times as long needs 1.5 times the torque for the same force) and the error at which
+    a position actuator reaches its limit stays the same."""
+    along = length_mm / hand_length_mm(base)
+    a = base.actuators
+    return dataclasses.replace(
+        a,
+        force_limit_nm={k: round(v * along, 4) for k, v in a.force_limit_nm.items()},
+        kp_nm_per_rad=round(a.kp_nm_per_rad * along, 4),
+    )
 
 
 def _scaled_thumb(base: HandSpec, length_mm: float, breadth_mm: float) -> ThumbSpec:

@@ -124,6 +124,7 @@ def provenance_lines(p: Placement, base: HandSpec, thumb: str) -> list[str]:
                 + ")"
             )
     lines.append(
-        f"Thumb ({thumb}), palm, materials, actuators, joints: from {base.name} ({base.source})."
+        f"Thumb ({thumb}), palm, materials, joints: from {base.name} ({base.source}); "
+        f"actuators: its torque limits and stiffness times the length ratio."
     )
     return lines

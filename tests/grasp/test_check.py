@@ -27,6 +27,7 @@ KEYS = {
     "thumb_force_share",
     "thumb_contacts",
     "min_force_scale",
+    "placement",
     "min_torque_nm",
     "force_scale_resolution",
     "static_force_scale",

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from mjhand.grasp import check_grasp
-from mjhand.grasp.power import resolve_power
+from mjhand.grasp.power import GAP, resolve_power
 from mjhand.grasp.scenario import load_scenario
 from mjhand.model import build_model
 from mjhand.placement import place_fingers
@@ -21,8 +21,8 @@ def narrow():
 def test_the_can_is_solved_on_each_hand_and_held(hand, narrow):
     """The can on the child hand and on the 140 x 52 mm hand: held through lift, hold and
     shake by the four fingers and the thumb's palmar side; its centre sits where each
-    hand's geometry puts it (half a radius beyond the MCPs, just clear of the palm), so it
-    moves with the hand, and the thumb's closing command differs."""
+    hand's geometry puts it (beyond the MCPs, just clear of the palm), so it moves with the
+    hand, and the thumb's closing command differs."""
     scenario = load_scenario("can")
     assert scenario.p_hand_object is None and scenario.close == {}
     solved = {}
@@ -35,8 +35,11 @@ def test_the_can_is_solved_on_each_hand_and_held(hand, narrow):
         centre = solved[name].p_hand_object
         mcp_x = np.mean([f.base_mm[0] for f in h.geometry.spec.fingers]) / 1000.0
         assert centre[0] > mcp_x, (name, centre)
+        # Just clear of this hand's palm: its top GAP below the palmar face (lower only when
+        # the open thumb is in the way).
+        top = centre[2] + 0.033
+        assert top <= h.geometry.palm_face - GAP + 1e-6, (name, top, h.geometry.palm_face)
     child, other = solved["child"], solved["narrow"]
-    # The narrow hand's longer palm and thicker palm put the can further out and lower.
+    # The narrow hand's longer palm puts the can further out.
     assert other.p_hand_object[0] - child.p_hand_object[0] > 0.005
-    assert child.p_hand_object[2] - other.p_hand_object[2] > 0.003
     assert abs(other.close["thumb_abd"] - child.close["thumb_abd"]) > np.radians(5)
