@@ -104,10 +104,17 @@ def hand_frame_of(data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _corners(model: mujoco.MjModel, data: mujoco.MjData, g: int) -> np.ndarray:
-    """The corners of geom ``g``'s bounding box, world frame (8, 3)."""
-    centre, half = model.geom_aabb[g, :3], model.geom_aabb[g, 3:]
-    signs = np.array(list(np.ndindex(2, 2, 2))) * 2 - 1
-    return data.geom_xpos[g] + (centre + signs * half) @ data.geom_xmat[g].reshape(3, 3).T
+    """Points bounding geom ``g``, world frame: a mesh's vertices (its bounding box is in
+    its inertial frame, turned from the hand's, and overhangs the shape), else the corners
+    of its bounding box."""
+    if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH:
+        mesh = model.geom_dataid[g]
+        start, count = model.mesh_vertadr[mesh], model.mesh_vertnum[mesh]
+        local = model.mesh_vert[start : start + count]
+    else:
+        centre, half = model.geom_aabb[g, :3], model.geom_aabb[g, 3:]
+        local = centre + (np.array(list(np.ndindex(2, 2, 2))) * 2 - 1) * half
+    return data.geom_xpos[g] + local @ data.geom_xmat[g].reshape(3, 3).T
 
 
 def chain_of_body(model: mujoco.MjModel) -> dict[int, str]:
@@ -259,16 +266,18 @@ def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> P
     mcp = np.array([local(data.xanchor[model.joint(f"{f}_mcp").id]) for f in FINGERS])
     tip = np.array([local(data.site(f"{f}_tip").xpos) for f in FINGERS])
     chain_of = chain_of_body(model)
-    palm_z, finger_z = [], []
+    palm_z, palm_x, finger_z = [], [], []
     for g in range(model.ngeom):
         if not (model.geom_contype[g] or model.geom_conaffinity[g]):
             continue
         if model.geom_bodyid[g] == 0:
             continue
         chain = chain_of.get(int(model.geom_bodyid[g]), "palm")
-        z = local(_corners(model, data, g))[:, 2].min()
+        corners = local(_corners(model, data, g))
+        z = corners[:, 2].min()
         if chain == "palm":
             palm_z.append(z)
+            palm_x.append(corners[:, 0].max())
         elif chain in FINGERS:
             finger_z.append(z)
     _, size = _object_shape(s.object)
@@ -285,9 +294,11 @@ def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> P
         )
     else:
         thickness = float(size[2])
-        centre = np.array(
-            [(mcp[:, 0].mean() + tip[:, 0].mean()) / 2, mcp[:, 1].mean(), min(finger_z)]
-        )
+        # Between the MCPs and the tips, its near edge clear of the palm's front (a phone
+        # wider than short fingers are long overhangs the tips instead).
+        width = float(np.abs(R_ho[0, :] * size).max())
+        along = max((mcp[:, 0].mean() + tip[:, 0].mean()) / 2, max(palm_x) + GAP + width)
+        centre = np.array([along, mcp[:, 1].mean(), min(finger_z)])
         centre[2] -= GAP + thickness
 
     # The fingers: open for the approach; closed to their upper limits (a wrap) or kept
