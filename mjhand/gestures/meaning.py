@@ -12,7 +12,9 @@ pose. From it (design-method 5a, "A gesture means what a person facing the hand 
   by more than a finger's width (the index proximal link's diameter) and its distal link is
   within :data:`PLANE_DEG` of the palm plane (a person sees it beside the hand, not pointing
   at them);
-- **folded** when the projected tip lies inside the outline;
+- **folded** when the thumb's rounded end overlaps the outline: the centre of its end cap
+  (the tip, one distal radius back along the distal link), projected, lies inside it (a
+  long thumb folded across a narrow palm rests its cap on the ulnar edge);
 - **up** (thumbs-up) when its tip lies beyond the hand's radial edge (the outline's largest y)
   and its distal link points within :data:`RADIAL_DEG` of the radial direction y.
 
@@ -114,6 +116,16 @@ class MeaningProbe:
         self.finger_width = float(max(widths))
         """A finger's width [m]: the index proximal link's diameter."""
         self.ip = model.joint("thumb_ip").id
+        distal = model.body("thumb_distal").id
+        caps = [
+            float(model.geom_size[g, 0])
+            for g in range(model.ngeom)
+            if model.geom_bodyid[g] == distal
+            and model.geom_contype[g]
+            and model.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE
+        ]
+        self.distal_radius = max(caps, default=0.0)
+        """The thumb's distal capsule radius [m] (0 for a thumb without one)."""
         zero = mujoco.MjData(model)
         mujoco.mj_kinematics(model, zero)
         rot, origin = zero.xmat[self.palm].reshape(3, 3), zero.xpos[self.palm]
@@ -151,6 +163,7 @@ class MeaningProbe:
         ip = local(data.xanchor[self.ip])
         distal = (tip - ip) / np.linalg.norm(tip - ip)
         outside = outline.distance(tip[:2])
+        cap = tip - distal * self.distal_radius
         edge = outline.radial_edge
         fingers = {
             f: round(_angle(local(data.site(f"{f}_tip").xpos) - mcp, self.straight[f]), 1)
@@ -159,6 +172,7 @@ class MeaningProbe:
         }
         return {
             "thumb_outside_mm": round(outside * 1e3, 2),
+            "thumb_cap_outside_mm": round(outline.distance(cap[:2]) * 1e3, 2),
             "thumb_distal_to_plane_deg": round(math.degrees(math.asin(abs(distal[2]))), 1),
             "thumb_beyond_radial_edge_mm": round((tip[1] - edge) * 1e3, 2),
             "thumb_distal_from_radial_deg": round(_angle(distal, np.array([0.0, 1.0, 0.0])), 1),
@@ -211,10 +225,11 @@ def thumb_verdict(meaning: str, measures: dict) -> str | None:
                 f"{PLANE_DEG:g}: a person facing the palm sees it point at them)"
             )
     elif meaning == "folded":
-        if outside > 0.0:
+        cap = measures["thumb_cap_outside_mm"]
+        if cap > 0.0:
             return (
-                f"thumb folded: its tip is {outside:.1f} mm outside the outline of the palm "
-                "and fingers (needs inside)"
+                f"thumb folded: the centre of its end cap is {cap:.1f} mm outside the outline "
+                "of the palm and fingers (needs inside)"
             )
     elif meaning == "up":
         beyond = measures["thumb_beyond_radial_edge_mm"]

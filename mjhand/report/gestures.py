@@ -81,6 +81,7 @@ def _meaning(p: Page, g: tuple) -> str:
         [
             f"thumb {p.v(*g, *m, 'thumb') if judged else '(not judged)'}",
             f"tip outside the outline: {p.v(*g, *m, 'thumb_outside_mm')} mm",
+            f"end cap's centre outside it: {p.v(*g, *m, 'thumb_cap_outside_mm')} mm",
             f"distal link to the palm plane: {p.v(*g, *m, 'thumb_distal_to_plane_deg')} deg",
             f"beyond the radial edge: {p.v(*g, *m, 'thumb_beyond_radial_edge_mm')} mm",
         ]
