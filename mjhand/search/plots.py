@@ -126,3 +126,48 @@ def _extent(xs: np.ndarray, ys: np.ndarray) -> tuple[float, float, float, float]
     dx = (xs[1] - xs[0]) / 2 if len(xs) > 1 else 0.5
     dy = (ys[1] - ys[0]) / 2 if len(ys) > 1 else 0.5
     return (xs[0] - dx, xs[-1] + dx, ys[0] - dy, ys[-1] + dy)
+
+
+def write_front(result, path: str | Path) -> Path:
+    """The thumb-axis search's front (:class:`mjhand.search.axes.AxisResult`) as a PNG: the
+    16-target count against the clinical score, the TOI as colour; every candidate grey,
+    the front coloured, the spec's own axes (candidate 0) a star."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    started = [k for k, s in enumerate(result.scores) if "note" not in s]
+    # A small fixed offset per candidate, so that candidates on one integer cell show apart.
+    jitter = np.random.default_rng(0).uniform(-0.18, 0.18, size=(len(result.scores), 2))
+
+    def xy(ks):
+        return (
+            np.array([result.scores[k]["clinical"] + jitter[k, 0] for k in ks]),
+            np.array([result.scores[k]["reached"] + jitter[k, 1] for k in ks]),
+        )
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    others = [k for k in started if k not in result.front]
+    if others:
+        ax.plot(*xy(others), ".", color="#bbbbbb", ms=4, label="dominated")
+    front = list(result.front)
+    if front:
+        toi = [result.scores[k]["toi"] for k in front]
+        points = ax.scatter(*xy(front), c=toi, cmap="viridis", s=40, edgecolors="black", lw=0.5)
+        fig.colorbar(points, ax=ax, label="TOI (front)")
+    if 0 in started:
+        ax.plot(*xy([0]), "*", color="red", ms=15, mec="black", label="the spec's axes")
+    ax.set(
+        xlim=(-0.5, 10.5),
+        ylim=(-0.5, 16.5),
+        xlabel="clinical Kapandji score (0-10)",
+        ylabel="16-target test: targets reached",
+        title=f"Thumb axes: the front ({len(front)} of {len(result.scores)} candidates)",
+    )
+    ax.legend(loc="lower right", fontsize=8)
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, bbox_inches="tight", format="png")
+    plt.close(fig)
+    return path
