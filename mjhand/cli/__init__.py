@@ -6,10 +6,10 @@ environment fault (an output that cannot be written) with status 1 and a line na
 path and the reason; SIGINT, SIGTERM and SIGHUP with 128 + the signal (130, 143, 129).
 
 One module per command holds its parser and its handler (:mod:`mjhand.cli.build`,
-``render``, ``kapandji``, ``toi``, ``compare``, ``design``, ``place``, ``search``, ``grasp``,
-``gesture``); the flags several commands share are declared once, as parent parsers, in
-:mod:`mjhand.cli.parsers`. Each handler imports the library when it runs, so that
-``mjhand --help`` and a refused second run answer at once.
+``render``, ``kapandji``, ``toi``, ``compare``, ``design``, ``place``, ``search``,
+``axes`` for ``thumb-axes``, ``grasp``, ``gesture``); the flags several commands share are
+declared once, as parent parsers, in :mod:`mjhand.cli.parsers`. Each handler imports the
+library when it runs, so that ``mjhand --help`` and a refused second run answer at once.
 """
 
 from __future__ import annotations
@@ -20,6 +20,7 @@ from collections.abc import Sequence
 
 import mjhand
 from mjhand.cli import (
+    axes,
     build,
     compare,
     design,
@@ -46,7 +47,7 @@ DESCRIPTION = (
 """What ``mjhand --help`` says first: plain text, no markup."""
 
 # The subcommands, in the order ``mjhand --help`` lists them.
-COMMANDS = (build, render, kapandji, toi, compare, design, place, search, grasp, gesture)
+COMMANDS = (build, render, kapandji, toi, compare, design, place, search, axes, grasp, gesture)
 
 
 def build_parser() -> argparse.ArgumentParser:

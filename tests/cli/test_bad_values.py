@@ -172,7 +172,7 @@ def test_the_cases_cover_every_command():
     commands = [" ".join(words) for words in _commands(build_parser())]
     assert commands == [
         *("build", "render", "kapandji", "toi", "compare", "design", "place", "search"),
-        *("grasp", "gesture list", "gesture check", "gesture render", "gesture play"),
+        *("thumb-axes", "grasp", "gesture list", "gesture check", "gesture render", "gesture play"),
     ]
     for command in commands:
         assert any(c.id.startswith(f"{command} ") for c in CASES), command

@@ -31,6 +31,7 @@ def test_every_command_in_help_order_with_a_handler():
         "design",
         "place",
         "search",
+        "thumb-axes",
         "grasp",
         "gesture",
     ]
