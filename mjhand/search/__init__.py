@@ -8,9 +8,15 @@ keeps (:mod:`~mjhand.search.journal`). :mod:`mjhand.search.optimiser` searches t
 space by differential evolution (imported from there: it loads ``scipy.optimize``). Both
 return a :class:`SearchResult` (:mod:`~mjhand.search.results`), written as CSV, JSON and
 maps (:mod:`~mjhand.search.write`, :mod:`~mjhand.search.plots`).
+
+The thumb-axis search (:mod:`~mjhand.search.axes`) keeps the base and searches the thumb's
+joint axes and pulp instead, scoring each set by the real Kapandji test, the clinical score
+and the TOI, and keeps their Pareto front (:mod:`~mjhand.search.pareto`).
 """
 
+from mjhand.search.axes import AxisResult, AxisSpace, run_axes, write_axes
 from mjhand.search.grid import run_search
+from mjhand.search.pareto import pareto_front
 from mjhand.search.results import STATUSES, Row, SearchResult
 from mjhand.search.screen import ReachScreen
 from mjhand.search.space import (
@@ -26,6 +32,8 @@ from mjhand.search.write import top_table, write_search
 
 __all__ = [
     "STATUSES",
+    "AxisResult",
+    "AxisSpace",
     "Interval",
     "ReachScreen",
     "Row",
@@ -35,9 +43,12 @@ __all__ = [
     "VerifyTask",
     "default_space",
     "load_space",
+    "pareto_front",
     "parse_space",
+    "run_axes",
     "run_search",
     "top_table",
     "verify_task",
+    "write_axes",
     "write_search",
 ]
