@@ -185,7 +185,8 @@ def axis_task(task: AxisTask) -> tuple[int, dict]:
     ``clinical`` (the score 0-10), ``positions`` (the clinical positions reached), ``toi``,
     ``rsd_percent``, the lateral pinch (``pinch_deg``: the pad's angle from facing the
     index middle phalanx's radial side at position 1's pose; ``pinch``: position 1 reached
-    within :data:`PINCH_CONE_DEG`), ``seconds``; ``note`` when the test cannot start."""
+    within :data:`PINCH_CONE_DEG`), ``seconds`` (``toi_seconds`` of them the TOI's); ``note``
+    when the test cannot start."""
     from mjhand.metrics.kapandji import run_kapandji
     from mjhand.metrics.opposability import Opposability
     from mjhand.model import build_model
@@ -200,8 +201,10 @@ def axis_task(task: AxisTask) -> tuple[int, dict]:
             raise
         return task.k, {"note": "no home pose", "seconds": round(time.perf_counter() - began, 3)}
     result = run_kapandji(model, tol_mm=task.tol_mm, eps_mm=task.eps_mm, seed=task.seed)
+    measured = time.perf_counter()
     base = np.array([[*spec.thumb.base_mm, spec.thumb.theta_z_deg]])
     toi = Opposability(hand_geometry(spec)).measure_many(base)[0]
+    toi_seconds = time.perf_counter() - measured
     first = dict(result.clinical)[1]
     facing = _pinch_deg(model, spec, first.q)
     return task.k, {
@@ -214,6 +217,7 @@ def axis_task(task: AxisTask) -> tuple[int, dict]:
         "pinch": bool(first.reached and facing <= PINCH_CONE_DEG),
         "position1_mm": round(first.error_mm, 3),
         "seconds": round(time.perf_counter() - began, 3),
+        "toi_seconds": round(toi_seconds, 3),
     }
 
 
@@ -385,6 +389,7 @@ CSV_COLUMNS = (
     "mcp_el",
     "pulp_deg",
     "seconds",
+    "toi_seconds",
     "note",
 )
 
