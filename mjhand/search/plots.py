@@ -158,7 +158,7 @@ def write_front(result, path: str | Path) -> Path:
         points = ax.scatter(*xy(front), c=toi, cmap="viridis", s=40, edgecolors="black", lw=0.5)
         fig.colorbar(points, ax=ax, label="TOI (front)")
     if 0 in started:
-        ax.plot(*xy([0]), "*", color="red", ms=15, mec="black", label="the spec's axes")
+        ax.plot(*xy([0]), "*", mfc="none", mec="red", mew=1.5, ms=17, label="the spec's axes")
     ax.set(
         xlim=(-0.5, 10.5),
         ylim=(-0.5, 16.5),
