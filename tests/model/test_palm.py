@@ -114,3 +114,25 @@ def test_numpy_distances_match_mujoco(hand):
     for k in range(0, 60, 5):
         dense = point_distances(geometry.palm, points[k] + along[:, None] * (q[k] - points[k]))
         assert seg[k] == pytest.approx(dense.min(), abs=2e-6)
+
+
+def test_every_mcp_target_stands_out_of_the_palm_of_a_placed_adult_hand():
+    """A 190 x 85 mm hand's little finger is set back behind the ring column and low: the
+    palm's face stays 1 mm above its MCP's palmar surface (not at the fingertip plane, 4.5 mm
+    lower), so the thumb reaches the little MCP target at the design's base.
+
+    Mutation checked: the face at the fingertip plane alone buries the target and the thumb
+    misses it by 3.9 mm (``palm_ring_collision`` in the way)."""
+    from mjhand.metrics.kapandji import run_kapandji
+    from mjhand.model import build_model
+    from mjhand.placement import place_fingers
+
+    spec = place_fingers(190.0, 85.0).spec.with_thumb_base(28.0, 12.0, -24.0, 45.0)
+    geometry = hand_geometry(spec)
+    surfaces = [f.base_mm[2] - f.width_mm.proximal / 2 for f in spec.fingers]
+    face = geometry.palm_face * 1e3
+    assert face == pytest.approx(min(surfaces) + spec.palm.clearance_mm, abs=1e-6)
+    assert face > geometry.fingertip_plane * 1e3 + spec.palm.clearance_mm
+    model = build_model(spec).compile(scene=True)
+    (result,) = run_kapandji(model, seed=0, targets=["little_mcp"], clinical=False).targets
+    assert result.reached, (result.error_mm, result.closest_pair)
