@@ -209,6 +209,19 @@ def _goal_cylinder(pulp, c, axis, u, radius, span):
     return c + t[:, None] * axis + radius * radial, -radial
 
 
+def _goal_sphere(pulp, c, u, radius):
+    """The nearest goal point of each pulp on the ball's near cap (within :data:`SECTOR_DEG`
+    of ``u`` from its centre), and the direction into the ball there."""
+    rel = pulp - c
+    d = rel / np.maximum(np.linalg.norm(rel, axis=1), 1e-12)[:, None]
+    across = d - np.outer(d @ u, u)
+    norm = np.linalg.norm(across, axis=1)
+    e = np.where(norm[:, None] > 1e-12, across / np.maximum(norm, 1e-12)[:, None], 0.0)
+    phi = np.minimum(np.arccos(np.clip(d @ u, -1.0, 1.0)), math.radians(SECTOR_DEG))
+    radial = np.cos(phi)[:, None] * u + np.sin(phi)[:, None] * e
+    return c + radius * radial, -radial
+
+
 def _goal_plane(pulp, c, n, ex, ey, ax, ay, offset):
     rel = pulp - c
     a = np.clip(rel @ ex, *ax)
@@ -280,10 +293,11 @@ def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> P
             palm_x.append(corners[:, 0].max())
         elif chain in FINGERS:
             finger_z.append(z)
-    _, size = _object_shape(s.object)
+    kind, size = _object_shape(s.object)
+    ball = kind == mujoco.mjtGeom.mjGEOM_SPHERE
     R_ho = s.R_hand_object
     if wrap:
-        radius, half = float(size[0]), float(size[1])
+        radius, half = float(size[0]), 0.0 if ball else float(size[1])
         offset, gap = WRAP_PLACES[0] if s.wrap_place is None else s.wrap_place
         centre = np.array(
             [
@@ -312,7 +326,15 @@ def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> P
             q_shut[model.jnt_qposadr[jid]] = hi if wrap else np.clip(0.0, lo, hi)
 
     thumb = _Thumb(model, q_open)
-    if wrap:
+    if wrap and ball:
+        u = np.array([-1.0, 0.0, -1.0]) / math.sqrt(2.0)
+
+        def goal(offset):
+            return lambda p: _goal_sphere(p, centre, u, radius + offset)
+
+        def inside(points):
+            return np.linalg.norm(points - centre, axis=1) - radius
+    elif wrap:
         axis = R_ho[:, 2]
         u = np.array([-1.0, 0.0, -1.0])
         u = u - (u @ axis) * axis
@@ -361,7 +383,7 @@ def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> P
     concrete = replace(s, p_hand_object=centre.copy())
     free = _Clearance(model, None)
     close, reach = _solve(thumb, goal(-PRESS), accept=lambda q: free.ok(thumb.pose(q)))
-    what = "the can's near side" if wrap else "the phone's screen"
+    what = f"the {s.object}'s near side" if wrap else f"the {s.object}'s screen"
     if reach > REACH_TOL:
         raise PinchError(
             f"the thumb's pulp comes no closer than {mm_from_m(reach):.1f} mm to {what} "
