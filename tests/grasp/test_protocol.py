@@ -49,12 +49,12 @@ def test_same_inputs_same_json(can_scene):
 def test_the_ball_touched_by_the_index_alone(hand):
     """Negative control: the tennis ball with the thumb left flat and only the index closing
     fails, the failure naming the thumb, and the index's contacts alone have no force
-    closure (epsilon and volume 0). The index presses the ball onto the palm: those two
-    soft contacts, nearly opposed, have a closure 18 times smaller than the pinch's
-    (epsilon 0.007 against 0.134) and the ball turns out of them in the hold. Mutation
+    closure (epsilon and volume 0). The index presses the ball onto the palm: those soft
+    contacts have a closure several times smaller than the whole grasp's (epsilon 0.051
+    against 0.39 on the child hand) and the ball turns out of them in the hold. Mutation
     checked: ``chain_failure`` skipping the required chains leaves a failure that names
     only the slip."""
-    s = load_scenario("tennis_ball")
+    s = resolve_power(load_scenario("tennis_ball"), hand)
     close = {a: (s.close["index"] if a == "index" else 0.0) for a in s.close}
     preshape = {a: 0.0 for a in s.preshape}
     scene = build_scene(hand, replace(s, preshape=preshape, close=close))
@@ -67,7 +67,8 @@ def test_the_ball_touched_by_the_index_alone(hand):
     r = simulate(scene, on_frame=at_lift, fps=50.0, with_quality=True)
     assert not r.passed and "the thumb does not touch the object" in r.failure
     assert r.per_chain_contacts["index"] >= 1 and r.per_chain_contacts["palm"] >= 1
-    assert 0 < r.quality.epsilon_l1 < 0.02
+    whole = simulate(build_scene(hand, s), with_quality=True)
+    assert whole.passed and 0 < r.quality.epsilon_l1 < whole.quality.epsilon_l1 / 4
     index = [g for g, chain in scene.chain_of_geom.items() if chain == "index"]
     alone = quality.from_mujoco(scene.model, lift[0], scene.object_body, touching=index)
     assert alone.contacts >= 1, "the index touches the ball"
