@@ -71,11 +71,13 @@ def check_grasp(
     if described:
         position_actuators(spec)  # a hand without them: one line, before any scenario
     hand = spec if isinstance(spec, HandModel | PreparedHand) else build_model(spec)
-    # A wrap may sit at several places in the hand (power.WRAP_PLACES): each is simulated in
-    # turn and the first the hand holds is kept (the last that has a pose when none does).
+    # A wrap may sit at several places in the hand (power.WRAP_PLACES), tried in turn: the
+    # first with a pose runs with its pictures; after it, each is simulated alone and the
+    # first the hand holds (or the last) runs again with them. A hand that holds at the first
+    # place (the child hand) runs once.
     places = WRAP_PLACES if scenario.power == "wrap" and with_object else (None,)
-    scene = error = None
-    for place in places:
+    scene = result = error = None
+    for k, place in enumerate(places):
         trial = scenario if place is None else replace(scenario, wrap_place=place)
         try:
             if described:
@@ -85,12 +87,14 @@ def check_grasp(
         except PinchError as exc:
             error = exc
             continue
-        scene = candidate
-        if place in (None, places[-1]) or simulate(scene, force_scale).passed:
+        last = k == len(places) - 1
+        if result is not None and not last and not simulate(candidate, force_scale).passed:
+            continue
+        scene, result = candidate, run_rendered(candidate, force_scale, image, video)
+        if result.passed:
             break
-    if scene is None:
+    if scene is None or result is None:
         return replace(_without_pose(name, error), design_goal=scenario.design_goal)
-    result = run_rendered(scene, force_scale, image, video)
     result.design_goal = scenario.design_goal
     result.pinch = None if scene.pinch is None else scene.pinch.as_dict()
     if scenario.power is not None:
