@@ -8,16 +8,17 @@ hand under mjhand's names (joints, bodies, sites; the hand frame is body ``palm`
 rest is measured on the hand, in its hand frame: the fingers' MCPs and tips and the palmar
 surfaces of the palm and of the fingers. The object's size is its collision geom's.
 
-- ``wrap`` (the can: a cylinder, its axis across the palm): the object just clear of the
-  palm (:data:`GAP`), its centre half a radius beyond the MCPs' mean (the fingers' proximal
-  phalanges over it), centred on the MCPs across the palm; the fingers open, then closed to
-  their upper limits (the object stops them); the thumb's pulp on the object's near, palmar
-  side (within :data:`SECTOR_DEG` of the direction toward the wrist and the palm's front),
-  opposite the fingers (between the index's and the little finger's MCP along the axis).
+- ``wrap`` (the can, a cylinder, its axis across the palm; the tennis ball, a sphere): the
+  object at one of :data:`WRAP_PLACES` beyond the MCPs' mean and below the palm (lower while
+  the open thumb is in its way), centred on the MCPs across the palm; the fingers open,
+  then closed to their upper limits (the object stops them); the thumb's pulp on the
+  object's near, palmar side (within :data:`~mjhand.grasp.goals.SECTOR_DEG` of the direction
+  toward the wrist and the palm's front), opposite the fingers (a can: between the index's
+  and the little finger's MCP along its axis).
 - ``flat`` (the phone's reading hold: a box): its back :data:`GAP` from the straight
-  fingers' palmar surfaces, centred on the fingers between their MCPs and tips; the fingers
-  straight; the thumb's pulp on the screen, :data:`INSET` inside its edges and opposite the
-  fingers (between the index's and the little finger's MCP).
+  fingers' palmar surfaces, between their MCPs and tips, its near edge clear of the palm's
+  front; the fingers straight; the thumb's pulp on the screen, :data:`INSET` inside its
+  edges and opposite the fingers (between the index's and the little finger's MCP).
 
 The thumb's pose is solved on a grid of its joints (:data:`GRID_DEG`, then :data:`FINE_DEG`
 about the best), a follower set by its coupling: the close pose puts the pulp :data:`PRESS`
@@ -42,6 +43,7 @@ from dataclasses import dataclass, replace
 import mujoco
 import numpy as np
 
+from mjhand.grasp.goals import cylinder_goal, narrowed, plane_goal, sphere_goal
 from mjhand.grasp.objects import object_xml
 from mjhand.grasp.pads import PinchError
 from mjhand.grasp.scenario import GRASPS, Scenario, load_scenario, scenario_names
@@ -59,8 +61,6 @@ PRESS = 0.015
 goes on past it by :func:`press_angle`."""
 INSET = 0.010
 """The thumb's pulp at least this far inside the phone's edges and the can's ends [m]."""
-SECTOR_DEG = 45.0
-"""The can's near side: within this of the direction toward the wrist and the palm's front."""
 PAD_CONE_DEG = 50.0
 """The pulp's surface normal within this of facing the object."""
 REACH_TOL = 0.004
@@ -197,39 +197,6 @@ class _Thumb:
         return np.unique(grid.reshape(-1, len(axes)), axis=0)
 
 
-def _goal_cylinder(pulp, c, axis, u, radius, span):
-    """The nearest goal point of each pulp on the can's near sector (radius ``radius`` from
-    the axis, ``span`` its (lo, hi) along the axis), and the direction into the can there."""
-    w = np.cross(axis, u)
-    rel = pulp - c
-    t = np.clip(rel @ axis, *span)
-    phi = np.arctan2(rel @ w, rel @ u)
-    phi = np.clip(phi, -math.radians(SECTOR_DEG), math.radians(SECTOR_DEG))
-    radial = np.cos(phi)[:, None] * u + np.sin(phi)[:, None] * w
-    return c + t[:, None] * axis + radius * radial, -radial
-
-
-def _goal_sphere(pulp, c, u, radius):
-    """The nearest goal point of each pulp on the ball's near cap (within :data:`SECTOR_DEG`
-    of ``u`` from its centre), and the direction into the ball there."""
-    rel = pulp - c
-    d = rel / np.maximum(np.linalg.norm(rel, axis=1), 1e-12)[:, None]
-    across = d - np.outer(d @ u, u)
-    norm = np.linalg.norm(across, axis=1)
-    e = np.where(norm[:, None] > 1e-12, across / np.maximum(norm, 1e-12)[:, None], 0.0)
-    phi = np.minimum(np.arccos(np.clip(d @ u, -1.0, 1.0)), math.radians(SECTOR_DEG))
-    radial = np.cos(phi)[:, None] * u + np.sin(phi)[:, None] * e
-    return c + radius * radial, -radial
-
-
-def _goal_plane(pulp, c, n, ex, ey, ax, ay, offset):
-    rel = pulp - c
-    a = np.clip(rel @ ex, *ax)
-    b = np.clip(rel @ ey, *ay)
-    goal = c + offset * n + a[:, None] * ex + b[:, None] * ey
-    return goal, np.broadcast_to(-n, goal.shape)
-
-
 def _solve(thumb: _Thumb, goal, weight=None, accept=None, cone_deg=PAD_CONE_DEG):
     """The grid pose whose pulp is nearest its goal with the pulp facing the object within
     ``cone_deg`` (plus ``weight(angles)``), refined once on the fine grid; (angles, distance
@@ -330,7 +297,7 @@ def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> P
         u = np.array([-1.0, 0.0, -1.0]) / math.sqrt(2.0)
 
         def goal(offset):
-            return lambda p: _goal_sphere(p, centre, u, radius + offset)
+            return lambda p: sphere_goal(p, centre, u, radius + offset)
 
         def inside(points):
             return np.linalg.norm(points - centre, axis=1) - radius
@@ -339,10 +306,10 @@ def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> P
         u = np.array([-1.0, 0.0, -1.0])
         u = u - (u @ axis) * axis
         u /= np.linalg.norm(u)
-        span = _between(mcp - centre, axis, (INSET - half, half - INSET))
+        span = narrowed(mcp - centre, axis, (INSET - half, half - INSET))
 
         def goal(offset):
-            return lambda p: _goal_cylinder(p, centre, axis, u, radius + offset, span)
+            return lambda p: cylinder_goal(p, centre, axis, u, radius + offset, span)
 
         def inside(points):
             rel = points - centre
@@ -352,11 +319,11 @@ def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> P
     else:
         normal = R_ho[:, 2]
         ax, ay = float(size[0]) - INSET, float(size[1]) - INSET
-        ax = _between(mcp - centre, R_ho[:, 0], (-ax, ax))
+        ax = narrowed(mcp - centre, R_ho[:, 0], (-ax, ax))
         ay = (-ay, ay)
 
         def goal(offset):
-            return lambda p: _goal_plane(
+            return lambda p: plane_goal(
                 p, centre, normal, R_ho[:, 0], R_ho[:, 1], ax, ay, thickness + offset
             )
 
@@ -457,14 +424,6 @@ def resolve_power(s: Scenario, hand: HandModel) -> Scenario:
     return replace(
         plan.scenario, preshape=targets(plan.preshape), close=targets(plan.close), power=None
     )
-
-
-def _between(points: np.ndarray, direction: np.ndarray, limits: tuple[float, float]):
-    """``limits`` along ``direction`` narrowed to the span of ``points`` (the MCPs, from the
-    object's centre) where they overlap it."""
-    along = points @ direction
-    lo, hi = max(limits[0], along.min()), min(limits[1], along.max())
-    return (lo, hi) if lo < hi else limits
 
 
 def press_angle(model: mujoco.MjModel, joints) -> float:
