@@ -28,6 +28,9 @@ CHAINS = ("index", "middle", "ring", "little", "thumb", "palm")
 """Per-finger force report: the hand's bodies grouped by the chain they belong to."""
 
 
+PLACES = ("hook",)
+"""The objects placed on each hand by a rule of their own (``[object_pose] place``):
+``hook``, a mug carried by its handle (:mod:`mjhand.grasp.hook`)."""
 GRASPS = ("wrap", "flat")
 """The power grasps solved on each hand (``[power] grasp``, :mod:`mjhand.grasp.power`): a
 cylinder wrapped by the fingers against the palm, the thumb opposite; a flat object held
@@ -92,6 +95,9 @@ class Scenario:
     pinch: PinchPlan | None = None
     design_goal: bool = False
     power: str | None = None
+    place: str | None = None
+    """``"hook"``: the object's centre is placed on each hand
+    (:func:`~mjhand.grasp.hook.resolve_hook`), ``p_hand_object`` ``None`` until then."""
     wrap_place: tuple[float, float] | None = None
     """Where a wrap's object sits, in its radii: beyond the MCPs' mean and below the palm
     (None: the first of :data:`~mjhand.grasp.power.WRAP_PLACES`)."""
@@ -187,8 +193,18 @@ class ScenarioReader(Reader):
             )
         if not solved and "object_pose" not in data:
             raise self.fail("object_pose", ": missing; required: the object's pose")
-        pose_keys = ("xaxis", "zaxis") if plan or power else ("pos_mm", "xaxis", "zaxis")
-        pose = None if solved else self.table(data["object_pose"], "object_pose", pose_keys)
+        place = None
+        if not (plan or power) and "place" in data["object_pose"]:
+            place = data["object_pose"]["place"]
+            if place not in PLACES:
+                raise self.fail("object_pose.place", f" = {place!r}: accepted: {', '.join(PLACES)}")
+        pose_keys = ("xaxis", "zaxis") if plan or power or place else ("pos_mm", "xaxis", "zaxis")
+        optional_pose = ("place",) if place else ()
+        pose = (
+            None
+            if solved
+            else self.table(data["object_pose"], "object_pose", pose_keys, optional_pose)
+        )
         approach = self.table(data["approach"], "approach", ("start_offset_mm", "duration_s"))
         close = data["close"]
         if not isinstance(close, dict):
@@ -205,7 +221,7 @@ class ScenarioReader(Reader):
                 other_is_y=True,
             ),
             p_hand_object=None
-            if plan or power
+            if plan or power or place
             else self.position(pose["pos_mm"], "object_pose.pos_mm"),
             R_hand_object=None
             if solved
@@ -227,6 +243,7 @@ class ScenarioReader(Reader):
             pinch=plan,
             design_goal=goal,
             power=power,
+            place=place,
         )
 
     def power(self, value: Any) -> str:

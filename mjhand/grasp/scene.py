@@ -18,6 +18,7 @@ import mujoco
 import numpy as np
 from dm_control import mjcf
 
+from mjhand.grasp.hook import resolve_hook
 from mjhand.grasp.objects import object_extent, object_xml
 from mjhand.grasp.pads import Pinch
 from mjhand.grasp.pinch import solve_pinch
@@ -130,7 +131,7 @@ def build_scene(
             the larger of two), overriding :data:`PAD_FRICTION` and the objects' values.
         with_object: ``False`` leaves the object out (a negative control).
     """
-    s, pinch = resolve_pinch(resolve_power(scenario, hand), hand.geometry)
+    s, pinch = resolve_pinch(resolve_hook(resolve_power(scenario, hand), hand), hand.geometry)
 
     def attach_hand(arena: mjcf.RootElement, p_world_start: np.ndarray, xyaxes) -> None:
         hand_root = mjcf.from_xml_string(hand.hand_xml, escape_separators=True)
