@@ -18,7 +18,7 @@ surfaces of the palm and of the fingers. The object's size is its collision geom
 - ``flat`` (the phone's reading hold: a box): its back :data:`GAP` from the straight
   fingers' palmar surfaces, between their MCPs and tips, its near edge clear of the palm's
   front; the fingers straight; the thumb's pulp on the screen, :data:`INSET` inside its
-  edges and opposite the fingers (between the index's and the little finger's MCP).
+  edges and opposite the middle of the fingers (between the middle's and the ring's MCP).
 
 The thumb's pose is solved on a grid of its joints (:data:`GRID_DEG`, then :data:`FINE_DEG`
 about the best), a follower set by its coupling: the close pose puts the pulp :data:`PRESS`
@@ -319,7 +319,10 @@ def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> P
     else:
         normal = R_ho[:, 2]
         ax, ay = float(size[0]) - INSET, float(size[1]) - INSET
-        ax = narrowed(mcp - centre, R_ho[:, 0], (-ax, ax))
+        # The pad opposite the middle of the fingers' support: between the middle's and the
+        # ring's lines (on the index's side a long hand's pad tilts the phone about it).
+        middle = np.array([FINGERS.index("middle"), FINGERS.index("ring")])
+        ax = narrowed(mcp[middle] - centre, R_ho[:, 0], (-ax, ax))
         ay = (-ay, ay)
 
         def goal(offset):
