@@ -67,7 +67,9 @@ img { max-width: 100%; border: 1px solid #ddd; }
 .grasp img { max-width: 420px; }
 svg.chart text { font: 12px system-ui, sans-serif; fill: #222; }
 details summary { cursor: pointer; color: #555; font-size: 0.85em; }
-table.gestures td { font-size: 0.9em; }
+table.gestures td { font-size: 0.9em; overflow-wrap: anywhere; }
+table.gestures td:first-child { overflow-wrap: normal; white-space: nowrap; }
+table.gestures { display: block; overflow-x: auto; }
 table.gestures td:nth-child(7) { min-width: 14em; }
 footer { margin-top: 3em; color: #666; font-size: 0.85em; }
 """
