@@ -98,6 +98,7 @@ class GestureSolver:
             g for g in range(model.ngeom) if model.geom_bodyid[g] in palm and model.geom_contype[g]
         ]
         self.meaning = MeaningProbe(model, self.palm_geoms)
+        self._reach: dict[str, float] = {}
         self.clearance = DistanceProbe(model, THUMB_CLEARANCE_MM * 1e-3)
         """Screens a candidate thumb pose: every pair MuJoCo considers, at its own speed."""
         key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, "home")
@@ -293,13 +294,15 @@ class GestureSolver:
 
     def _reach_mm(self, site: str) -> float:
         """The straight distance [mm] from the MCP of the site's chain (``index_tip``: the
-        index; ``thumb_pulp``: the thumb) to the site, every joint at zero."""
-        m = self.model
-        data = mujoco.MjData(m)
-        mujoco.mj_kinematics(m, data)
-        chain = site.split("_")[0]
-        anchor = data.xanchor[m.joint(f"{chain}_mcp").id]
-        return mm_from_m(float(np.linalg.norm(data.site(site).xpos - anchor)))
+        index; ``thumb_pulp``: the thumb) to the site, every joint at zero (measured once
+        per site: the thumb search checks many poses)."""
+        if site not in self._reach:
+            m = self.model
+            data = mujoco.MjData(m)
+            mujoco.mj_kinematics(m, data)
+            anchor = data.xanchor[m.joint(f"{site.split('_')[0]}_mcp").id]
+            self._reach[site] = mm_from_m(float(np.linalg.norm(data.site(site).xpos - anchor)))
+        return self._reach[site]
 
     def _palm_distance(self, data: mujoco.MjData, site: str) -> float:
         """Distance [mm] from a site to the nearest palm collision geom."""

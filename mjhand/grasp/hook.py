@@ -57,8 +57,8 @@ def resolve_hook(s: Scenario, hand: HandModel) -> Scenario:
     bar_offset = R @ bar  # from the object's centre to the bar, hand frame
     reach = np.mean([m_from_mm(fingers[f].length_mm.proximal) for f in hooking])
     x = np.mean([base(f)[0] for f in hooking]) + REACH * reach
-    y = np.mean([base(f)[1] for f in (*hooking, *straight)])
     under = (*hooking, *straight)
+    y = np.mean([base(f)[1] for f in under])
     backs = [base(f)[2] + m_from_mm(fingers[f].width_mm.proximal) / 2 for f in under]
     # The body's near side (its extent toward the palm, along hand z) just off those backs.
     axis_z = abs(R[2, 2])
