@@ -174,7 +174,12 @@ def model_card(hand: HandModel, model: mujoco.MjModel, summary: ModelSummary) ->
         "",
         "Axes in the thumb base frame at the zero pose (x along the extended thumb, "
         f"{spec.thumb.theta_z_deg:g} deg from the hand x axis; z the hand's dorsal normal); "
-        "a positive angle turns by the right-hand rule.",
+        "a positive angle turns by the right-hand rule."
+        + (
+            " The CMC's flexion hinge is the nearer the wrist: it carries the abduction hinge."
+            if spec.thumb.cmc_order == "flex_abd"
+            else ""
+        ),
         "",
         "| joint | axis | what it does | home [deg] |",
         "|---|---|---|---|",

@@ -137,6 +137,12 @@ class Reader:
             raise self.fail(path, f" = {value!r}: accepted: strings matching {pattern}")
         return value
 
+    def choice(self, value: Any, path: str, accepted: tuple[str, ...]) -> str:
+        """``value`` if it is one of the strings ``accepted``."""
+        if not isinstance(value, str) or value not in accepted:
+            raise self.fail(path, f" = {value!r}: accepted: {', '.join(accepted)}")
+        return value
+
     def vector(self, value: Any, path: str, size: int, bound: float, unit: str) -> tuple:
         if not isinstance(value, list) or len(value) != size:
             raise self.fail(path, f" = {value!r}: expected a list of {size} numbers ({unit})")

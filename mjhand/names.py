@@ -8,6 +8,9 @@ FINGER_LINKS = ("proximal", "middle", "distal")
 FINGER_JOINTS = ("mcp", "pip", "dip")
 THUMB_LINKS = ("metacarpal", "proximal", "distal")
 THUMB_JOINTS = ("cmc_abd", "cmc_flex", "mcp", "ip")
+CMC_ORDERS = ("abd_flex", "flex_abd")
+"""Which of the thumb's two CMC hinges (one body) turns first, nearer the wrist:
+``abd_flex`` (the abduction hinge, then the flexion hinge it carries) or ``flex_abd``."""
 ACTUATOR_NAMES = ("index", "middle", "ring", "little", "thumb_abd", "thumb_flex", "thumb_curl")
 """The seven position actuators, one a DoF."""
 

@@ -18,6 +18,7 @@ from mjhand.cli.parsers import (
 )
 from mjhand.cli.values import Number
 from mjhand.errors import MjhandError
+from mjhand.names import CMC_ORDERS
 
 
 def add_parser(commands) -> None:
@@ -45,15 +46,34 @@ def add_parser(commands) -> None:
         metavar=("LO", "HI"),
         help="the pulp angle drawn in LO..HI [deg]",
     )
+    space.add_argument(
+        "--orders",
+        choices=CMC_ORDERS,
+        nargs="+",
+        default=list(CMC_ORDERS),
+        metavar="ORDER",
+        help="the CMC hinge orders drawn: abd_flex (abduction nearer the wrist), flex_abd "
+        "(default: both)",
+    )
+    space.add_argument(
+        "--rounds",
+        type=Number(1, 20, integer=True),
+        default=1,
+        metavar="R",
+        help="rounds: after the first, each scores --candidates more around the front so "
+        "far, within half the previous spread",
+    )
     axes = commands.add_parser(
         "thumb-axes",
-        help="search the thumb's joint axes and pulp: 16 targets, clinical score, TOI",
-        description="Seeded random thumb axes (two angles each in the thumb base frame) and "
-        "pulp angles around the spec's, each scored by the real Kapandji test (16 targets, "
-        "clinical positions 1-10, the lateral pinch) and the TOI at the spec's base. Keeps "
-        "the Pareto front of (16-target count, clinical score, TOI); writes candidates.csv, "
-        "front.csv, front.json and front.png. Resumable: a run again into the same --out "
-        "reads back what is done. --seed draws the candidates and seeds the IK.",
+        help="search the thumb's joint axes, CMC order and pulp: 16 targets, clinical score, "
+        "lateral pinch, gestures, TOI",
+        description="Seeded random thumb axes (two angles each in the thumb base frame), CMC "
+        "hinge orders and pulp angles around the spec's, each scored by the real tests: the "
+        "Kapandji test (16 targets, clinical positions 1-10), the card's lateral pinch "
+        "(contact physics), the gesture library and the TOI at the spec's base. Keeps the "
+        "Pareto front of the five; writes candidates.csv, front.csv, front.json and "
+        "front.png. Resumable: a run again into the same --out reads back what is done. "
+        "--seed draws the candidates and seeds the IK.",
         parents=[
             spec_option(),
             out_option("output folder (default: thumb_axes/<spec name>)"),
@@ -75,12 +95,13 @@ def run(args: argparse.Namespace) -> int:
     lo, hi = args.pulp
     if lo > hi:  # refused before any folder is made
         raise MjhandError(f"--pulp {lo:g} {hi:g}: LO above HI; accepted: LO <= HI, in 0..90 deg")
-    space = AxisSpace(args.spread, (lo, hi))
+    space = AxisSpace(args.spread, (lo, hi), tuple(dict.fromkeys(args.orders)))
     spec = load_spec(args.spec)
     with hold(args.out or Path("thumb_axes") / spec.name, fresh=args.fresh) as out:
         from mjhand.progress import Progress
         from mjhand.runner import Runner
-        from mjhand.search.axes import front_table, run_axes, write_axes
+        from mjhand.search.axes import run_axes
+        from mjhand.search.axes_files import front_table, write_axes
         from mjhand.search.journal import FILE as JOURNAL
 
         with Runner(args.workers) as runner:
@@ -88,6 +109,7 @@ def run(args: argparse.Namespace) -> int:
                 spec,
                 args.candidates,
                 space=space,
+                rounds=args.rounds,
                 seed=args.seed,
                 tol_mm=args.tol,
                 eps_mm=args.eps,

@@ -248,10 +248,7 @@ class ScenarioReader(Reader):
 
     def power(self, value: Any) -> str:
         """``[power]``: the power grasp solved on each hand, one of :data:`GRASPS`."""
-        grasp = self.table(value, "power", ("grasp",))["grasp"]
-        if grasp not in GRASPS:
-            raise self.fail("power.grasp", f" = {grasp!r}: accepted: {', '.join(GRASPS)}")
-        return grasp
+        return self.choice(self.table(value, "power", ("grasp",))["grasp"], "power.grasp", GRASPS)
 
     def contacts(self, value: Any) -> tuple[tuple[str, ...], tuple[str, ...]]:
         """``[contacts]``: the chains required and the chains forbidden, two disjoint lists."""

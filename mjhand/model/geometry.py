@@ -268,7 +268,8 @@ def _thumb_chain(spec: HandSpec) -> Chain:
         name: Joint(f"thumb_{name}", np.array(axis), tuple(rad_from_deg(np.array(limits))))
         for name, axis, limits in zip(THUMB_JOINTS, thumb.axis, thumb.range_deg, strict=True)
     }
-    joints = [(joint["cmc_abd"], joint["cmc_flex"]), (joint["mcp"],), (joint["ip"],)]
+    cmc = (joint["cmc_abd"], joint["cmc_flex"])
+    joints = [cmc if thumb.cmc_order == "abd_flex" else cmc[::-1], (joint["mcp"],), (joint["ip"],)]
     palmar = _palmar(joint["ip"].axis)
     cap = np.array([lengths[2] - radii[2], 0.0, 0.0])
     sites = [

@@ -8,31 +8,37 @@ spec's, and the design variables are:
   angles in the thumb base frame: its azimuth about z from x, and its elevation from the
   x-y plane [deg] (axis = (cos el cos az, cos el sin az, sin el); the sign matters, a joint
   turns 0..90 deg by the right-hand rule);
-- the pulp angle ``pulp_deg`` (where the contact point sits on the distal end cap).
-
-The joint order (cmc_abd before cmc_flex) is not a variable yet.
+- the pulp angle ``pulp_deg`` (where the contact point sits on the distal end cap);
+- the joint order of the two CMC hinges (``cmc_order``, :data:`~mjhand.names.CMC_ORDERS`).
 
 Candidates are seeded random draws in an :class:`AxisSpace` around the spec's own axes
-(each angle within ``spread_deg`` of the spec's, the pulp in ``pulp_deg``); candidate 0 is
-the spec's own axes, so the result says where they sit. Each draw takes its own stream
-``default_rng([seed, k])``, so the first N candidates are the same for any larger N.
+(each angle within ``spread_deg`` of the spec's, the pulp in ``pulp_deg``, the order one of
+``orders``); candidate 0 is the spec's own axes, so the result says where they sit. Each
+draw takes its own stream ``default_rng([seed, k])``, so the first N candidates are the
+same for any larger N. Later ``rounds`` search locally: each draws as many candidates again
+around the front so far (its members in turn, each keeping its joint order), within half the
+previous round's spread (streams ``default_rng([seed, round, j])``).
 
-Every candidate is scored by the real test (:func:`axis_task`): the hand is built with the
-axes, and the contact IK with MuJoCo's collision verdict (:func:`mjhand.metrics.kapandji.
-run_kapandji`) runs the 16 targets and the clinical positions 1-10; the TOI is measured with
-:class:`~mjhand.metrics.opposability.Opposability` at the spec's base. No proxy screens
-candidates out. The lateral pinch is reported beside them: clinical position 1 reached and
-the pad facing the index middle phalanx's radial side within :data:`PINCH_CONE_DEG`.
+Every candidate is scored by the real tests (:func:`axis_task`), no proxy screening any out:
+the hand is built with the axes;
 
-The result keeps the Pareto front (:mod:`mjhand.search.pareto`) of (16-target count,
-clinical score, TOI), all maximised, not one weighted sum. Each candidate's score is kept in
-the search journal (:mod:`mjhand.search.journal`) the moment it is known, so a run killed
-and started again resumes, and a run with more candidates extends the same journal.
+- the contact IK with MuJoCo's collision verdict (:func:`mjhand.metrics.kapandji.
+  run_kapandji`) runs the 16 targets and the clinical positions 1-10;
+- the lateral pinch: the card scenario (:mod:`mjhand.grasp`, contact physics) held, with the
+  pad facing the index middle phalanx's radial side within :data:`PINCH_CONE_DEG` at
+  clinical position 1's pose;
+- the gesture library (:mod:`mjhand.gestures`): how many of its gestures pass their whole
+  check (their meaning read by a person facing the hand, reached by the actuators);
+- the TOI, with :class:`~mjhand.metrics.opposability.Opposability` at the spec's base.
+
+The result keeps the Pareto front (:mod:`mjhand.search.pareto`) of :data:`OBJECTIVES`, all
+maximised, not one weighted sum. Each candidate's score is kept in the search journal
+(:mod:`mjhand.search.journal`) the moment it is known, so a run killed and started again
+resumes, and a one-round run with more candidates extends the same journal.
 """
 
 from __future__ import annotations
 
-import csv
 import dataclasses
 import hashlib
 import json
@@ -46,23 +52,26 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from mjhand.errors import HomePoseError, MjhandError
-from mjhand.io import atomic_path
 from mjhand.progress import Silent
 from mjhand.runner import Done, Runner
 from mjhand.search.journal import Journal
 from mjhand.search.pareto import dominators, pareto_front
+from mjhand.names import CMC_ORDERS
 from mjhand.spec import HandSpec
 from mjhand.spec.types import ThumbAxes
+from mjhand.units import deg_from_rad, m_from_mm, rad_from_deg
 
 AXES = ("cmc_abd", "cmc_flex", "mcp")
 """The searched axes; the IP shares the MCP's."""
 
 PINCH_CONE_DEG = 45.0
-"""The lateral pinch holds when the pad's normal is within this of facing the index middle
-phalanx's radial side (the opposite of its outward normal) [deg] [choice]."""
+"""The pad faces the index middle phalanx's radial side when its normal is within this of
+the side's inward normal [deg] [choice]."""
 
-OBJECTIVES = ("reached", "clinical", "toi")
-"""What the front maximises: the 16-target count, the clinical score 0-10, the TOI."""
+OBJECTIVES = ("reached", "clinical", "pinch", "gestures", "toi")
+"""What the front maximises: the 16-target count, the clinical score 0-10, the lateral pinch
+(1 when the card is held with the pad facing the index, else 0), the gestures that pass, the
+TOI."""
 
 MIN_OFF_X = 0.1
 """A flexion axis needs sin(angle to x) >= this (the spec reader's rule, about 6 deg)."""
@@ -70,7 +79,7 @@ MIN_OFF_X = 0.1
 
 def axis_of(azimuth_deg: float, elevation_deg: float) -> tuple[float, float, float]:
     """The unit axis at ``azimuth_deg`` about z from x and ``elevation_deg`` from x-y."""
-    az, el = math.radians(azimuth_deg), math.radians(elevation_deg)
+    az, el = rad_from_deg(azimuth_deg), rad_from_deg(elevation_deg)
     return (math.cos(el) * math.cos(az), math.cos(el) * math.sin(az), math.sin(el))
 
 
@@ -78,7 +87,8 @@ def angles_of(axis: tuple[float, float, float]) -> tuple[float, float]:
     """(azimuth, elevation) [deg] of a non-zero axis: the inverse of :func:`axis_of`."""
     x, y, z = (float(v) for v in axis)
     norm = math.sqrt(x * x + y * y + z * z)
-    return math.degrees(math.atan2(y, x)), math.degrees(math.asin(max(-1.0, min(1.0, z / norm))))
+    azimuth, elevation = math.atan2(y, x), math.asin(max(-1.0, min(1.0, z / norm)))
+    return float(deg_from_rad(azimuth)), float(deg_from_rad(elevation))
 
 
 class AxisCandidate(NamedTuple):
@@ -88,6 +98,7 @@ class AxisCandidate(NamedTuple):
     cmc_flex: tuple[float, float]
     mcp: tuple[float, float]
     pulp_deg: float
+    cmc_order: str = CMC_ORDERS[0]
 
     def axes(self) -> ThumbAxes:
         """The spec's axes (the IP's is the MCP's), unit vectors in the thumb base frame."""
@@ -96,7 +107,9 @@ class AxisCandidate(NamedTuple):
 
     def apply(self, spec: HandSpec) -> HandSpec:
         """``spec`` with these axes and this pulp."""
-        thumb = dataclasses.replace(spec.thumb, axis=self.axes(), pulp_deg=self.pulp_deg)
+        thumb = dataclasses.replace(
+            spec.thumb, axis=self.axes(), pulp_deg=self.pulp_deg, cmc_order=self.cmc_order
+        )
         return dataclasses.replace(spec, thumb=thumb)
 
     def as_dict(self) -> dict:
@@ -110,6 +123,7 @@ class AxisCandidate(NamedTuple):
                 "axis": [round(v, 4) for v in axis],
             }
         out["pulp_deg"] = round(self.pulp_deg, 4)
+        out["cmc_order"] = self.cmc_order
         return out
 
 
@@ -117,17 +131,23 @@ def spec_candidate(spec: HandSpec) -> AxisCandidate:
     """The spec's own axes and pulp as a candidate (its IP axis is taken to be its MCP's)."""
     axis = spec.thumb.axis
     return AxisCandidate(
-        angles_of(axis.cmc_abd), angles_of(axis.cmc_flex), angles_of(axis.mcp), spec.thumb.pulp_deg
+        angles_of(axis.cmc_abd),
+        angles_of(axis.cmc_flex),
+        angles_of(axis.mcp),
+        spec.thumb.pulp_deg,
+        spec.thumb.cmc_order,
     )
 
 
 @dataclass(frozen=True)
 class AxisSpace:
     """Where candidates are drawn: each angle uniform within ``spread_deg`` of the spec's
-    (elevations clipped to -90..90), the pulp uniform in ``pulp_deg`` [deg]."""
+    (elevations clipped to -90..90), the pulp uniform in ``pulp_deg`` [deg], the CMC order
+    one of ``orders`` (each as likely)."""
 
     spread_deg: float = 30.0
     pulp_deg: tuple[float, float] = (30.0, 90.0)
+    orders: tuple[str, ...] = CMC_ORDERS
 
     def __post_init__(self):
         if not (isinstance(self.spread_deg, int | float) and 0.0 < self.spread_deg <= 180.0):
@@ -137,9 +157,17 @@ class AxisSpace:
             raise MjhandError(
                 f"pulp range {lo:g} {hi:g} deg: accepted: LO <= HI, both within 0..90 deg"
             )
+        if not self.orders or any(o not in CMC_ORDERS for o in self.orders):
+            raise MjhandError(
+                f"orders {self.orders!r}: accepted: one or more of {', '.join(CMC_ORDERS)}"
+            )
 
     def as_dict(self) -> dict:
-        return {"spread_deg": self.spread_deg, "pulp_deg": list(self.pulp_deg)}
+        return {
+            "spread_deg": self.spread_deg,
+            "pulp_deg": list(self.pulp_deg),
+            "orders": list(self.orders),
+        }
 
     def candidates(self, spec: HandSpec, n: int, seed: int) -> list[AxisCandidate]:
         """``n`` candidates: the spec's own first, then seeded draws (``default_rng([seed,
@@ -151,21 +179,38 @@ class AxisSpace:
         out = [own]
         for k in range(1, n):
             rng = np.random.default_rng([seed, k])
-            angles = []
-            for name in AXES:
-                az0, el0 = getattr(own, name)
-                while True:
-                    az = az0 + rng.uniform(-self.spread_deg, self.spread_deg)
-                    el = float(
-                        np.clip(el0 + rng.uniform(-self.spread_deg, self.spread_deg), -90, 90)
-                    )
-                    az = (az + 180.0) % 360.0 - 180.0
-                    if name == "cmc_abd" or math.hypot(*axis_of(az, el)[1:]) >= MIN_OFF_X:
-                        break
-                angles.append((round(float(az), 6), round(el, 6)))
-            pulp = round(float(rng.uniform(*self.pulp_deg)), 6)
-            out.append(AxisCandidate(*angles, pulp))
+            order = self.orders[int(rng.integers(len(self.orders)))]
+            out.append(self.around(own, rng, self.spread_deg, order, self.pulp_deg))
         return out
+
+    def around(
+        self,
+        centre: AxisCandidate,
+        rng: np.random.Generator,
+        spread_deg: float,
+        order: str,
+        pulp_deg: tuple[float, float] | None = None,
+    ) -> AxisCandidate:
+        """One candidate with each angle within ``spread_deg`` of ``centre``'s, in CMC
+        ``order``; its pulp in ``pulp_deg``, by default within ``spread_deg`` of the
+        centre's (inside the space's range). A flexion axis drawn within about 6 deg of the
+        thumb's long axis (which the spec reader refuses) is drawn again from the same
+        stream."""
+        angles = []
+        for name in AXES:
+            az0, el0 = getattr(centre, name)
+            while True:
+                az = az0 + rng.uniform(-spread_deg, spread_deg)
+                el = float(np.clip(el0 + rng.uniform(-spread_deg, spread_deg), -90, 90))
+                az = (az + 180.0) % 360.0 - 180.0
+                if name == "cmc_abd" or math.hypot(*axis_of(az, el)[1:]) >= MIN_OFF_X:
+                    break
+            angles.append((round(float(az), 6), round(el, 6)))
+        if pulp_deg is None:
+            lo, hi = self.pulp_deg
+            pulp_deg = (max(lo, centre.pulp_deg - spread_deg), min(hi, centre.pulp_deg + spread_deg))
+        pulp = rng.uniform(*pulp_deg)
+        return AxisCandidate(*angles, round(float(pulp), 6), order)
 
 
 @dataclass(frozen=True)
@@ -181,12 +226,20 @@ class AxisTask:
 
 
 def axis_task(task: AxisTask) -> tuple[int, dict]:
-    """Score ``task``'s hand by the real test: its ``k`` and ``reached`` (of the 16 targets),
-    ``clinical`` (the score 0-10), ``positions`` (the clinical positions reached), ``toi``,
-    ``rsd_percent``, the lateral pinch (``pinch_deg``: the pad's angle from facing the
-    index middle phalanx's radial side at position 1's pose; ``pinch``: position 1 reached
-    within :data:`PINCH_CONE_DEG`), ``seconds`` (``toi_seconds`` of them the TOI's); ``note``
-    when the test cannot start."""
+    """Score ``task``'s hand by the real tests: its ``k`` and
+
+    - ``reached`` (of the 16 targets), ``clinical`` (the score 0-10), ``positions`` (the
+      clinical positions reached), ``position1_mm`` (the pulp's distance from position 1);
+    - ``pinch`` (the objective), ``card`` (the card scenario held), ``card_failure``,
+      ``pinch_deg`` (the pad's angle from facing the index middle phalanx's radial side at
+      position 1's pose), ``pad_faces`` (within :data:`PINCH_CONE_DEG`);
+    - ``gestures`` (how many pass), ``gestures_failed`` (their names);
+    - ``toi``, ``rsd_percent``;
+    - ``seconds`` (``toi_seconds`` of them the TOI's);
+
+    or a ``note`` when the hand has no home pose and no test can start."""
+    from mjhand.gestures import GestureSolver, load_library
+    from mjhand.grasp import check_grasp
     from mjhand.metrics.kapandji import run_kapandji
     from mjhand.metrics.opposability import Opposability
     from mjhand.model import build_model
@@ -195,27 +248,38 @@ def axis_task(task: AxisTask) -> tuple[int, dict]:
     began = time.perf_counter()
     spec = task.spec
     try:
-        model = build_model(spec).compile(scene=True)
+        hand = build_model(spec)
     except HomePoseError as exc:
         if exc.fingers is not None:
             raise
         return task.k, {"note": "no home pose", "seconds": round(time.perf_counter() - began, 3)}
+    model = hand.compile(scene=True)
     result = run_kapandji(model, tol_mm=task.tol_mm, eps_mm=task.eps_mm, seed=task.seed)
+    first = dict(result.clinical)[1]
+    facing = _pinch_deg(model, spec, first.q)
+    card = check_grasp(hand, "card", torque_margin=False)
+    solver = GestureSolver(model, tol_mm=task.tol_mm, eps_mm=task.eps_mm)
+    gestures, _ = load_library(solver.model)
+    failed = [name for name, g in gestures.items() if not solver.check(g).reachable]
     measured = time.perf_counter()
     base = np.array([[*spec.thumb.base_mm, spec.thumb.theta_z_deg]])
     toi = Opposability(hand_geometry(spec)).measure_many(base)[0]
     toi_seconds = time.perf_counter() - measured
-    first = dict(result.clinical)[1]
-    facing = _pinch_deg(model, spec, first.q)
+    pad_faces = bool(first.reached and facing <= PINCH_CONE_DEG)
     return task.k, {
         "reached": result.reached,
         "clinical": result.kapandji_score,
         "positions": [p for p, r in result.clinical if r.reached],
+        "position1_mm": round(first.error_mm, 3),
+        "pinch": int(card.passed and pad_faces),
+        "card": bool(card.passed),
+        "card_failure": card.failure or "",
+        "pinch_deg": round(facing, 2),
+        "pad_faces": pad_faces,
+        "gestures": len(gestures) - len(failed),
+        "gestures_failed": failed,
         "toi": round(float(toi.toi), 6),
         "rsd_percent": round(float(toi.rsd_percent), 4),
-        "pinch_deg": round(facing, 2),
-        "pinch": bool(first.reached and facing <= PINCH_CONE_DEG),
-        "position1_mm": round(first.error_mm, 3),
         "seconds": round(time.perf_counter() - began, 3),
         "toi_seconds": round(toi_seconds, 3),
     }
@@ -231,11 +295,11 @@ def _pinch_deg(model, spec: HandSpec, q: np.ndarray) -> float:
     mujoco.mj_kinematics(model, data)
     distal = data.body("thumb_distal")
     length, width = spec.thumb.length_mm.distal, spec.thumb.width_mm.distal
-    cap = distal.xpos + distal.xmat.reshape(3, 3) @ np.array([(length - width / 2) * 1e-3, 0, 0])
+    cap = distal.xpos + distal.xmat.reshape(3, 3) @ m_from_mm(np.array([length - width / 2, 0, 0]))
     pad = data.site("thumb_pulp").xpos - cap
     radial = data.body("index_middle").xmat.reshape(3, 3)[:, 1]  # +y: the thumb side
     cosine = float(-radial @ pad / np.linalg.norm(pad))
-    return math.degrees(math.acos(max(-1.0, min(1.0, cosine))))
+    return float(deg_from_rad(math.acos(max(-1.0, min(1.0, cosine)))))
 
 
 @dataclass(frozen=True)
@@ -254,9 +318,10 @@ class AxisResult:
     seconds: float
     computed: int
     """Candidates scored by this run (the others were read back from the journal)."""
+    rounds: int = 1
 
     def objectives(self, k: int) -> tuple[float, ...]:
-        """Candidate ``k``'s (16-target count, clinical score, TOI)."""
+        """Candidate ``k``'s scores on :data:`OBJECTIVES`."""
         return tuple(float(self.scores[k][o]) for o in OBJECTIVES)
 
     @property
@@ -282,6 +347,7 @@ class AxisResult:
             "spec": self.spec_name,
             "space": self.space.as_dict(),
             "candidates": len(self.candidates),
+            "rounds": self.rounds,
             "seed": self.seed,
             "tol_mm": self.tol_mm,
             "eps_mm": self.eps_mm,
@@ -299,6 +365,7 @@ def run_axes(
     candidates: int,
     *,
     space: AxisSpace | None = None,
+    rounds: int = 1,
     seed: int = 0,
     tol_mm: float = 1.0,
     eps_mm: float = 0.5,
@@ -306,12 +373,14 @@ def run_axes(
     journal: str | Path | None = None,
     progress: Callable[[str, int], Any] | None = None,
 ) -> AxisResult:
-    """Score ``candidates`` sets of thumb axes of ``spec`` (its own first) and keep the front.
+    """Score ``candidates`` sets of thumb axes of ``spec`` (its own first) per round and keep
+    the front.
 
     Args:
         spec: the hand; its base, lengths, widths, ranges and coupling stay.
-        candidates: how many sets, the spec's own included.
-        space: where the others are drawn (default :class:`AxisSpace`).
+        candidates: how many sets a round scores, the spec's own included in the first.
+        space: where the first round draws (default :class:`AxisSpace`).
+        rounds: 1, or more for local rounds around the front (see the module's text).
         seed: draws the candidates and seeds the Kapandji test's random IK starts.
         tol_mm, eps_mm: the Kapandji test's tolerance and accepted overlap [mm].
         runner: where the candidates are scored (default: this process).
@@ -319,9 +388,10 @@ def run_axes(
             again reads them back (:mod:`mjhand.search.journal`).
         progress: ``progress(stage, total)``, a context manager with ``advance()``.
     """
+    if not (isinstance(rounds, int) and rounds >= 1):
+        raise MjhandError(f"rounds {rounds!r}: accepted: a whole number, 1 or more")
     began = time.perf_counter()
     space = space or AxisSpace()
-    drawn = space.candidates(spec, candidates, seed)
     identity = {
         "search": "thumb-axes",
         "spec": hashlib.sha256(repr(spec).encode()).hexdigest(),
@@ -330,140 +400,81 @@ def run_axes(
         "tol_mm": tol_mm,
         "eps_mm": eps_mm,
     }
+    if rounds > 1:  # the local rounds' candidates depend on the first round's size
+        identity["rounds"] = {"rounds": rounds, "candidates": candidates}
     store = Journal(journal, identity) if journal is not None else None
     known: dict[int, dict] = store.results if store is not None else {}
     runner = runner or Runner(1)
-    scores: list[dict] = [{} for _ in drawn]
+    drawn: list[AxisCandidate] = []
+    scores: list[dict] = []
     computed = 0
-    tasks = (
-        Done((k, known[k]))
-        if k in known
-        else AxisTask(k, spec if k == 0 else c.apply(spec), tol_mm, eps_mm, seed)
-        for k, c in enumerate(drawn)
-    )
     try:
-        with (progress or Silent)("thumb axes", len(drawn)) as bar:
-            for k, score in runner.imap(axis_task, tasks):
-                if k not in known:
-                    computed += 1
-                    if store is not None:
-                        store.put(k, score)
-                scores[k] = score
-                bar.advance()
+        with (progress or Silent)("thumb axes", candidates * rounds) as bar:
+            for r in range(rounds):
+                batch = (
+                    space.candidates(spec, candidates, seed)
+                    if r == 0
+                    else _local_round(space, drawn, scores, candidates, seed, r)
+                )
+                first = len(drawn)
+                drawn += batch
+                scores += [{} for _ in batch]
+                tasks = (
+                    Done((k, known[k]))
+                    if k in known
+                    else AxisTask(k, spec if k == 0 else drawn[k].apply(spec), tol_mm, eps_mm, seed)
+                    for k in range(first, len(drawn))
+                )
+                for k, score in runner.imap(axis_task, tasks):
+                    if k not in known:
+                        computed += 1
+                        if store is not None:
+                            store.put(k, score)
+                    scores[k] = score
+                    bar.advance()
     finally:
         if store is not None:
             store.close()
-    started = [k for k, s in enumerate(scores) if "note" not in s]
-    table = [[float(scores[k][o]) for o in OBJECTIVES] for k in started]
-    front = tuple(started[j] for j in pareto_front(table))
     return AxisResult(
         spec.name,
         space,
         tuple(drawn),
         tuple(scores),
-        front,
+        _front(scores),
         seed,
         tol_mm,
         eps_mm,
         time.perf_counter() - began,
         computed,
+        rounds,
     )
 
 
-CSV_COLUMNS = (
-    "k",
-    "on_front",
-    "reached",
-    "clinical",
-    "toi",
-    "rsd_percent",
-    "pinch",
-    "pinch_deg",
-    "position1_mm",
-    "positions",
-    "cmc_abd_az",
-    "cmc_abd_el",
-    "cmc_flex_az",
-    "cmc_flex_el",
-    "mcp_az",
-    "mcp_el",
-    "pulp_deg",
-    "seconds",
-    "toi_seconds",
-    "note",
-)
+def _front(scores: list[dict]) -> tuple[int, ...]:
+    """The indices of the non-dominated candidates among those with a home pose."""
+    started = [k for k, s in enumerate(scores) if "note" not in s]
+    table = [[float(scores[k][o]) for o in OBJECTIVES] for k in started]
+    return tuple(started[j] for j in pareto_front(table))
 
 
-def _cells(result: AxisResult, k: int) -> list[str]:
-    score, c = result.scores[k], result.candidates[k]
-    values = {
-        "k": k,
-        "on_front": k in result.front,
-        **score,
-        "positions": " ".join(map(str, score.get("positions", []))),
-        "pulp_deg": c.pulp_deg,
-    }
-    for name in AXES:
-        values[f"{name}_az"], values[f"{name}_el"] = getattr(c, name)
+def _local_round(
+    space: AxisSpace,
+    drawn: list[AxisCandidate],
+    scores: list[dict],
+    n: int,
+    seed: int,
+    r: int,
+) -> list[AxisCandidate]:
+    """Round ``r``'s ``n`` candidates: around the front so far (its members in turn, in the
+    order of their indices), within ``space.spread_deg / 2**r``, each in its centre's
+    CMC order; candidate j from ``default_rng([seed, r, j])``."""
+    front = _front(scores)
+    if not front:  # no candidate with a home pose yet: around the spec's own
+        front = (0,)
+    spread = space.spread_deg / 2**r
     out = []
-    for column in CSV_COLUMNS:
-        value = values.get(column)
-        if isinstance(value, bool):
-            out.append("true" if value else "false")
-        elif isinstance(value, float):
-            out.append(f"{value:.6g}")
-        else:
-            out.append("" if value is None else str(value))
+    for j in range(n):
+        centre = drawn[front[j % len(front)]]
+        rng = np.random.default_rng([seed, r, j])
+        out.append(space.around(centre, rng, spread, centre.cmc_order))
     return out
-
-
-def write_axes(result: AxisResult, out_dir: str | Path) -> list[Path]:
-    """``candidates.csv`` (every candidate), ``front.csv``, ``front.json`` and ``front.png``
-    into ``out_dir``, each written atomically."""
-    from mjhand.search.plots import write_front
-
-    out_dir = Path(out_dir)
-    paths = []
-    for name, ks in (("candidates.csv", range(len(result.scores))), ("front.csv", result.front)):
-        with atomic_path(out_dir / name) as tmp:
-            with tmp.open("w", newline="", encoding="utf-8") as f:
-                writer = csv.writer(f)
-                writer.writerow(CSV_COLUMNS)
-                writer.writerows(_cells(result, k) for k in ks)
-        paths.append(out_dir / name)
-    with atomic_path(out_dir / "front.json") as tmp:
-        tmp.write_text(json.dumps(result.as_dict(), indent=2) + "\n", encoding="utf-8")
-    paths.append(out_dir / "front.json")
-    paths.append(write_front(result, out_dir / "front.png"))
-    return paths
-
-
-def front_table(result: AxisResult) -> str:
-    """The front a person reads, best 16-target count first, and where the spec's axes sit."""
-    lines = [
-        f"{len(result.scores)} candidates ({result.computed} scored now, "
-        f"{result.seconds:.1f} s); the front: {len(result.front)}",
-        f"{'k':>5s} {'16':>3s} {'clin':>4s} {'TOI':>7s} {'pinch deg':>9s}  axes az/el deg, pulp",
-    ]
-    for k in sorted(result.front, key=lambda k: tuple(-v for v in result.objectives(k))):
-        lines.append(_line(result, k))
-    ref = result.reference
-    if "note" in ref:
-        lines.append(f"the spec's axes (k 0): {ref['note']}")
-    else:
-        where = "on the front" if ref["on_front"] else "dominated"
-        lines.append(f"the spec's axes (k 0), {where}:")
-        lines.append(_line(result, 0))
-        if ref.get("dominated_by"):
-            lines.append("dominated by, e.g.:")
-            lines.extend(_line(result, d["k"]) for d in ref["dominated_by"][:3])
-    return "\n".join(lines)
-
-
-def _line(result: AxisResult, k: int) -> str:
-    s, c = result.scores[k], result.candidates[k]
-    axes = " ".join(f"{a:.0f}/{e:.0f}" for a, e in (c.cmc_abd, c.cmc_flex, c.mcp))
-    return (
-        f"{k:5d} {s['reached']:3d} {s['clinical']:4d} {s['toi']:7.4f} {s['pinch_deg']:9.1f}  "
-        f"{axes}, {c.pulp_deg:.0f}"
-    )

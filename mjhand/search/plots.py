@@ -131,7 +131,8 @@ def _extent(xs: np.ndarray, ys: np.ndarray) -> tuple[float, float, float, float]
 def write_front(result, path: str | Path) -> Path:
     """The thumb-axis search's front (:class:`mjhand.search.axes.AxisResult`) as a PNG: the
     16-target count against the clinical score, the TOI as colour; every candidate grey,
-    the front coloured, the spec's own axes (candidate 0) a star."""
+    the front coloured (a diamond where the lateral pinch holds, the number of gestures that
+    pass beside each), the spec's own axes (candidate 0) a star."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -155,8 +156,32 @@ def write_front(result, path: str | Path) -> Path:
     front = list(result.front)
     if front:
         toi = [result.scores[k]["toi"] for k in front]
-        points = ax.scatter(*xy(front), c=toi, cmap="viridis", s=40, edgecolors="black", lw=0.5)
+        lo, hi = min(toi), max(toi)
+        points = None
+        for marker, pinch, label in (("o", 0, None), ("D", 1, "lateral pinch held")):
+            ks = [k for k in front if result.scores[k]["pinch"] == pinch]
+            if ks:
+                points = ax.scatter(
+                    *xy(ks),
+                    c=[result.scores[k]["toi"] for k in ks],
+                    cmap="viridis",
+                    vmin=lo,
+                    vmax=hi,
+                    marker=marker,
+                    s=40,
+                    edgecolors="black",
+                    lw=0.5,
+                    label=label,
+                )
         fig.colorbar(points, ax=ax, label="TOI (front)")
+        for k, x, y in zip(front, *xy(front), strict=True):
+            ax.annotate(
+                f"{result.scores[k]['gestures']}g",
+                (x, y),
+                xytext=(4, 3),
+                textcoords="offset points",
+                fontsize=6,
+            )
     if 0 in started:
         ax.plot(*xy([0]), "*", mfc="none", mec="red", mew=1.5, ms=17, label="the spec's axes")
     ax.set(
@@ -164,7 +189,8 @@ def write_front(result, path: str | Path) -> Path:
         ylim=(-0.5, 16.5),
         xlabel="clinical Kapandji score (0-10)",
         ylabel="16-target test: targets reached",
-        title=f"Thumb axes: the front ({len(front)} of {len(result.scores)} candidates)",
+        title=f"Thumb axes: the front ({len(front)} of {len(result.scores)} candidates; "
+        "Ng: gestures passing)",
     )
     ax.legend(loc="lower right", fontsize=8)
     with atomic_path(path) as tmp:

@@ -12,6 +12,7 @@ from mjhand.config import Reader, join, read_text
 from mjhand.errors import SpecError
 from mjhand.names import (
     ACTUATOR_NAMES,
+    CMC_ORDERS,
     FINGER_JOINTS,
     FINGER_LINKS,
     FINGERS,
@@ -185,7 +186,7 @@ class SpecReader(Reader):
     def thumb(self, value: Any) -> ThumbSpec:
         required = ("base_mm", "theta_z_deg", "length_mm", "width_mm", "range_deg")
         required += ("coupling", "axis", "pulp_deg")
-        table = self.table(value, "thumb", required)
+        table = self.table(value, "thumb", required, ("cmc_order",))
         length = ThumbLinks(*self.links(table["length_mm"], "thumb.length_mm", THUMB_LINKS, "mm"))
         width = ThumbLinks(*self.links(table["width_mm"], "thumb.width_mm", THUMB_LINKS, "mm"))
         self.tip_fits(length.distal, width.distal, "thumb.length_mm.distal")
@@ -210,6 +211,9 @@ class SpecReader(Reader):
             coupling_ip=coupling_ip,
             axis=axes,
             pulp_deg=self.number(table["pulp_deg"], "thumb.pulp_deg", 0.0, 90.0, unit="deg"),
+            cmc_order=self.choice(
+                table.get("cmc_order", ThumbSpec.cmc_order), "thumb.cmc_order", CMC_ORDERS
+            ),
         )
 
     def axis(self, value: Any, path: str, joint: str) -> tuple[float, float, float]:

@@ -103,6 +103,9 @@ class ThumbSpec:
         pulp_deg: where the thumb's contact point (its pulp) sits on the distal end cap:
             the angle from the cap's palmar side toward the tip [deg] (0: the middle of the
             pad's side, 90: the very tip).
+        cmc_order: which CMC hinge is nearer the wrist, one of
+            :data:`~mjhand.names.CMC_ORDERS` (``abd_flex``: the abduction hinge carries the
+            flexion hinge, as in the paper's figure; ``flex_abd``: the other way).
     """
 
     base_mm: tuple[float, float, float]
@@ -113,6 +116,7 @@ class ThumbSpec:
     coupling_ip: float
     axis: ThumbAxes
     pulp_deg: float
+    cmc_order: str = "abd_flex"
 
 
 @dataclass(frozen=True)

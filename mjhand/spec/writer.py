@@ -12,7 +12,7 @@ from mjhand import data as shipped
 from mjhand.errors import MjhandError
 from mjhand.names import THUMB_JOINTS, THUMB_LINKS
 from mjhand.spec.reader import parse_spec
-from mjhand.spec.types import HandSpec
+from mjhand.spec.types import HandSpec, ThumbSpec
 
 
 def spec_text(spec: HandSpec) -> str:
@@ -80,6 +80,7 @@ def spec_toml(spec: HandSpec, comments: Sequence[str] = ()) -> str:
         f"coupling = {_inline({'ip': t.coupling_ip})}",
         f"axis = {_inline(dict(zip(THUMB_JOINTS, t.axis, strict=True)))}",
         f"pulp_deg = {_num(t.pulp_deg)}",
+        *([f"cmc_order = {_str(t.cmc_order)}"] if t.cmc_order != ThumbSpec.cmc_order else []),
         "",
         "[palm]",
         f"clearance_mm = {_num(spec.palm.clearance_mm)}",
