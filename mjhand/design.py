@@ -9,19 +9,21 @@ Stages, each timed and each printed as one line (a bar on the long ones):
    verification the first one finished. The chosen base is the search's best; when no base
    is established (none passed, or the budget of verifications ran out) the spec's own base
    is kept and the report says so;
-3. **model** - the model folder with the chosen base (``DIR/model``), a render per named
+3. **thumb_axes** - with ``axes_candidates``, the thumb-axis search (:mod:`mjhand.search.axes`)
+   at the chosen base (``DIR/thumb_axes``, resumable like the search); by default not run;
+4. **model** - the model folder with the chosen base (``DIR/model``), a render per named
    camera, and the Menagerie step test;
-4. **kapandji** - the 16-target test and its renders (``DIR/kapandji``);
-5. **opposability** - TOI and sigma_r;
-6. **gestures** - every gesture checked, rendered, and the sequences played
+5. **kapandji** - the 16-target test and its renders (``DIR/kapandji``);
+6. **opposability** - TOI and sigma_r;
+7. **gestures** - every gesture checked, rendered, and the sequences played
    (``DIR/gestures``);
-7. **grasps** - every grasp scenario and its image (``DIR/grasps``); the scenarios the hand
+8. **grasps** - every grasp scenario and its image (``DIR/grasps``); the scenarios the hand
    is designed for (``design_goal``: the can and the phone) also their smallest torques and
    a video (``videos=False`` skips it). The check passes when those pass; the rest of the
    repertoire is reported, held or not. The checks run on the workers from the end of the
-   search on, beside stages 3-6 (which run in this process); the stage's time is the wait
-   for them after stage 6;
-8. **report** - ``DIR/summary.json`` and ``DIR/report/index.html`` (:mod:`mjhand.report`),
+   search on, beside stages 4-7 (which run in this process); the stage's time is the wait
+   for them after stage 7;
+9. **report** - ``DIR/summary.json`` and ``DIR/report/index.html`` (:mod:`mjhand.report`),
    written atomically at the very end: an interrupted run leaves the previous report or
    none, never half of one.
 """
@@ -61,6 +63,7 @@ the space or the hand is what needs changing (the child hand's first test passes
 STAGES = (
     "placement",
     "search",
+    "thumb_axes",
     "model",
     "kapandji",
     "opposability",
@@ -85,6 +88,9 @@ class DesignOptions:
     gesture sequences' MP4 and GIF (frames render on the CPU: a grasp's video costs about as
     much as eight of its simulations); without, the images only. ``mjhand grasp --renders``
     writes every scenario's video."""
+    axes_candidates: int = 0
+    """Thumb-axis sets the ``thumb_axes`` stage scores at the chosen base (0: not run; each
+    costs about 3 s of a core)."""
     torque_margins: bool = True
     """Bisect the force limits of each grasp the hand is designed for (``design_goal``: the
     motor requirement) for the smallest torques that hold, most of the grasp stage's time;
@@ -183,6 +189,10 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
             options.log(line)
         if found.best is not None and not found.complete:
             options.log(f"  to change: {found.advice()[-1]}")
+    with stage("thumb_axes", _axes_detail(options)):
+        if options.axes_candidates:
+            summary["thumb_axes"] = _thumb_axes(spec, out / "thumb_axes", options, runner)
+            summary["images"]["thumb_axes"] = "thumb_axes/front.png"
     # The grasp checks need only the chosen base: they start now on the workers, which
     # the next stages (in this process) leave idle, and are collected in their own stage.
     grasp_tasks = _grasp_tasks(spec, out / "grasps", options)
@@ -299,6 +309,35 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
     return summary
 
 
+def _axes_detail(options: DesignOptions) -> str:
+    if options.axes_candidates:
+        return f"{options.axes_candidates} candidates"
+    return "not asked: --thumb-axes N runs it"
+
+
+def _thumb_axes(spec: HandSpec, out_dir: Path, options: DesignOptions, runner) -> dict:
+    """The thumb-axis search at ``spec``'s base into ``out_dir``; its front for the summary."""
+    from mjhand.search.axes import run_axes
+    from mjhand.search.axes_files import write_axes
+    from mjhand.search.journal import FILE as JOURNAL
+
+    result = run_axes(
+        spec,
+        options.axes_candidates,
+        seed=options.seed,
+        tol_mm=options.tol_mm,
+        eps_mm=options.eps_mm,
+        runner=runner,
+        journal=out_dir / JOURNAL,
+        progress=options.progress,
+    )
+    write_axes(result, out_dir)
+    ref = result.reference
+    where = ref.get("note") or ("on the front" if ref["on_front"] else "dominated")
+    options.log(f"  front: {len(result.front)} of {len(result.scores)}; the spec's axes: {where}")
+    return result.as_dict()
+
+
 def grasp_lines(grasps) -> list[str]:
     """The grasp stage's verdict: the design goals decide the check; the rest of the
     repertoire is reported beside it, held or not, and does not."""
@@ -392,7 +431,7 @@ def _camera_renders(model: mujoco.MjModel, out_dir: Path) -> dict[str, str]:
 
 
 class _Stages:
-    """``with stages("name", "detail"):`` prints ``[k/8] name ...`` and times the stage."""
+    """``with stages("name", "detail"):`` prints ``[k/9] name ...`` and times the stage."""
 
     def __init__(self, options: DesignOptions):
         self.options = options

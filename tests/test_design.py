@@ -30,6 +30,7 @@ def _options(lines):
         workers=2,
         torque_margins=False,
         videos=False,
+        axes_candidates=2,
         log=lines.append,
     )
 
@@ -58,6 +59,15 @@ def test_another_hand_size_gives_a_model_that_steps_and_a_report(other):
     assert set(summary["seconds"]) == set(STAGES)
     check_page(out / "report" / "index.html")
     assert summary["search"]["candidates"] == 4
+    # The thumb-axis search ran at the chosen base: its front, files and report section.
+    axes = summary["thumb_axes"]
+    assert axes["candidates"] == 2 and axes["reference"]["k"] == 0
+    assert {"front.csv", "front.json", "front.png"} <= {
+        p.name for p in (out / "thumb_axes").iterdir()
+    }
+    page = (out / "report" / "index.html").read_text()
+    assert 'data-key="thumb_axes.front.0.reached"' in page
+    assert 'data-key="thumb_axes.reference.k"' in page
 
 
 def test_an_interrupted_run_keeps_the_old_report_and_reuses_the_search(other, monkeypatch):

@@ -41,6 +41,15 @@ def add_parser(commands) -> None:
         action="store_true",
         help="skip the grasp and gesture-sequence videos (the images are kept)",
     )
+    axes = parent()
+    axes.add_argument(
+        "--thumb-axes",
+        type=Number(0, 100_000, integer=True),
+        default=0,
+        metavar="N",
+        help="also score N thumb-axis sets at the chosen base (mjhand thumb-axes, one round; "
+        "about 3 s of a core each; default 0: not run)",
+    )
     design = commands.add_parser(
         "design",
         help="the whole method on one hand: search, model, checks, renders and a report",
@@ -54,6 +63,7 @@ def add_parser(commands) -> None:
             space_option("search space TOML (default: scaled)"),
             out_option("output folder (default: design/<spec name>)"),
             budget,
+            axes,
             workers_option("local processes (default: all cores)"),
             videos,
             fresh_option(),
@@ -81,6 +91,7 @@ def run(args: argparse.Namespace) -> int:
         space=load_space(args.space) if args.space is not None else None,
         workers=args.workers,
         videos=not args.no_videos,
+        axes_candidates=args.thumb_axes,
     )
     if args.budget is not None:
         options.budget = args.budget

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
+from mjhand.report.axes import axes_section
 from mjhand.report.gestures import gestures_section
 from mjhand.report.grasps import grasps_section
 from mjhand.report.hand import hand_section
@@ -27,6 +28,7 @@ SECTIONS = (
     ("kapandji", "Kapandji test"),
     ("opposability", "Thumb opposability"),
     ("search", "Thumb-base search"),
+    ("thumb_axes", "Thumb axes"),
     ("gestures", "Gestures"),
     ("grasps", "Grasps"),
 )
@@ -39,6 +41,7 @@ _RENDERERS: dict[str, Callable[[Page], str]] = {
     "kapandji": kapandji_section,
     "opposability": opposability_section,
     "search": search_section,
+    "thumb_axes": axes_section,
     "gestures": gestures_section,
     "grasps": grasps_section,
 }

@@ -41,7 +41,6 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
-import json
 import math
 import time
 from collections.abc import Callable
@@ -52,11 +51,11 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from mjhand.errors import HomePoseError, MjhandError
+from mjhand.names import CMC_ORDERS
 from mjhand.progress import Silent
 from mjhand.runner import Done, Runner
 from mjhand.search.journal import Journal
 from mjhand.search.pareto import dominators, pareto_front
-from mjhand.names import CMC_ORDERS
 from mjhand.spec import HandSpec
 from mjhand.spec.types import ThumbAxes
 from mjhand.units import deg_from_rad, m_from_mm, rad_from_deg
@@ -208,7 +207,8 @@ class AxisSpace:
             angles.append((round(float(az), 6), round(el, 6)))
         if pulp_deg is None:
             lo, hi = self.pulp_deg
-            pulp_deg = (max(lo, centre.pulp_deg - spread_deg), min(hi, centre.pulp_deg + spread_deg))
+            near = (centre.pulp_deg - spread_deg, centre.pulp_deg + spread_deg)
+            pulp_deg = (max(lo, near[0]), min(hi, near[1]))
         pulp = rng.uniform(*pulp_deg)
         return AxisCandidate(*angles, round(float(pulp), 6), order)
 

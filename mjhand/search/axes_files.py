@@ -89,8 +89,8 @@ def write_axes(result: AxisResult, out_dir: str | Path) -> list[Path]:
 def front_table(result: AxisResult) -> str:
     """The front a person reads, best 16-target count first, and where the spec's axes sit."""
     lines = [
-        f"{len(result.scores)} candidates in {result.rounds} round(s) ({result.computed} scored now, "
-        f"{result.seconds:.1f} s); the front: {len(result.front)}",
+        f"{len(result.scores)} candidates in {result.rounds} round(s) "
+        f"({result.computed} scored now, {result.seconds:.1f} s); the front: {len(result.front)}",
         f"{'k':>5s} {'16':>3s} {'clin':>4s} {'pinch':>5s} {'gest':>4s} {'TOI':>7s} "
         f"{'pad deg':>7s}  axes az/el deg, pulp, CMC order",
     ]

@@ -94,3 +94,33 @@ def test_grid_points_equal_the_full_forward_kinematics(hand):
     rot, pos = link_frames(thumb, q)[link]
     np.testing.assert_allclose(points, pos + rot @ pulp, atol=1e-15)
     np.testing.assert_array_equal(samples, expected_samples)
+
+
+def test_the_cmc_order_turns_the_flexion_hinge_first_and_the_fk_follows_it(spec):
+    # Axes with a home pose in either order (a thumb-axes candidate, issue 27).
+    from mjhand.model import build_model
+    from mjhand.search.axes import AxisCandidate
+
+    axes = ((-93.0, -80.0), (96.0, -6.0), (-50.0, 1.0), 60.0)
+    tips = {}
+    for order in ("abd_flex", "flex_abd"):
+        hand = build_model(AxisCandidate(*axes, order).apply(spec))
+        model = hand.compile(scene=True)
+        thumb = [model.joint(j).name for j in range(model.njnt) if "thumb" in model.joint(j).name]
+        first, second = ("cmc_abd", "cmc_flex")[:: 1 if order == "abd_flex" else -1]
+        assert thumb == [f"thumb_{first}", f"thumb_{second}", "thumb_mcp", "thumb_ip"]
+        assert [j.name for j in hand.geometry.chains[-1].joints] == thumb
+        q = sample_configurations(hand.geometry, 50, np.random.default_rng(2))
+        fk = site_positions(hand.geometry, q, frame="world")["thumb_tip"]
+        data = mujoco.MjData(model)
+        for k in range(len(q)):
+            data.qpos[:] = q[k]
+            mujoco.mj_kinematics(model, data)
+            np.testing.assert_allclose(data.site("thumb_tip").xpos, fk[k], atol=FK_TOL)
+        data.qpos[:] = 0.0
+        data.qpos[model.joint("thumb_cmc_abd").qposadr[0]] = 1.0
+        data.qpos[model.joint("thumb_cmc_flex").qposadr[0]] = 1.0
+        mujoco.mj_kinematics(model, data)
+        tips[order] = data.site("thumb_tip").xpos.copy()
+    # The same two angles put the tip elsewhere: the order is a design variable.
+    assert np.linalg.norm(tips["abd_flex"] - tips["flex_abd"]) > 5e-3

@@ -24,6 +24,7 @@ from mjhand.metrics.kapandji import run_kapandji, thumb_base_of
 from mjhand.metrics.opposability import thumb_opposability
 from mjhand.names import ACTUATOR_NAMES
 from mjhand.paper import PAPER
+from mjhand.search.axes import AxisResult, AxisSpace
 from mjhand.units import mm_from_m
 
 
@@ -47,6 +48,8 @@ def _images(out: Path) -> dict:
     for name in ("toi_map", "status_map"):
         _png(out / "renders" / "search" / f"{name}.png", (30, 160, 90))
         images["search"][name] = f"renders/search/{name}.png"
+    _png(out / "renders" / "thumb_axes" / "front.png", (90, 90, 90))
+    images["thumb_axes"] = "renders/thumb_axes/front.png"
     _png(out / "renders" / "gestures" / "gallery.png", (120, 60, 160))
     images["gesture_gallery"] = "renders/gestures/gallery.png"
     for obj in ("can", "phone"):
@@ -54,6 +57,32 @@ def _images(out: Path) -> dict:
         _png(out / "renders" / "grasps" / obj / "grasp.png", (160, 30, 30))
         images["grasps"][obj] = f"renders/grasps/{obj}/grasp.png"
     return images
+
+
+def _thumb_axes(spec) -> dict:
+    """A thumb-axis result shaped by the real :class:`AxisResult`: the spec's own axes
+    dominated by candidate 2, the front candidates 1 and 2."""
+    space = AxisSpace(30.0)
+    candidates = space.candidates(spec, 3, seed=0)
+
+    def score(reached, clinical, pinch, gestures, toi):
+        return {
+            "reached": reached,
+            "clinical": clinical,
+            "pinch": pinch,
+            "gestures": gestures,
+            "toi": toi,
+            "card": bool(pinch),
+            "pinch_deg": 117.35,
+            "positions": [3, 4],
+            "gestures_failed": [],
+            "seconds": 2.5,
+        }
+
+    scores = (score(16, 0, 0, 19, 0.201), score(9, 2, 1, 12, 0.1), score(16, 0, 0, 19, 0.23))
+    return AxisResult(
+        spec.name, space, tuple(candidates), scores, (1, 2), 0, 1.0, 0.5, 9.5, 3
+    ).as_dict()
 
 
 def _grasps() -> list[dict]:
@@ -161,6 +190,7 @@ def base_summary(hand, scene_model) -> dict:
             "top": [row, {**row, "x_mm": 14.0, "toi": 0.2012, "reached": 15}],
             "seconds": 1234.5678,
         },
+        "thumb_axes": _thumb_axes(spec),
         "kapandji": kapandji.as_dict(),
         "toi": toi.as_dict(),
         "gestures": [solver.check(gestures[name]).as_dict() for name in ("ok", "pointing")],

@@ -49,7 +49,7 @@ def test_the_report_shows_every_section_link_and_number(summary, tmp_path):  # n
     } <= keys
     # The images are copies inside the report, one per summary entry, each linked.
     copies = sorted(p.name for p in (index.parent / "images").iterdir())
-    assert len(copies) == 9
+    assert len(copies) == 10
     assert {"grasps-can.png", "grasps-phone.png"} <= set(copies)
     assert all(not link.startswith("..") for link in reader.links if link.endswith(".png"))
     page = index.read_text()

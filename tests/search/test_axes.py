@@ -17,8 +17,8 @@ from mjhand.search.axes import (
     axis_of,
     run_axes,
     spec_candidate,
-    write_axes,
 )
+from mjhand.search.axes_files import write_axes
 from mjhand.search.pareto import dominates, dominators, pareto_front
 from mjhand.spec import default_spec
 
@@ -82,22 +82,28 @@ def test_a_bad_space_names_its_field(kwargs, words):
         AxisSpace(**kwargs)
 
 
-def test_the_real_test_puts_today_s_axes_on_a_front_the_others_are_worse_than():
-    # Seed 0, 3 candidates: today's axes (16/16 targets), a set with no home pose, and one
-    # that reaches 5 targets with a lower TOI. Scored by the contact IK with collisions.
+def test_the_real_tests_put_today_s_axes_on_a_front_the_others_are_worse_than():
+    # Seed 0, 3 candidates: today's axes (16/16 targets, every gesture), one (CMC flexion
+    # nearer the wrist) that reaches no target and reads 6 gestures with a lower TOI, and a
+    # set with no home pose. Scored by the contact IK with collisions, the card's
+    # simulation and the gesture checks.
     result = run_axes(default_spec(), 3, space=AxisSpace(30.0), seed=0)
-    today, none, worse = result.scores
-    assert (today["reached"], today["clinical"]) == (16, 0)
-    assert today["pinch"] is False and today["pinch_deg"] > 90  # the card fails (issue 27)
+    today, worse, none = result.scores
+    assert (today["reached"], today["clinical"], today["gestures"]) == (16, 0, 19)
+    assert today["gestures_failed"] == []
+    # The card fails and the pad faces away from the index (issue 27).
+    assert today["pinch"] == 0 and not today["card"] and today["pinch_deg"] > 90
+    assert result.candidates[1].cmc_order == "flex_abd"
+    assert worse["reached"] < 16 and worse["gestures"] < 19 and worse["toi"] < today["toi"]
+    assert "ok" in worse["gestures_failed"]
     assert none == {"note": "no home pose", "seconds": none["seconds"]}
-    assert worse["reached"] < 16 and worse["toi"] < today["toi"]
     assert result.front == (0,)
     assert result.reference["on_front"] and result.reference["dominated_by"] == []
 
 
 def _gap(a: AxisCandidate, b: AxisCandidate) -> float:
     axes = sum(1.0 - float(np.dot(u, v)) for u, v in zip(a.axes(), b.axes(), strict=True))
-    return axes + abs(a.pulp_deg - b.pulp_deg) / 90.0
+    return axes + abs(a.pulp_deg - b.pulp_deg) / 90.0 + (a.cmc_order != b.cmc_order)
 
 
 def _planted(best: AxisCandidate, opposable: AxisCandidate):
@@ -111,11 +117,12 @@ def _planted(best: AxisCandidate, opposable: AxisCandidate):
         return task.k, {
             "reached": round(16 * math.exp(-3 * gap)),
             "clinical": round(10 * math.exp(-3 * gap)),
+            "pinch": int(gap < 0.05),
+            "gestures": round(19 * math.exp(-3 * gap)),
             "positions": [],
             "toi": 2.0 if _gap(c, opposable) < 1e-9 else round(math.exp(-gap), 6),
             "rsd_percent": 0.0,
             "pinch_deg": 0.0,
-            "pinch": False,
             "position1_mm": 0.0,
             "seconds": 0.0,
         }
@@ -141,9 +148,35 @@ def test_the_search_recovers_a_planted_best_set_and_resumes_from_its_journal(tmp
     assert [p.name for p in paths] == ["candidates.csv", "front.csv", "front.json", "front.png"]
     lines = (tmp_path / "out" / "front.csv").read_text().splitlines()
     assert [line.split(",")[:5] for line in lines[1:]] == [
-        ["3", "true", "1", "0", "2"],
+        ["3", "true", "0", "0", "0"],
         ["7", "true", "16", "10", "1"],
     ]
+
+
+def test_local_rounds_close_in_on_a_planted_best_the_first_round_misses(monkeypatch):
+    spec, space = default_spec(), AxisSpace(40.0)
+    # A best set no round draws exactly, and a far one with the highest TOI.
+    best = space.around(spec_candidate(spec), np.random.default_rng(99), 40.0, "abd_flex")
+    far = AxisCandidate((0.0, 0.0), (90.0, 0.0), (-90.0, 0.0), 45.0, "flex_abd")
+    monkeypatch.setattr(axes_module, "axis_task", _planted(best, far))
+    one = run_axes(spec, 20, space=space, seed=5)
+    three = run_axes(spec, 20, space=space, rounds=3, seed=5)
+    assert three.candidates[:20] == one.candidates and three.rounds == 3
+    assert len(three.candidates) == 60
+    gaps = [_gap(c, best) for c in three.candidates]
+    nearest_first = min(gaps[:20])
+    nearest = int(np.argmin(gaps))
+    assert nearest >= 20 and gaps[nearest] < 0.5 * nearest_first
+    assert three.front == (nearest,)  # nearer is better on every objective
+    # Round r draws within 40 / 2**r deg of the front so far, keeping its CMC order.
+    centre = one.candidates[one.front[0]]
+    for c in three.candidates[20:40]:
+        assert c.cmc_order == centre.cmc_order
+        for name in ("cmc_abd", "cmc_flex", "mcp"):
+            (az, el), (az0, el0) = getattr(c, name), getattr(centre, name)
+            assert abs((az - az0 + 180) % 360 - 180) <= 20.0 + 1e-9
+            assert abs(el - el0) <= 20.0 + 1e-9
+        assert abs(c.pulp_deg - centre.pulp_deg) <= 20.0 + 1e-9
 
 
 def test_cli_refuses_a_pulp_range_upside_down_and_writes_nothing(tmp_path, capsys):

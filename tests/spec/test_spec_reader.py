@@ -125,6 +125,10 @@ BAD_SPECS = {
         ("pulp_deg = 70.0", "pulp_deg = 95.0"),
         "thumb.pulp_deg = 95.0: out of range; accepted: >= 0 and <= 90 deg",
     ),
+    "unknown CMC order": (
+        ("pulp_deg = 70.0", 'pulp_deg = 70.0\ncmc_order = "flex_first"'),
+        "thumb.cmc_order = 'flex_first': accepted: abd_flex, flex_abd",
+    ),
     "missing pulp": (
         ("pulp_deg = 70.0", ""),
         "thumb.pulp_deg: missing",

@@ -39,6 +39,7 @@ def test_spec_toml_round_trips_every_field(spec):
             coupling_ip=0.75,
             pulp_deg=62.5,
             axis=thumb.axis._replace(mcp=(0.6, -0.8, 0.0)),
+            cmc_order="flex_abd",
         ),
     )
     for original in (spec, odd):
@@ -47,3 +48,5 @@ def test_spec_toml_round_trips_every_field(spec):
         assert again == original
         assert spec_toml(again) == text
     assert odd != spec and odd.finger("index").coupling == (0.8, 0.6)
+    # The default CMC order is not written: the shipped specs' text is unchanged.
+    assert "cmc_order" not in spec_toml(spec) and 'cmc_order = "flex_abd"' in spec_toml(odd)
