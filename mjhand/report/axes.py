@@ -62,6 +62,26 @@ def axes_section(p: Page) -> str:
                 f"{p.v(*ref, 'toi')}) are dominated, e.g. by k {over}.",
             )
         )
+    chosen = (*a, "chosen")
+    if isinstance(p.get(*chosen), dict):
+        met = [
+            f"{label} {p.v(*chosen, 'goal', key)}"
+            for key, label in (
+                ("targets", "all targets"),
+                ("clinical", "the whole clinical score"),
+                ("pinch", "the lateral pinch"),
+                ("gestures", "every gesture"),
+            )
+        ]
+        out.append(
+            note(
+                "info",
+                f"Chosen: k {p.v(*chosen, 'k')}, the front's best taking the targets first, then "
+                "the clinical score, the pinch, the gestures and the TOI. Goals met: "
+                + "; ".join(met)
+                + ".",
+            )
+        )
     caption = "the front: the targets reached against the clinical score"
     out.append(p.figure(caption, "images", "thumb_axes"))
     return "\n".join(out)

@@ -325,6 +325,30 @@ class AxisResult:
         return tuple(float(self.scores[k][o]) for o in OBJECTIVES)
 
     @property
+    def chosen(self) -> int | None:
+        """The front's candidate best in :data:`OBJECTIVES`' order: the most of the 16
+        targets, then the highest clinical score, then the lateral pinch, then the most
+        gestures, then the TOI (the lowest index among equals); ``None`` without a front.
+        The design goal is all 16, clinical 10, the pinch and every gesture (:attr:`goal`);
+        where no candidate has it all this keeps the 16 targets first, as the issue asks."""
+        if not self.front:
+            return None
+        return max(self.front, key=lambda k: (self.objectives(k), -k))
+
+    def goal(self, k: int) -> dict:
+        """Which of the design goals candidate ``k`` meets: all 16 targets, clinical 10, the
+        lateral pinch, every gesture (``gestures_of``: how many there are)."""
+        s = self.scores[k]
+        every = s["gestures"] + len(s.get("gestures_failed", []))
+        return {
+            "targets": s["reached"] == 16,
+            "clinical": s["clinical"] == 10,
+            "pinch": s["pinch"] == 1,
+            "gestures": s["gestures"] == every,
+            "gestures_of": every,
+        }
+
+    @property
     def reference(self) -> dict:
         """Candidate 0, the spec's own axes: its scores, whether it is on the front, and
         the candidates that dominate it (best first, at most 5)."""
@@ -356,6 +380,9 @@ class AxisResult:
             "objectives": list(OBJECTIVES),
             "pinch_cone_deg": PINCH_CONE_DEG,
             "reference": self.reference,
+            "chosen": None
+            if self.chosen is None
+            else {"k": self.chosen, **self.row(self.chosen), "goal": self.goal(self.chosen)},
             "front": [{"k": k, **self.row(k)} for k in self.front],
         }
 

@@ -106,6 +106,14 @@ def front_table(result: AxisResult) -> str:
         if ref.get("dominated_by"):
             lines.append("dominated by, e.g.:")
             lines.extend(_line(result, d["k"]) for d in ref["dominated_by"][:3])
+    if result.chosen is not None:
+        goal = result.goal(result.chosen)
+        missed = [name for name in ("targets", "clinical", "pinch", "gestures") if not goal[name]]
+        lines.append(
+            "chosen (the most targets, then clinical, pinch, gestures, TOI): "
+            + ("every goal met" if not missed else f"misses the goal on {', '.join(missed)}")
+        )
+        lines.append(_line(result, result.chosen))
     return "\n".join(lines)
 
 

@@ -140,6 +140,8 @@ def test_the_search_recovers_a_planted_best_set_and_resumes_from_its_journal(tmp
     assert first.computed == 12
     assert not first.reference["on_front"]
     assert first.reference["dominated_by"][0]["k"] == 7
+    # The targets first: 7 (16/16) is chosen over 3, whose TOI is the front's highest.
+    assert first.chosen == 7 and first.as_dict()["chosen"]["goal"]["targets"]
     again = run_axes(spec, 12, space=space, seed=5, journal=journal)
     assert again.computed == 0 and again.scores == first.scores and again.front == (3, 7)
     more = run_axes(spec, 15, space=space, seed=5, journal=journal)
@@ -168,6 +170,7 @@ def test_local_rounds_close_in_on_a_planted_best_the_first_round_misses(monkeypa
     nearest = int(np.argmin(gaps))
     assert nearest >= 20 and gaps[nearest] < 0.5 * nearest_first
     assert three.front == (nearest,)  # nearer is better on every objective
+    assert three.chosen == nearest
     # Round r draws within 40 / 2**r deg of the front so far, keeping its CMC order.
     centre = one.candidates[one.front[0]]
     for c in three.candidates[20:40]:
