@@ -13,6 +13,7 @@ from mjhand.cli.parsers import (
     json_option,
     out_option,
     parent,
+    scheduler_option,
     spec_option,
     workers_option,
 )
@@ -80,6 +81,7 @@ def add_parser(commands) -> None:
             space,
             ik_options("pulp-to-target tolerance [mm]"),
             workers_option("local processes scoring candidates (default: all cores)"),
+            scheduler_option(),
             fresh_option(),
             json_option("print front.json"),
         ],
@@ -104,7 +106,7 @@ def run(args: argparse.Namespace) -> int:
         from mjhand.search.axes_files import front_table, write_axes
         from mjhand.search.journal import FILE as JOURNAL
 
-        with Runner(args.workers) as runner:
+        with Runner(args.workers, args.scheduler) as runner:
             result = run_axes(
                 spec,
                 args.candidates,

@@ -15,7 +15,7 @@ import difflib
 from collections.abc import Callable
 
 from mjhand.cli.common import EXIT_BAD_INPUT
-from mjhand.cli.values import HandName, InputPath, Name, Number, OutputPath
+from mjhand.cli.values import Address, HandName, InputPath, Name, Number, OutputPath
 from mjhand.names import TARGETS
 from mjhand.sizes import BREADTH_RANGE_MM, LENGTH_RANGE_MM
 from mjhand.spec.types import MAX_LENGTH_MM
@@ -203,6 +203,19 @@ def workers_option(help: str) -> argparse.ArgumentParser:
     """``--workers N``: how many local processes run the work."""
     options = parent()
     options.add_argument("--workers", type=Number(1, 1024, integer=True), help=help)
+    return options
+
+
+def scheduler_option() -> argparse.ArgumentParser:
+    """``--scheduler ADDRESS``: run the work on a dask.distributed cluster."""
+    options = parent()
+    options.add_argument(
+        "--scheduler",
+        type=Address(),
+        metavar="ADDRESS",
+        help="run on a dask.distributed cluster (tcp://host:8786), or 'local' for a "
+        "LocalCluster of --workers processes",
+    )
     return options
 
 

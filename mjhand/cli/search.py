@@ -13,12 +13,13 @@ from mjhand.cli.parsers import (
     json_option,
     out_option,
     parent,
+    scheduler_option,
     space_option,
     spec_option,
     target_option,
     workers_option,
 )
-from mjhand.cli.values import Address, Number
+from mjhand.cli.values import Number
 from mjhand.errors import MjhandError
 
 
@@ -49,14 +50,7 @@ def add_parser(commands) -> None:
     shortcut.add_argument(
         "--exact", action="store_true", help="no shortcut: the whole test on every base"
     )
-    cluster = parent()
-    cluster.add_argument(
-        "--scheduler",
-        type=Address(),
-        metavar="ADDRESS",
-        help="run on a dask.distributed cluster (tcp://host:8786), or 'local' for a "
-        "LocalCluster of --workers processes",
-    )
+    cluster = scheduler_option()
     search = commands.add_parser(
         "search",
         help="search the thumb base: Kapandji test, TOI and balance over a space",

@@ -10,6 +10,7 @@ import pytest
 import mjhand.search.axes as axes_module
 from mjhand.cli import main
 from mjhand.errors import MjhandError
+from mjhand.runner import Runner
 from mjhand.search.axes import (
     AxisCandidate,
     AxisSpace,
@@ -82,12 +83,18 @@ def test_a_bad_space_names_its_field(kwargs, words):
         AxisSpace(**kwargs)
 
 
-def test_the_real_tests_put_today_s_axes_on_a_front_the_others_are_worse_than():
+@pytest.fixture(scope="module")
+def real():
+    """Seed 0, 3 candidates, scored in this process by the real tests."""
+    return run_axes(default_spec(), 3, space=AxisSpace(30.0), seed=0)
+
+
+def test_the_real_tests_put_today_s_axes_on_a_front_the_others_are_worse_than(real):
     # Seed 0, 3 candidates: today's axes (16/16 targets, every gesture), one (CMC flexion
     # nearer the wrist) that reaches no target and reads 6 gestures with a lower TOI, and a
     # set with no home pose. Scored by the contact IK with collisions, the card's
     # simulation and the gesture checks.
-    result = run_axes(default_spec(), 3, space=AxisSpace(30.0), seed=0)
+    result = real
     today, worse, none = result.scores
     assert (today["reached"], today["clinical"], today["gestures"]) == (16, 0, 19)
     assert today["gestures_failed"] == []
@@ -99,6 +106,16 @@ def test_the_real_tests_put_today_s_axes_on_a_front_the_others_are_worse_than():
     assert none == {"note": "no home pose", "seconds": none["seconds"]}
     assert result.front == (0,)
     assert result.reference["on_front"] and result.reference["dominated_by"] == []
+
+
+def test_a_dask_cluster_scores_the_same_as_this_process(real):
+    with Runner(2, scheduler="local") as runner:
+        remote = run_axes(default_spec(), 2, space=AxisSpace(30.0), seed=0, runner=runner)
+
+    def timeless(score):
+        return {k: v for k, v in score.items() if not k.endswith("seconds")}
+
+    assert [timeless(s) for s in remote.scores] == [timeless(s) for s in real.scores[:2]]
 
 
 def _gap(a: AxisCandidate, b: AxisCandidate) -> float:
