@@ -92,7 +92,7 @@ def add_parser(commands) -> None:
 def run(args: argparse.Namespace) -> int:
     """Search into the output folder (held against a second run); print the front."""
     from mjhand.lock import hold
-    from mjhand.search.axes import AxisSpace
+    from mjhand.search.axis_space import AxisSpace
 
     lo, hi = args.pulp
     if lo > hi:  # refused before any folder is made

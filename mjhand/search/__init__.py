@@ -14,8 +14,9 @@ joint axes and pulp instead, scoring each set by the real Kapandji test, the cli
 and the TOI, and keeps their Pareto front (:mod:`~mjhand.search.pareto`).
 """
 
-from mjhand.search.axes import AxisResult, AxisSpace, run_axes
+from mjhand.search.axes import AxisResult, run_axes
 from mjhand.search.axes_files import write_axes
+from mjhand.search.axis_space import AxisSpace
 from mjhand.search.grid import run_search
 from mjhand.search.pareto import pareto_front
 from mjhand.search.results import STATUSES, Row, SearchResult

@@ -8,7 +8,8 @@ import json
 from pathlib import Path
 
 from mjhand.io import atomic_path
-from mjhand.search.axes import AXES, AxisResult
+from mjhand.search.axes import AxisResult
+from mjhand.search.axis_space import AXES
 
 CSV_COLUMNS = (
     "k",

@@ -24,7 +24,8 @@ from mjhand.metrics.kapandji import run_kapandji, thumb_base_of
 from mjhand.metrics.opposability import thumb_opposability
 from mjhand.names import ACTUATOR_NAMES
 from mjhand.paper import PAPER
-from mjhand.search.axes import AxisResult, AxisSpace
+from mjhand.search.axes import AxisResult
+from mjhand.search.axis_space import AxisSpace
 from mjhand.units import mm_from_m
 
 

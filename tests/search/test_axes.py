@@ -11,15 +11,9 @@ import mjhand.search.axes as axes_module
 from mjhand.cli import main
 from mjhand.errors import MjhandError
 from mjhand.runner import Runner
-from mjhand.search.axes import (
-    AxisCandidate,
-    AxisSpace,
-    angles_of,
-    axis_of,
-    run_axes,
-    spec_candidate,
-)
+from mjhand.search.axes import run_axes
 from mjhand.search.axes_files import write_axes
+from mjhand.search.axis_space import AxisCandidate, AxisSpace, angles_of, axis_of, spec_candidate
 from mjhand.search.pareto import dominates, dominators, pareto_front
 from mjhand.spec import default_spec
 
@@ -129,7 +123,7 @@ def _planted(best: AxisCandidate, opposable: AxisCandidate):
     ``opposable`` has the highest TOI, 2: the front is exactly those two."""
 
     def score(task):
-        c = axes_module.spec_candidate(task.spec)
+        c = spec_candidate(task.spec)
         gap = _gap(c, best)
         return task.k, {
             "reached": round(16 * math.exp(-3 * gap)),
