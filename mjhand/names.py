@@ -1,6 +1,6 @@
-"""The one vocabulary: the names of fingers, links, joints, actuators and Kapandji positions,
-and the MJCF names built from them. Every module that speaks of a finger or a joint by name
-takes it from here."""
+"""The one vocabulary: the names of fingers, links, joints, actuators, Kapandji positions and
+search methods, and the MJCF names built from them. Every module that speaks of a finger or a
+joint by name takes it from here."""
 
 FINGERS = ("index", "middle", "ring", "little")
 """The four long fingers, radial to ulnar."""
@@ -33,3 +33,7 @@ CHAIN_BODIES = {
 """MJCF body names of each chain's links, proximal to distal."""
 PULP = "thumb_pulp"
 """The site on the thumb's distal pad that Kapandji targets are reached with."""
+SEARCH_METHODS = ("grid", "de")
+"""The thumb-base search's methods (``mjhand search --method``): ``grid``, every base of the
+space (:func:`mjhand.search.run_search`), or ``de``, differential evolution over its box
+(:func:`mjhand.search.optimiser.run_optimiser`)."""

@@ -20,6 +20,7 @@ from mjhand.cli.parsers import (
 )
 from mjhand.cli.values import Address, Number
 from mjhand.errors import MjhandError
+from mjhand.names import SEARCH_METHODS
 
 
 def _method_options() -> argparse.ArgumentParser:
@@ -27,7 +28,7 @@ def _method_options() -> argparse.ArgumentParser:
     method = parent()
     method.add_argument(
         "--method",
-        choices=("grid", "de"),
+        choices=SEARCH_METHODS,
         default="grid",
         help="grid: every base of the space; de: differential evolution over its box",
     )

@@ -56,14 +56,6 @@ def pair_distances(
     )
 
 
-def min_pair_distance(model: mujoco.MjModel, data: mujoco.MjData, distmax: float) -> float:
-    """Smallest signed distance over all collision pairs, capped at ``distmax`` [m]."""
-    pairs = collision_pairs(model)
-    if not pairs:
-        return distmax
-    return float(pair_distances(model, data, pairs, distmax).min())
-
-
 class DistanceProbe:
     """The smallest signed distance over all collision pairs, at MuJoCo's own speed.
 

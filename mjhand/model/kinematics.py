@@ -15,14 +15,6 @@ import numpy as np
 from mjhand.model.geometry import MOUNT_POS, MOUNT_ROT, Chain, HandGeometry
 
 
-def axis_angle(axis: np.ndarray, angles: np.ndarray) -> np.ndarray:
-    """Rotation matrices (N, 3, 3) about the unit ``axis`` by ``angles`` (N,) [rad]."""
-    k = _skew(axis)
-    s = np.sin(angles)[:, None, None]
-    c = np.cos(angles)[:, None, None]
-    return np.eye(3) + s * k + (1.0 - c) * (k @ k)
-
-
 def _skew(axis: np.ndarray) -> np.ndarray:
     x, y, z = axis
     return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])

@@ -38,8 +38,6 @@ from mjhand.search.space import AXES, SearchSpace
 from mjhand.search.task import VerifyTask, hardest_first, verify_task
 from mjhand.spec import HandSpec
 
-METHODS = ("grid", "de")
-
 
 def run_optimiser(
     spec: HandSpec,
