@@ -178,6 +178,7 @@ def place_fingers(
         fingers=tuple(fingers[n] for n in FINGERS),
         actuators=scaled_actuators(base, length),
         source="<placement>",
+        builtin=None,
     )
     scans = scan_inclinations(
         unscanned,

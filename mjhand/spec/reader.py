@@ -3,6 +3,7 @@ the specs it loads: from a file, from text, shipped inside the package, the defa
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 from typing import Any
@@ -54,7 +55,8 @@ def builtin_spec(name: str) -> HandSpec:
     if name not in available:
         raise SpecError(f"built-in spec {name!r} does not exist; available: {', '.join(available)}")
     text = shipped.read("specs", name)
-    return parse_spec(text, source=f"{name} (built-in)")
+    spec = parse_spec(text, source=f"{name} (built-in)")
+    return dataclasses.replace(spec, builtin=name)
 
 
 def builtin_spec_names() -> list[str]:

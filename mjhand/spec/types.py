@@ -170,7 +170,8 @@ class JointSpec:
 
 @dataclass(frozen=True)
 class HandSpec:
-    """A whole hand. ``source`` says where it was read from (a path or the built-in name)."""
+    """A whole hand. ``source`` says where it was read from (a path or the built-in name),
+    ``builtin`` which shipped spec, when :func:`~mjhand.spec.builtin_spec` read it."""
 
     name: str
     description: str
@@ -181,6 +182,9 @@ class HandSpec:
     actuators: ActuatorSpec
     joints: JointSpec
     source: str
+    builtin: str | None = dataclasses.field(default=None, compare=False)
+    """The name of the shipped spec it was read from, else None. Where it came from, not what
+    it is: two specs of the same text and ``source`` are equal whichever way they were read."""
 
     def finger(self, name: str) -> FingerSpec:
         """The finger called ``name``."""

@@ -19,9 +19,8 @@ def spec_text(spec: HandSpec) -> str:
     """TOML that reads back to ``spec``: the text it was read from (comments and all) when
     it is still that file's spec, else :func:`spec_toml` (e.g. after ``with_thumb_base``)."""
     try:
-        if spec.source.endswith(" (built-in)"):
-            name = spec.source[: -len(" (built-in)")]
-            text = shipped.read("specs", name)
+        if spec.builtin is not None:
+            text = shipped.read("specs", spec.builtin)
         else:
             text = Path(spec.source).read_text(encoding="utf-8")
         if parse_spec(text, spec.source) == spec:

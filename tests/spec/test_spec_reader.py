@@ -1,5 +1,6 @@
 """Hand spec loading and validation: every bad input is one line naming the field."""
 
+import dataclasses
 import math
 import subprocess
 import sys
@@ -39,6 +40,20 @@ def test_load_from_file_equals_builtin(tmp_path, spec):
     assert loaded.fingers == spec.fingers and loaded.thumb == spec.thumb
     assert loaded.source == str(path)
     assert "child_hand" in builtin_spec_names()
+
+
+def test_a_shipped_spec_is_marked_by_a_field_not_by_its_source(tmp_path, spec):
+    """``builtin`` names the shipped spec it was read from; a file whose path ends like a
+    shipped spec's ``source`` is still that file, and its own text is what ``spec_text`` gives.
+
+    Mutation checked: ``spec_text`` testing ``spec.source.endswith(" (built-in)")`` again
+    (as it did) fails here: it reads the shipped file and writes the spec anew."""
+    assert spec.builtin == "child_hand" and spec.source == "child_hand (built-in)"
+    path = tmp_path / "child_hand (built-in)"
+    path.write_text("# my own copy\n" + spec_text(spec))
+    mine = load_spec(path)
+    assert mine.builtin is None and mine == dataclasses.replace(spec, source=str(path))
+    assert spec_text(mine) == path.read_text()
 
 
 def _finger_table(name: str) -> str:
