@@ -33,7 +33,7 @@ _API = {
     # the spec
     "HandSpec": "mjhand.spec",
     "default_spec": "mjhand.spec",
-    "load_spec": "mjhand.spec",
+    "load_hand_spec": "mjhand.spec",
     "parse_spec": "mjhand.spec",
     # finger placement
     "place_fingers": "mjhand.placement",

@@ -6,7 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
-from mjhand.cli.common import EXIT_OK, load_spec
+from mjhand.cli.common import EXIT_OK, hand_spec_from_flags
 from mjhand.cli.parsers import (
     fresh_option,
     ik_options,
@@ -96,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
     if lo > hi:  # refused before any folder is made
         raise MjhandError(f"--pulp {lo:g} {hi:g}: LO above HI; accepted: LO <= HI, in 0..90 deg")
     space = AxisSpace(args.spread, (lo, hi), tuple(dict.fromkeys(args.orders)))
-    spec = load_spec(args.spec)
+    spec = hand_spec_from_flags(args.spec)
     with hold(args.out or Path("thumb_axes") / spec.name, fresh=args.fresh) as out:
         from mjhand.progress import Progress
         from mjhand.runner import Runner

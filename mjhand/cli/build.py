@@ -6,7 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
-from mjhand.cli.common import EXIT_OK, load_spec
+from mjhand.cli.common import EXIT_OK, hand_spec_from_flags
 from mjhand.cli.parsers import json_option, out_option, spec_option
 
 
@@ -30,7 +30,7 @@ def run(args: argparse.Namespace) -> int:
     """Write the model folder; print its summary."""
     from mjhand.build import build_model_dir
 
-    spec = load_spec(args.spec)
+    spec = hand_spec_from_flags(args.spec)
     out = args.out if args.out is not None else Path("models") / spec.name
     out, summary = build_model_dir(spec, out)
     if args.json:

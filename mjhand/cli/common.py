@@ -16,12 +16,12 @@ EXIT_FAILED = 1
 EXIT_BAD_INPUT = 2
 
 
-def load_spec(path: Path | None, thumb_base: list[float] | None = None):
+def hand_spec_from_flags(path: Path | None, thumb_base: list[float] | None = None):
     """The hand spec at ``path`` (``--spec``), or the built-in child hand when None, on the
     ``--thumb-base`` given (a base the spec refuses is one line naming the flag)."""
-    from mjhand.spec import default_spec, load_spec
+    from mjhand.spec import default_spec, load_hand_spec
 
-    spec = default_spec() if path is None else load_spec(path)
+    spec = default_spec() if path is None else load_hand_spec(path)
     if thumb_base is None:
         return spec
     try:
@@ -39,7 +39,7 @@ def compile_model(args: argparse.Namespace):
     from mjhand.model import build_model
 
     if args.model is None:
-        return build_model(load_spec(args.spec)).compile()
+        return build_model(hand_spec_from_flags(args.spec)).compile()
     if not args.model.is_file():
         raise ModelError(f"--model {args.model}: no such file")
     try:

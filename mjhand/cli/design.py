@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from mjhand.cli.common import EXIT_FAILED, EXIT_OK, load_spec
+from mjhand.cli.common import EXIT_FAILED, EXIT_OK, hand_spec_from_flags
 from mjhand.cli.parsers import (
     fresh_option,
     out_option,
@@ -80,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.spec is not None and (args.length is not None or args.breadth is not None):
         raise MjhandError("--spec: accepted alone, or --length with --breadth; not both")
-    spec = load_spec(args.spec) if args.spec is not None else None
+    spec = hand_spec_from_flags(args.spec) if args.spec is not None else None
     if (args.length is None) != (args.breadth is None):
         raise MjhandError("--length and --breadth: accepted together; give both")
     if args.length is not None:

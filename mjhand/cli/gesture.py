@@ -6,7 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
-from mjhand.cli.common import EXIT_FAILED, EXIT_OK, load_spec
+from mjhand.cli.common import EXIT_FAILED, EXIT_OK, hand_spec_from_flags
 from mjhand.cli.parsers import (
     HAND_HELP,
     Parser,
@@ -89,7 +89,7 @@ def _library(args: argparse.Namespace):
     if args.hand is not None:
         raise MjhandError(f"--hand: accepted only with gesture check, not {args.action}")
     _check_names(args)
-    model = build_model(load_spec(args.spec)).compile()
+    model = build_model(hand_spec_from_flags(args.spec)).compile()
     gestures, sequences = load_library(model, args.library)
     return GestureSolver(model), gestures, sequences
 

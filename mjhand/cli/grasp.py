@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from mjhand.cli.common import EXIT_FAILED, EXIT_OK, load_spec
+from mjhand.cli.common import EXIT_FAILED, EXIT_OK, hand_spec_from_flags
 from mjhand.cli.parsers import (
     json_option,
     parent,
@@ -82,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.hand is not None:
         return _run_hand(args)
-    spec = load_spec(args.spec, args.thumb_base)
+    spec = hand_spec_from_flags(args.spec, args.thumb_base)
     if args.renders is not None:
         paths = write_grasp_renders(spec, args.renders)
         print(f"wrote {len(paths)} files to {args.renders}")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from mjhand.cli.common import EXIT_FAILED, EXIT_OK, compile_model, load_spec
+from mjhand.cli.common import EXIT_FAILED, EXIT_OK, compile_model, hand_spec_from_flags
 from mjhand.cli.parsers import (
     ik_options,
     json_option,
@@ -52,7 +52,7 @@ def run(args: argparse.Namespace) -> int:
     if args.hand is not None:
         return _run_hand(args)
     if args.spec is not None or args.model is None:
-        args.spec_obj = load_spec(args.spec, args.thumb_base)
+        args.spec_obj = hand_spec_from_flags(args.spec, args.thumb_base)
     model = _compile_kapandji(args)
     result = run_kapandji(
         model,

@@ -6,7 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
-from mjhand.cli.common import EXIT_FAILED, EXIT_OK, load_spec
+from mjhand.cli.common import EXIT_FAILED, EXIT_OK, hand_spec_from_flags
 from mjhand.cli.parsers import (
     fresh_option,
     ik_options,
@@ -90,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.method == "de" and args.exact:
         raise MjhandError("--exact: accepted only with --method grid")
-    spec = load_spec(args.spec)
+    spec = hand_spec_from_flags(args.spec)
     # The folder first, before the heavy imports: a second run into it is refused at once.
     with hold(args.out or Path("search") / spec.name, fresh=args.fresh) as out:
         from mjhand.names import TARGETS

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
-from mjhand.cli.common import EXIT_OK, load_spec
+from mjhand.cli.common import EXIT_OK, hand_spec_from_flags
 from mjhand.cli.parsers import json_option, parent, sources, thumb_base_option
 from mjhand.cli.values import Number
 from mjhand.errors import MjhandError
@@ -45,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
             raise MjhandError("--thumb-base: accepted only with --spec (a model fixes its base)")
         result = model_opposability(prepared(args.hand).model, cell_mm=args.cell)
     else:
-        spec = load_spec(args.spec, args.thumb_base)
+        spec = hand_spec_from_flags(args.spec, args.thumb_base)
         result = thumb_opposability(hand_geometry(spec), cell_mm=args.cell)
     if args.json:
         print(json.dumps(result.as_dict(), indent=2))

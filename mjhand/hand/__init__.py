@@ -23,7 +23,7 @@ from mjhand.hand.description import (
 from mjhand.hand.loaders import ENTRY_POINTS, LOADERS, Loader
 from mjhand.hand.own import description_text, spec_model
 from mjhand.hand.preparation import PreparedHand, prepare, prepared
-from mjhand.hand.source import load_spec
+from mjhand.hand.source import load_mjspec
 
 __all__ = [
     "DESCRIPTION_FILE",
@@ -40,7 +40,7 @@ __all__ = [
     "builtin_names",
     "description_text",
     "load_description",
-    "load_spec",
+    "load_mjspec",
     "parse_description",
     "prepare",
     "prepared",

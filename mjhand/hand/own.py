@@ -17,9 +17,9 @@ def spec_model(spec: str = "child_hand") -> mujoco.MjSpec:
     """The scene of one of mjhand's own hands as an ``MjSpec``: a built-in spec's name or a
     spec TOML (the loader of the shipped ``child_hand`` description)."""
     from mjhand.model import HAND_FILE, build_model
-    from mjhand.spec import builtin_spec, builtin_spec_names, load_spec
+    from mjhand.spec import builtin_spec, builtin_spec_names, load_hand_spec
 
-    hand = build_model(builtin_spec(spec) if spec in builtin_spec_names() else load_spec(spec))
+    hand = build_model(builtin_spec(spec) if spec in builtin_spec_names() else load_hand_spec(spec))
     return mujoco.MjSpec.from_string(hand.scene_xml, include={HAND_FILE: hand.hand_xml.encode()})
 
 

@@ -22,7 +22,7 @@ import numpy as np
 from mjhand.hand.description import HandDescription, HandError, resolve
 from mjhand.hand.renaming import check_names, name_map, own_palm_frame, rename
 from mjhand.hand.sites import add_palm_crease, add_targets, hand_frame
-from mjhand.hand.source import compile_spec, load_spec
+from mjhand.hand.source import compile_spec, load_mjspec
 from mjhand.metrics.ik import joint_couplings
 from mjhand.metrics.targets import link_radius
 from mjhand.names import CHAIN_JOINTS, FINGER_JOINTS, FINGERS
@@ -79,7 +79,7 @@ class PreparedHand:
 def prepare(description: HandDescription) -> PreparedHand:
     """Compile the described hand with mjhand's names, targets and the fixed joints."""
     d = description
-    spec = load_spec(d)
+    spec = load_mjspec(d)
     where = f"hand description {d.source}"
     renames = name_map(d)
     check_names(spec, d, where)

@@ -19,7 +19,7 @@ from mjhand.hand.description import HandDescription, HandError
 from mjhand.hand.loaders import MissingModule, loader_function
 
 
-def load_spec(description: HandDescription) -> mujoco.MjSpec:
+def load_mjspec(description: HandDescription) -> mujoco.MjSpec:
     """The description's model as an editable ``MjSpec`` (its file, or its loader's)."""
     d = description
     where = f"hand description {d.source}: source"

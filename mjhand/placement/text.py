@@ -11,7 +11,7 @@ from mjhand.io import atomic_path
 from mjhand.paper import PAPER_BASES
 from mjhand.placement.measures import hand_breadth_mm
 from mjhand.placement.results import Placement
-from mjhand.spec import HandSpec, default_spec, load_spec
+from mjhand.spec import HandSpec, default_spec, load_hand_spec
 
 
 def write_placement(placement: Placement, path: str | Path) -> HandSpec:
@@ -19,7 +19,7 @@ def write_placement(placement: Placement, path: str | Path) -> HandSpec:
     path = Path(path)
     with atomic_path(path) as tmp:
         tmp.write_text(placement.text, encoding="utf-8")
-    return load_spec(path)
+    return load_hand_spec(path)
 
 
 def placement_table(p: Placement) -> str:

@@ -1,7 +1,7 @@
 """Hand specification: the proportions a designer gives mjhand, in the paper's units.
 
 A spec is a TOML file (see ``mjhand/data/specs/child_hand.toml``, the built-in default) that
-:func:`load_spec` reads into a frozen :class:`HandSpec`. Lengths are in [mm], angles in
+:func:`load_hand_spec` reads into a frozen :class:`HandSpec`. Lengths are in [mm], angles in
 [deg], densities in [kg/m^3], masses in [g], torques in [N m]; :mod:`mjhand.units` turns them
 into SI where the model is built. Every validation error is a :class:`SpecError` whose one-line
 message names the file, the field path, the value and what is accepted.
@@ -16,7 +16,7 @@ from mjhand.spec.reader import (
     builtin_spec,
     builtin_spec_names,
     default_spec,
-    load_spec,
+    load_hand_spec,
     parse_spec,
 )
 from mjhand.spec.types import (
@@ -57,7 +57,7 @@ __all__ = [
     "builtin_spec",
     "builtin_spec_names",
     "default_spec",
-    "load_spec",
+    "load_hand_spec",
     "parse_spec",
     "spec_text",
     "spec_toml",

@@ -64,7 +64,7 @@ def builtin_spec_names() -> list[str]:
     return shipped.names("specs")
 
 
-def load_spec(path: str | Path) -> HandSpec:
+def load_hand_spec(path: str | Path) -> HandSpec:
     """Read and validate a spec file."""
     return parse_spec(read_text(path, "spec", SpecError), source=str(path))
 

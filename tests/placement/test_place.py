@@ -10,7 +10,7 @@ from mjhand.names import FINGERS
 from mjhand.placement.inclination import neighbour_distance_mm
 from mjhand.placement.measures import hand_breadth_mm, hand_length_mm
 from mjhand.placement.place import place_fingers
-from mjhand.spec import load_spec
+from mjhand.spec import load_hand_spec
 from mjhand.units import mm_from_m, rad_from_deg
 
 from conftest import run_cli
@@ -78,7 +78,7 @@ def test_cli_places_and_writes_a_spec_or_refuses_with_one_line(tmp_path, capsys)
         ["place", "--length", "150", "--breadth", "70", "--out", str(out)], capsys
     )
     assert status == 0, err
-    placed = load_spec(out)
+    placed = load_hand_spec(out)
     assert placed.finger("middle").base_mm[0] + sum(placed.finger("middle").length_mm) == (
         pytest.approx(150.0, abs=0.01)
     )

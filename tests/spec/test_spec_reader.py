@@ -10,7 +10,7 @@ import pytest
 from mjhand.cli import main
 from mjhand.errors import SpecError
 from mjhand.names import ACTUATOR_NAMES, FINGERS
-from mjhand.spec.reader import builtin_spec_names, default_spec, load_spec, parse_spec
+from mjhand.spec.reader import builtin_spec_names, default_spec, load_hand_spec, parse_spec
 from mjhand.spec.writer import spec_text
 
 from conftest import run_cli
@@ -36,7 +36,7 @@ def test_default_is_the_papers_child_hand(spec):
 def test_load_from_file_equals_builtin(tmp_path, spec):
     path = tmp_path / "hand.toml"
     path.write_text(spec_text(spec))
-    loaded = load_spec(path)
+    loaded = load_hand_spec(path)
     assert loaded.fingers == spec.fingers and loaded.thumb == spec.thumb
     assert loaded.source == str(path)
     assert "child_hand" in builtin_spec_names()
@@ -51,7 +51,7 @@ def test_a_shipped_spec_is_marked_by_a_field_not_by_its_source(tmp_path, spec):
     assert spec.builtin == "child_hand" and spec.source == "child_hand (built-in)"
     path = tmp_path / "child_hand (built-in)"
     path.write_text("# my own copy\n" + spec_text(spec))
-    mine = load_spec(path)
+    mine = load_hand_spec(path)
     assert mine.builtin is None and mine == dataclasses.replace(spec, source=str(path))
     assert spec_text(mine) == path.read_text()
 
