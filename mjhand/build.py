@@ -24,7 +24,7 @@ from mjhand.model import HAND_FILE, SCENE_FILE, HandModel, build_model, scene_xm
 from mjhand.model.kinematics import site_positions
 from mjhand.names import THUMB_JOINTS
 from mjhand.spec import HandSpec, spec_text
-from mjhand.units import deg_from_rad, mm_from_m
+from mjhand.units import deg_from_rad, g_from_kg, mm_from_m
 
 IMAGE_FILE = "hand.png"
 CARD_FILE = "README.md"
@@ -141,7 +141,7 @@ def model_card(hand: HandModel, model: mujoco.MjModel, summary: ModelSummary) ->
         f"| degrees of freedom (actuated) | {summary.dofs} |",
         f"| hinge joints | {summary.joints} |",
         f"| position actuators | {summary.actuators} |",
-        f"| mass | {summary.mass_kg * 1000:.1f} g |",
+        f"| mass | {g_from_kg(summary.mass_kg):.1f} g |",
         f"| length, wrist to extended middle fingertip | {summary.length_mm:.1f} mm |",
         f"| breadth across the finger bases | {summary.breadth_mm:.1f} mm |",
         "| fully flexed fingertips, hand z | "
@@ -213,11 +213,11 @@ def model_card(hand: HandModel, model: mujoco.MjModel, summary: ModelSummary) ->
     lines += _palm_lines(geometry)
     lines += ["", "## Mass", "", "| part | mass [g] |", "|---|---|"]
     for body in range(1, model.nbody):
-        lines.append(f"| body `{model.body(body).name}` | {model.body_mass[body] * 1000:.1f} |")
+        lines.append(f"| body `{model.body(body).name}` | {g_from_kg(model.body_mass[body]):.1f} |")
     lines += [
         "",
         "The palm's mass includes "
-        + ", ".join(f"`{m.name}` {m.mass * 1000:.1f} g" for m in geometry.lumped_masses)
+        + ", ".join(f"`{m.name}` {g_from_kg(m.mass):.1f} g" for m in geometry.lumped_masses)
         + f". Links: {spec.materials.link_density_kg_m3:g} kg/m^3; palm shell "
         f"{spec.materials.palm_density_kg_m3:g} kg/m^3.",
         "",

@@ -50,7 +50,7 @@ from mjhand.progress import Progress, Ticker
 from mjhand.search import SearchSpace, default_space, run_search, write_search
 from mjhand.search.write import failure_lines
 from mjhand.spec import HandSpec, default_spec, spec_text
-from mjhand.units import mm_from_m
+from mjhand.units import g_from_kg, mm_from_m
 
 DEFAULT_BUDGET = 60
 """Kapandji verifications the search may spend (the fast path, highest TOI first)."""
@@ -219,7 +219,7 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
             "dofs": figures.dofs,
             "joints": figures.joints,
             "actuators": figures.actuators,
-            "mass_g": round(figures.mass_kg * 1e3, 1),
+            "mass_g": round(g_from_kg(figures.mass_kg), 1),
             "length_mm": round(figures.length_mm, 1),
             "breadth_mm": round(figures.breadth_mm, 1),
             "flexed_tip_z_mm": {

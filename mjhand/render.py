@@ -18,6 +18,7 @@ import numpy as np
 
 from mjhand.errors import RenderError
 from mjhand.io import atomic_path
+from mjhand.units import deg_from_rad
 
 _MARKER_RGBA = np.array([0.95, 0.1, 0.1, 1.0], dtype=np.float32)
 
@@ -147,8 +148,8 @@ def look_at(target: np.ndarray, direction: np.ndarray, distance: float) -> mujoc
     camera.lookat[:] = target
     camera.distance = distance
     forward = -np.asarray(direction, dtype=float) / np.linalg.norm(direction)
-    camera.elevation = float(np.degrees(np.arcsin(np.clip(forward[2], -1.0, 1.0))))
-    camera.azimuth = float(np.degrees(np.arctan2(forward[1], forward[0])))
+    camera.elevation = deg_from_rad(np.arcsin(np.clip(forward[2], -1.0, 1.0)))
+    camera.azimuth = deg_from_rad(np.arctan2(forward[1], forward[0]))
     return camera
 
 

@@ -48,3 +48,8 @@ def deg_from_rad(value_rad):
 def kg_from_g(value_g):
     """Grams to kilograms."""
     return _scale(value_g, GRAM)
+
+
+def g_from_kg(value_kg):
+    """Kilograms to grams."""
+    return _scale(value_kg, 1.0 / GRAM)

@@ -29,6 +29,7 @@ def add_parser(commands) -> None:
 def run(args: argparse.Namespace) -> int:
     """Write the model folder; print its summary."""
     from mjhand.build import build_model_dir
+    from mjhand.units import g_from_kg
 
     spec = hand_spec_from_flags(args.spec)
     out = args.out if args.out is not None else Path("models") / spec.name
@@ -38,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         print(
             f"{summary.name}: {summary.dofs} DoFs, {summary.joints} joints, "
-            f"{summary.actuators} actuators, {summary.mass_kg * 1000:.1f} g, "
+            f"{summary.actuators} actuators, {g_from_kg(summary.mass_kg):.1f} g, "
             f"{summary.length_mm:.1f} mm long, {summary.breadth_mm:.1f} mm broad"
         )
         print(f"wrote {out}/hand.xml, scene.xml, README.md, spec.toml, hand.toml, hand.png")

@@ -32,6 +32,7 @@ import mujoco
 import numpy as np
 
 from mjhand.names import FINGER_LINKS, FINGERS
+from mjhand.units import deg_from_rad, mm_from_m
 
 THUMB_MEANINGS = ("out", "folded", "up")
 FINGER_MEANINGS = {"extended": "extended", "flexed": "curled"}
@@ -171,12 +172,12 @@ class MeaningProbe:
             for mcp in (local(data.xanchor[m.joint(f"{f}_mcp").id]),)
         }
         return {
-            "thumb_outside_mm": round(outside * 1e3, 2),
-            "thumb_cap_outside_mm": round(outline.distance(cap[:2]) * 1e3, 2),
-            "thumb_distal_to_plane_deg": round(math.degrees(math.asin(abs(distal[2]))), 1),
-            "thumb_beyond_radial_edge_mm": round((tip[1] - edge) * 1e3, 2),
+            "thumb_outside_mm": round(mm_from_m(outside), 2),
+            "thumb_cap_outside_mm": round(mm_from_m(outline.distance(cap[:2])), 2),
+            "thumb_distal_to_plane_deg": round(deg_from_rad(math.asin(abs(distal[2]))), 1),
+            "thumb_beyond_radial_edge_mm": round(mm_from_m(tip[1] - edge), 2),
             "thumb_distal_from_radial_deg": round(_angle(distal, np.array([0.0, 1.0, 0.0])), 1),
-            "finger_width_mm": round(self.finger_width * 1e3, 2),
+            "finger_width_mm": round(mm_from_m(self.finger_width), 2),
             "finger_bend_deg": fingers,
         }
 
@@ -255,7 +256,7 @@ def finger_verdict(finger: str, meaning: str, bend_deg: float) -> str | None:
 
 def _angle(a: np.ndarray, b: np.ndarray) -> float:
     c = float(a @ b / (np.linalg.norm(a) * np.linalg.norm(b)))
-    return math.degrees(math.acos(max(-1.0, min(1.0, c))))
+    return deg_from_rad(math.acos(max(-1.0, min(1.0, c))))
 
 
 def _hull(points: np.ndarray) -> np.ndarray:

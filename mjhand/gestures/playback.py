@@ -10,6 +10,7 @@ from mjhand.gestures.solver import GestureSolver
 from mjhand.model.stability import unstable_reason
 from mjhand.render import Renderer
 from mjhand.trajectory import min_jerk
+from mjhand.units import deg_from_rad
 
 
 def play_sequence(
@@ -71,7 +72,7 @@ def play_sequence(
                 t += m.opt.timestep
                 if unstable is None and (reason := unstable_reason(data)) is not None:
                     unstable = f"at t = {t:.3f} s: {reason}"
-            step_errors.append(round(float(np.degrees(np.abs(data.qpos[adr] - target).max())), 3))
+            step_errors.append(round(deg_from_rad(np.abs(data.qpos[adr] - target).max()), 3))
     finally:
         if renderer is not None:
             renderer.close()

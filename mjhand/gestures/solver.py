@@ -20,7 +20,7 @@ from mjhand.metrics.ik import ContactIK, IKSettings, palm_bodies
 from mjhand.model.contacts import DistanceProbe, pair_distances
 from mjhand.model.stability import unstable_reason
 from mjhand.names import FINGERS
-from mjhand.units import deg_from_rad, mm_from_m, rad_from_deg
+from mjhand.units import deg_from_rad, m_from_mm, mm_from_m, rad_from_deg
 
 FAR_FRACTION = 0.5
 """A site ``far_from_palm`` is at least this fraction of its chain's reach from every palm
@@ -86,7 +86,7 @@ class GestureSolver:
         mjhand's position actuators). ``ik``: a contact IK of ``model`` with these
         tolerances to reuse (its seed tables)."""
         self.model = model
-        self.tol, self.eps = tol_mm * 1e-3, eps_mm * 1e-3
+        self.tol, self.eps = m_from_mm(tol_mm), m_from_mm(eps_mm)
         self.dynamic = dynamic
         settings = IKSettings(tol=self.tol, eps=self.eps)
         if ik is not None and (ik.model is not model or ik.settings != settings):
@@ -99,7 +99,7 @@ class GestureSolver:
         ]
         self.meaning = MeaningProbe(model, self.palm_geoms)
         self._reach: dict[str, float] = {}
-        self.clearance = DistanceProbe(model, THUMB_CLEARANCE_MM * 1e-3)
+        self.clearance = DistanceProbe(model, m_from_mm(THUMB_CLEARANCE_MM))
         """Screens a candidate thumb pose: every pair MuJoCo considers, at its own speed."""
         key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, "home")
         self.home = model.key_qpos[key].copy()
@@ -133,7 +133,7 @@ class GestureSolver:
             for dof, value in gesture.thumb_deg.items():
                 q[self._qadr(f"thumb_{dof}")] = rad_from_deg(value)
             q = self.ik.couple(q)
-            if self._clear(gesture, q, -self.eps * 1e3):
+            if self._clear(gesture, q, -mm_from_m(self.eps)):
                 return q
             found = self._nearest_clear_thumb(gesture, q)
             return q if found is None else found
@@ -230,8 +230,8 @@ class GestureSolver:
         mujoco.mj_forward(m, data)
         lo, hi = m.jnt_range.T
         outside = [
-            f"{m.joint(j).name} = {np.degrees(q[m.jnt_qposadr[j]]):.1f} deg outside "
-            f"[{np.degrees(lo[j]):g}, {np.degrees(hi[j]):g}]"
+            f"{m.joint(j).name} = {deg_from_rad(q[m.jnt_qposadr[j]]):.1f} deg outside "
+            f"[{deg_from_rad(lo[j]):g}, {deg_from_rad(hi[j]):g}]"
             for j in range(m.njnt)
             if not lo[j] - 1e-9 <= q[m.jnt_qposadr[j]] <= hi[j] + 1e-9
         ]
@@ -244,8 +244,8 @@ class GestureSolver:
         pair = (m.geom(self.pairs[k].geom1).name, m.geom(self.pairs[k].geom2).name)
         if distances[k] < -self.eps:
             failures.append(
-                f"collision: {pair[0]} / {pair[1]} penetrate {-distances[k] * 1e3:.2f} mm "
-                f"(accepted {self.eps * 1e3:g} mm)"
+                f"collision: {pair[0]} / {pair[1]} penetrate {mm_from_m(-distances[k]):.2f} mm "
+                f"(accepted {mm_from_m(self.eps):g} mm)"
             )
         palm_distance = {
             site: self._palm_distance(data, site)
@@ -278,14 +278,14 @@ class GestureSolver:
                 failures.append(f"meaning: {why}")
         touch = {}
         for a, b in gesture.touch:
-            gap = float(np.linalg.norm(data.site(a).xpos - data.site(b).xpos)) * 1e3
+            gap = mm_from_m(float(np.linalg.norm(data.site(a).xpos - data.site(b).xpos)))
             touch[f"{a}/{b}"] = round(gap, 3)
-            if gap > self.tol * 1e3:
+            if gap > mm_from_m(self.tol):
                 failures.append(
-                    f"touch: {a} is {gap:.2f} mm from {b} (needs <= {self.tol * 1e3:g})"
+                    f"touch: {a} is {gap:.2f} mm from {b} (needs <= {mm_from_m(self.tol):g})"
                 )
         return {
-            "min_distance_mm": round(float(distances[k]) * 1e3, 3),
+            "min_distance_mm": round(mm_from_m(float(distances[k])), 3),
             "closest_pair": list(pair),
             "palm_distance_mm": {s: round(d, 2) for s, d in palm_distance.items()},
             "touch_mm": touch,
@@ -325,7 +325,7 @@ class GestureSolver:
             else:
                 distance = float(np.linalg.norm(np.maximum(np.abs(local) - size, 0.0)))
             best = min(best, distance)
-        return best * 1e3
+        return mm_from_m(best)
 
     def leaves_web_space(self, start: np.ndarray, target: np.ndarray) -> bool:
         """Whether a move from ``start`` to ``target`` takes the thumb out of the web space
@@ -365,7 +365,7 @@ class GestureSolver:
         target = self.actuator_targets(q)
         joints = m.actuator_trnid[:, 0]
         adr = m.jnt_qposadr[joints]
-        tol = np.radians(DYNAMIC_TOL_DEG)
+        tol = rad_from_deg(DYNAMIC_TOL_DEG)
         lifted = None
         if self.leaves_web_space(self.home, q):
             # A home with the thumb extended in the web space: it leaves lifted (about its
@@ -398,7 +398,7 @@ class GestureSolver:
             if t > REACH_S:
                 worst_hold = max(worst_hold, float(error.max()))
         warnings = int(sum(w.number for w in data.warning))
-        final = np.degrees(np.abs(data.qpos[adr] - target))
+        final = deg_from_rad(np.abs(data.qpos[adr] - target))
         if unstable is None and (settle is None or settle > REACH_S):
             worst = int(np.argmax(final))
             failures.append(
@@ -408,7 +408,7 @@ class GestureSolver:
         if warnings:
             failures.append(f"dynamic: {warnings} MuJoCo warnings")
         return {
-            "max_error_deg": round(float(np.degrees(worst_hold)), 3),
+            "max_error_deg": round(deg_from_rad(worst_hold), 3),
             "settle_s": None if settle is None else round(settle, 3),
             "lifted_s": LIFT_S if lifted is not None else 0.0,
             "warnings": warnings,

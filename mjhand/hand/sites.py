@@ -27,7 +27,7 @@ from mjhand.hand.description import Chain, HandDescription, HandError
 from mjhand.metrics.ik import palm_bodies
 from mjhand.metrics.targets import link_radius, numeric_field
 from mjhand.names import FINGER_JOINTS, FINGER_LINKS, FINGERS
-from mjhand.units import m_from_mm
+from mjhand.units import m_from_mm, mm_from_m
 
 _CAPSULES = (int(mujoco.mjtGeom.mjGEOM_CAPSULE), int(mujoco.mjtGeom.mjGEOM_CYLINDER))
 
@@ -240,7 +240,7 @@ def add_palm_crease(spec, model, data, palm: int, held: frozenset[int] = frozens
     if not np.isfinite(best):
         raise HandError(
             f"{model.body(palm).name}: no palm collision geom under the distal palmar crease "
-            f"({', '.join(f'{v * 1e3:.1f}' for v in point[:2])} mm in the hand frame)"
+            f"({', '.join(f'{v:.1f}' for v in mm_from_m(point[:2]))} mm in the hand frame)"
         )
     point[2] = best - 0.5
     body = model.body(palm).name

@@ -30,6 +30,7 @@ from mjhand.metrics.seeds import SeedTable
 from mjhand.metrics.targets import TargetPoint, target_point
 from mjhand.model.contacts import DistanceProbe, GeomPair, collision_pairs, pair_distances
 from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, PULP
+from mjhand.units import rad_from_deg
 
 
 @dataclass(frozen=True)
@@ -43,7 +44,7 @@ class IKSettings:
     verdict does not sit on the tolerance."""
     eps: float = 0.5e-3
     """Accepted overlap between thumb and hand geoms (soft finger surfaces) [m]."""
-    max_step: float = np.radians(1.5)
+    max_step: float = rad_from_deg(1.5)
     """Largest joint change per iteration [rad]: about 1.5 mm at the pulp."""
     max_iterations: int = 600
     detection_distance: float = 10e-3

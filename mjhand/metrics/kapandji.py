@@ -32,7 +32,7 @@ from mjhand.metrics.ik import ContactIK, IKSettings
 from mjhand.metrics.kapandji_results import KapandjiResult, PaperCriterion, TargetResult, ThumbBase
 from mjhand.metrics.targets import target_point
 from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, FINGERS, POSITIONS
-from mjhand.units import deg_from_rad, mm_from_m
+from mjhand.units import deg_from_rad, m_from_mm, mm_from_m, rad_from_deg
 
 CLINICAL_POSITIONS = (
     (1, "index_middle_lateral_target", "index"),
@@ -91,7 +91,7 @@ def run_kapandji(
         check_name("target", name, all_targets)
     wanted = set(targets or all_targets)
     clinical = clinical and targets is None
-    settings = IKSettings(tol=tol_mm * 1e-3, eps=eps_mm * 1e-3, seeded=seeded)
+    settings = IKSettings(tol=m_from_mm(tol_mm), eps=m_from_mm(eps_mm), seeded=seeded)
     if ik is None:
         ik = ContactIK(model, settings)
     elif ik.model is not model or ik.settings != settings:
@@ -127,7 +127,7 @@ def thumb_base_of(model: mujoco.MjModel) -> ThumbBase:
     body = model.body("thumb_metacarpal")
     rot = np.zeros(9)
     mujoco.mju_quat2Mat(rot, body.quat)
-    theta = float(np.degrees(np.arctan2(rot[3], rot[0])))
+    theta = deg_from_rad(np.arctan2(rot[3], rot[0]))
     x, y, z = (round(float(v), 6) for v in mm_from_m(body.pos))
     return ThumbBase(x, y, z, round(theta, 6))
 
@@ -193,7 +193,7 @@ def _solve(
     site = position if position.endswith("_target") else f"{finger}_{position}_target"
     start = home.copy()
     if finger is not None:
-        start[model.jnt_qposadr[model.joint(f"{finger}_mcp").id]] = np.radians(START_FINGER_DEG)
+        start[model.jnt_qposadr[model.joint(f"{finger}_mcp").id]] = rad_from_deg(START_FINGER_DEG)
     began = time.perf_counter()
     solution, check = ik.solve(site, finger, start, rng)
     seconds = time.perf_counter() - began

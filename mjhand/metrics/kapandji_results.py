@@ -11,6 +11,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from mjhand.units import mm_from_m, rad_from_deg
+
 
 class ThumbBase(NamedTuple):
     x_mm: float
@@ -197,11 +199,11 @@ def replay(model, home: np.ndarray, row: dict, pairs: list) -> tuple[np.ndarray,
 
     q = home.copy()
     for joint, value in row["joints_deg"].items():
-        q[model.joint(joint).qposadr[0]] = np.radians(value)
+        q[model.joint(joint).qposadr[0]] = rad_from_deg(value)
     data = mujoco.MjData(model)
     data.qpos[:] = q
     mujoco.mj_forward(model, data)
     target = target_point(model, f"{row['finger']}_{row['position']}_target")
     error = np.linalg.norm(data.site("thumb_pulp").xpos - target.position(model, data))
     deepest = pair_distances(model, data, pairs, 0.05).min()
-    return q, float(error) * 1e3, float(deepest) * 1e3
+    return q, mm_from_m(float(error)), mm_from_m(float(deepest))

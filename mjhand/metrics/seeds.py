@@ -23,6 +23,7 @@ from scipy.spatial import cKDTree
 
 from mjhand.metrics.targets import TargetPoint
 from mjhand.model.kinematics import times, turned
+from mjhand.units import rad_from_deg
 
 THUMB_STEP_DEG = 5.0
 """Grid step of the thumb's DoFs [deg]: the nearest sample is a few mm from any pose."""
@@ -139,7 +140,7 @@ class SeedTable:
 
     def __init__(self, model: mujoco.MjModel, thumb: list[int], couplings):
         self.model, self.couplings = model, couplings
-        self.thumb = ChainGrid.of(model, thumb, couplings, np.radians(THUMB_STEP_DEG))
+        self.thumb = ChainGrid.of(model, thumb, couplings, rad_from_deg(THUMB_STEP_DEG))
         self._clouds: dict[int, cKDTree] = {}
         self._fingers: dict[tuple[int, ...], ChainGrid] = {}
 
@@ -180,7 +181,7 @@ class SeedTable:
             key = tuple(finger)
             if key not in self._fingers:
                 self._fingers[key] = ChainGrid.of(
-                    self.model, finger, self.couplings, np.radians(FINGER_STEP_DEG)
+                    self.model, finger, self.couplings, rad_from_deg(FINGER_STEP_DEG)
                 )
             grid = self._fingers[key]
             if target.offset is not None:

@@ -26,6 +26,7 @@ from mjhand.model.kinematics import expand_actuated, sample_configurations, site
 from mjhand.model.palm import PalmPiece
 from mjhand.model.scene import MODEL_BACKDROP, add_backdrop
 from mjhand.spec import HandSpec
+from mjhand.units import deg_from_rad, rad_from_deg
 
 TIMESTEP = 0.002
 """Simulation timestep [s]."""
@@ -136,7 +137,7 @@ def model_root(geometry: HandGeometry) -> mjcf.RootElement:
     range_classes: dict[tuple[float, float], str] = {}
     for joint in geometry.joints:
         if joint.range not in range_classes:
-            lo, hi = np.degrees(joint.range)
+            lo, hi = deg_from_rad(joint.range)
             name = f"range_{lo:g}_{hi:g}"
             cls = top.add("default", dclass=name)
             cls.joint.range = list(joint.range)
@@ -333,7 +334,7 @@ def _cameras(geometry: HandGeometry) -> list[dict]:
     center = (lo + hi) / 2.0
     size = float(np.max(hi - lo))
     fovy = 45.0
-    distance = 0.55 * size / np.tan(np.radians(fovy / 2.0)) + 0.02
+    distance = 0.55 * size / np.tan(rad_from_deg(fovy / 2.0)) + 0.02
     up = np.array([1.0, 0.0, 0.0])
     views = {
         # A person facing the robot: the palm faces them.
