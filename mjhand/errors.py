@@ -48,6 +48,30 @@ class OutputError(MjhandError):
         self.reason = reason or message
 
 
+class HandError(MjhandError):
+    """A hand description is malformed, or names what its model does not have."""
+
+
+class PlacementError(MjhandError):
+    """Bad input to finger placement, or a hand the method cannot place."""
+
+
+class SpaceError(MjhandError):
+    """A search space file is malformed."""
+
+
+class GestureError(MjhandError):
+    """A gesture or sequence file is malformed."""
+
+
+class JournalError(MjhandError):
+    """An output folder holds the journal of another search, or one that cannot be read."""
+
+
+class BusyError(MjhandError):
+    """Another run holds the output folder."""
+
+
 def check_name(kind: str, name: str, accepted, error: type[MjhandError] = MjhandError) -> None:
     """Raise ``error`` with "<kind> '<name>' does not exist; accepted: ..." unless ``name`` is
     one of ``accepted``."""

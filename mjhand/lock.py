@@ -21,14 +21,10 @@ import sys
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
-from mjhand.errors import MjhandError
+from mjhand.errors import BusyError
 from mjhand.io import output_errors
 
 FILE = ".mjhand.lock"
-
-
-class BusyError(MjhandError):
-    """Another run holds the output folder."""
 
 
 class _Lock:

@@ -93,3 +93,29 @@ def test_the_layout_rules_hold():
     assert not long, long
     assert not private, private
     assert not xml, xml
+
+
+def test_every_error_class_is_in_the_errors_module():
+    """Every :class:`mjhand.errors.MjhandError` subclass is defined in mjhand/errors.py, so
+    that the errors a user can meet are read in one place (docs/errors.md lists them).
+
+    Mutation checked: ``class BusyError(MjhandError)`` put back in mjhand/lock.py fails here."""
+    import ast
+
+    errors = {
+        node.name
+        for node in ast.walk(ast.parse((REPO / "mjhand" / "errors.py").read_text()))
+        if isinstance(node, ast.ClassDef)
+    }
+    # The grasp package's own: gathered on its own branch.
+    elsewhere_allowed = {"mjhand/grasp/pads.py: PinchError", "mjhand/grasp/scenario.py: GraspError"}
+    elsewhere = []
+    for rel, _, tree in _modules():
+        if rel.as_posix() == "mjhand/errors.py":
+            continue
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ClassDef):
+                bases = {getattr(b, "id", getattr(b, "attr", "")) for b in node.bases}
+                if bases & errors:
+                    elsewhere.append(f"{rel.as_posix()}: {node.name}")
+    assert set(elsewhere) == elsewhere_allowed, sorted(elsewhere)

@@ -3,9 +3,9 @@ of ``gestures/`` (:mod:`~mjhand.gestures.library`), solved to poses by contact I
 reachable and collision-free (:mod:`~mjhand.gestures.solver`), played through the actuators
 (:mod:`~mjhand.gestures.playback`) and rendered (:mod:`~mjhand.gestures.renders`)."""
 
+from mjhand.errors import GestureError
 from mjhand.gestures.library import (
     Gesture,
-    GestureError,
     Sequence,
     SequenceStep,
     gesture_dir,

@@ -42,7 +42,7 @@ import mujoco
 
 from mjhand import data as shipped
 from mjhand.config import Reader, join, read_text
-from mjhand.errors import MjhandError
+from mjhand.errors import GestureError, MjhandError
 from mjhand.gestures.meaning import THUMB_MEANINGS
 from mjhand.names import FINGERS
 from mjhand.units import deg_from_rad
@@ -51,10 +51,6 @@ FINGER_STATES = ("extended", "flexed", "contact")
 THUMB_DOFS = ("cmc_abd", "cmc_flex", "mcp")
 GESTURE_CAMERA = "front"
 """The camera a person facing the robot sees the hand from."""
-
-
-class GestureError(MjhandError):
-    """A gesture or sequence file is malformed."""
 
 
 @dataclass(frozen=True)

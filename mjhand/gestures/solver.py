@@ -14,7 +14,8 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from mjhand.gestures.library import THUMB_DOFS, Gesture, GestureError
+from mjhand.errors import GestureError
+from mjhand.gestures.library import THUMB_DOFS, Gesture
 from mjhand.gestures.meaning import FINGER_MEANINGS, MeaningProbe, finger_verdict, thumb_verdict
 from mjhand.metrics.ik import ContactIK, IKSettings, palm_bodies
 from mjhand.model.contacts import DistanceProbe, pair_distances

@@ -7,6 +7,7 @@ mjhand's own hands describe themselves (:mod:`mjhand.hand.own`); ``mjhand compar
 :mod:`mjhand.hand.compare`.
 """
 
+from mjhand.errors import HandError
 from mjhand.hand.description import (
     DESCRIPTION_FILE,
     MOTIONS,
@@ -14,7 +15,6 @@ from mjhand.hand.description import (
     Chain,
     Exclusion,
     HandDescription,
-    HandError,
     builtin_names,
     load_description,
     parse_description,

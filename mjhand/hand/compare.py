@@ -98,7 +98,7 @@ def compare_hands(
     seen = set()
     for hand in hands:
         if hand.name in seen:
-            from mjhand.hand.description import HandError
+            from mjhand.errors import HandError
 
             raise HandError(f"--hand {hand.name}: given twice; accepted: distinct hands")
         seen.add(hand.name)

@@ -63,7 +63,7 @@ import numpy as np
 
 from mjhand import data as shipped
 from mjhand.config import Reader, join, read_text
-from mjhand.errors import MjhandError
+from mjhand.errors import HandError
 from mjhand.hand.loaders import check_loader
 from mjhand.names import FINGERS
 
@@ -76,10 +76,6 @@ MODEL_FOLDER_FILE = "scene.xml"
 one ``mjhand build`` writes)."""
 
 _MAX_MM = 1000.0
-
-
-class HandError(MjhandError):
-    """A hand description is malformed, or names what its model does not have."""
 
 
 @dataclass(frozen=True)

@@ -19,7 +19,8 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from mjhand.hand.description import HandDescription, HandError, resolve
+from mjhand.errors import HandError
+from mjhand.hand.description import HandDescription, resolve
 from mjhand.hand.renaming import check_names, name_map, own_palm_frame, rename
 from mjhand.hand.sites import add_palm_crease, add_targets, hand_frame
 from mjhand.hand.source import compile_spec, load_mjspec

@@ -4,14 +4,15 @@ The description's joints, bodies and per-link collision geoms take mjhand's name
 (``index_mcp``, ``thumb_distal``, ``index_proximal_collision``, ...); every reference to
 them follows (exclusions, equalities, actuators, fixed tendons, sensors). A name the
 description gives that the model lacks, or a chain out of order, is one line
-(:class:`mjhand.hand.description.HandError`).
+(:class:`mjhand.errors.HandError`).
 """
 
 from __future__ import annotations
 
 import mujoco
 
-from mjhand.hand.description import Chain, HandDescription, HandError
+from mjhand.errors import HandError
+from mjhand.hand.description import Chain, HandDescription
 from mjhand.names import FINGER_JOINTS, FINGER_LINKS, THUMB_JOINTS, THUMB_LINKS
 
 

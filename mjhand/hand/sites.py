@@ -15,7 +15,7 @@ from the model's joints and links:
 A link's direction runs from its joint to the next joint (or the fingertip); its palmar
 direction is axis x link, the way its points move when it flexes. Every error is one line
 naming the file, the field, the value and what is accepted
-(:class:`mjhand.hand.description.HandError`).
+(:class:`mjhand.errors.HandError`).
 """
 
 from __future__ import annotations
@@ -23,7 +23,8 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from mjhand.hand.description import Chain, HandDescription, HandError
+from mjhand.errors import HandError
+from mjhand.hand.description import Chain, HandDescription
 from mjhand.metrics.ik import palm_bodies
 from mjhand.metrics.targets import link_radius, numeric_field
 from mjhand.names import FINGER_JOINTS, FINGER_LINKS, FINGERS

@@ -4,7 +4,7 @@ The model comes from the description's ``source``: an MJCF file (or a model fold
 ``scene.xml``), or a named loader (:mod:`mjhand.hand.loaders`: one mjhand ships, or one an
 installed package registers) returning an ``mujoco.MjSpec``; a shipped loader whose module
 is missing says how to install it. MuJoCo's warnings are silenced while a loader builds or a
-spec compiles; every failure is one line (:class:`mjhand.hand.description.HandError`).
+spec compiles; every failure is one line (:class:`mjhand.errors.HandError`).
 """
 
 from __future__ import annotations
@@ -15,7 +15,8 @@ import warnings
 
 import mujoco
 
-from mjhand.hand.description import HandDescription, HandError
+from mjhand.errors import HandError
+from mjhand.hand.description import HandDescription
 from mjhand.hand.loaders import MissingModule, loader_function
 
 

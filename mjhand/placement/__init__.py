@@ -4,11 +4,11 @@ and their inclinations, scanned with MuJoCo collisions (:mod:`.inclination`), ch
 built model (:mod:`.verify`); :func:`place_fingers` (:mod:`.place`) runs them all and returns
 a :class:`Placement` (:mod:`.results`) that :mod:`.text` prints and writes."""
 
+from mjhand.errors import PlacementError
 from mjhand.placement.checks import (
     BREADTH_RANGE_MM,
     LENGTH_RANGE_MM,
     RATIO_RANGE,
-    PlacementError,
     check_sizes,
 )
 from mjhand.placement.inclination import InclinationScan, neighbour_distance_mm, scan_inclinations

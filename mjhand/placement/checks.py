@@ -6,12 +6,8 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from mjhand.errors import MjhandError
+from mjhand.errors import PlacementError
 from mjhand.sizes import BREADTH_RANGE_MM, LENGTH_RANGE_MM, RATIO_RANGE
-
-
-class PlacementError(MjhandError):
-    """Bad input to finger placement, or a hand the method cannot place."""
 
 
 def check_number(name: str, value: Any, lo: float, hi: float, unit: str, note: str = "") -> float:

@@ -10,11 +10,11 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
+from mjhand.errors import PlacementError
 from mjhand.model import model_root, xml_text
 from mjhand.model.contacts import GeomPair, collision_pairs, pair_distances
 from mjhand.model.geometry import hand_geometry
 from mjhand.names import FINGER_JOINTS, FINGER_LINKS, FINGERS
-from mjhand.placement.checks import PlacementError
 from mjhand.placement.measures import REFERENCE_FINGER
 from mjhand.spec import FingerSpec, HandSpec
 from mjhand.units import m_from_mm, mm_from_m, rad_from_deg

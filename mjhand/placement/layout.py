@@ -9,8 +9,8 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from mjhand.errors import PlacementError
 from mjhand.names import FINGERS
-from mjhand.placement.checks import PlacementError
 from mjhand.placement.measures import REFERENCE_FINGER, round_mm
 from mjhand.spec import FingerSpec
 from mjhand.units import rad_from_deg

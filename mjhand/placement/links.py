@@ -8,9 +8,9 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from mjhand.config import read_text
+from mjhand.errors import PlacementError
 from mjhand.names import FINGER_LINKS, FINGERS
 from mjhand.paper import BUCHHOLZ_FRACTIONS
-from mjhand.placement.checks import PlacementError
 from mjhand.placement.measures import SAME_MM, hand_breadth_mm, hand_length_mm, round_mm
 from mjhand.spec import FingerLinks, HandSpec, SpecReader, default_spec
 

@@ -54,8 +54,9 @@ import re
 from collections.abc import Mapping
 from pathlib import Path
 
+from mjhand.errors import PlacementError
 from mjhand.names import FINGERS
-from mjhand.placement.checks import PlacementError, check_number, check_sizes
+from mjhand.placement.checks import check_number, check_sizes
 from mjhand.placement.inclination import scan_inclinations
 from mjhand.placement.layout import DEFAULT_SPREAD_DEG, base_layout, z_rule
 from mjhand.placement.links import finger_links

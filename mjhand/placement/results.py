@@ -7,9 +7,9 @@ import dataclasses
 from dataclasses import dataclass
 from typing import Any
 
+from mjhand.errors import PlacementError
 from mjhand.names import FINGERS
 from mjhand.paper import PAPER_BASES
-from mjhand.placement.checks import PlacementError
 from mjhand.placement.inclination import InclinationScan
 from mjhand.spec import FingerLinks, HandSpec
 

@@ -4,10 +4,9 @@ not build is one line saying why (:func:`verify_task`)."""
 
 from __future__ import annotations
 
-from mjhand.errors import HomePoseError
+from mjhand.errors import HomePoseError, PlacementError
 from mjhand.model import build_model
 from mjhand.model.home import HOME_CLEARANCE_MM
-from mjhand.placement.checks import PlacementError
 from mjhand.placement.inclination import (
     InclinationScan,
     neighbour_distance_mm,

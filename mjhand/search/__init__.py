@@ -14,6 +14,7 @@ joint axes and pulp instead, scoring each set by the real Kapandji test, the cli
 and the TOI, and keeps their Pareto front (:mod:`~mjhand.search.pareto`).
 """
 
+from mjhand.errors import SpaceError
 from mjhand.search.axes import AxisResult, AxisSpace, run_axes
 from mjhand.search.axes_files import write_axes
 from mjhand.search.grid import run_search
@@ -23,7 +24,6 @@ from mjhand.search.screen import ReachScreen
 from mjhand.search.space import (
     Interval,
     SearchSpace,
-    SpaceError,
     default_space,
     load_space,
     parse_space,

@@ -17,14 +17,10 @@ import json
 import sqlite3
 from pathlib import Path
 
-from mjhand.errors import MjhandError, OutputError
+from mjhand.errors import JournalError, OutputError
 from mjhand.io import output_errors
 
 FILE = "journal.sqlite"
-
-
-class JournalError(MjhandError):
-    """An output folder holds the journal of another search, or one that cannot be read."""
 
 
 TABLES = {"meta", "results", "computed", "sqlite_sequence"}

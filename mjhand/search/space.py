@@ -17,7 +17,7 @@ import numpy as np
 
 from mjhand import data as shipped
 from mjhand.config import Reader, read_text
-from mjhand.errors import MjhandError
+from mjhand.errors import SpaceError
 from mjhand.metrics.opposability import DEFAULT_CELL_MM
 from mjhand.model.geometry import hand_geometry
 from mjhand.paper import CHILD_LENGTH_MM
@@ -28,10 +28,6 @@ from mjhand.units import mm_from_m
 DEFAULT_SPACE = shipped.path("spaces", "default")
 AXES = ("x_mm", "y_mm", "z_mm", "theta_deg")
 MAX_CANDIDATES = 2_000_000
-
-
-class SpaceError(MjhandError):
-    """A search space file is malformed."""
 
 
 @dataclass(frozen=True)

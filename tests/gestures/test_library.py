@@ -3,8 +3,8 @@
 import pytest
 
 from mjhand.cli import main
+from mjhand.errors import GestureError
 from mjhand.gestures.library import (
-    GestureError,
     gesture_dir,
     load_gesture,
     load_library,

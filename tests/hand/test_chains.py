@@ -7,7 +7,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjhand.hand.description import HandError, parse_description
+from mjhand.errors import HandError
+from mjhand.hand.description import parse_description
 from mjhand.hand.preparation import prepare
 from mjhand.metrics.ik import joint_couplings
 from mjhand.metrics.targets import target_point

@@ -2,7 +2,7 @@
 
 import pytest
 
-from mjhand.placement.checks import PlacementError
+from mjhand.errors import PlacementError
 from mjhand.placement.verify import verify_task
 
 
