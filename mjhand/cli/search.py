@@ -6,7 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
-from mjhand.cli.common import EXIT_FAILED, EXIT_OK, load_spec
+from mjhand.cli.common import EXIT_FAILED, EXIT_OK, hand_spec_from_flags
 from mjhand.cli.parsers import (
     fresh_option,
     ik_options,
@@ -21,6 +21,7 @@ from mjhand.cli.parsers import (
 )
 from mjhand.cli.values import Number
 from mjhand.errors import MjhandError
+from mjhand.names import SEARCH_METHODS
 
 
 def _method_options() -> argparse.ArgumentParser:
@@ -28,7 +29,7 @@ def _method_options() -> argparse.ArgumentParser:
     method = parent()
     method.add_argument(
         "--method",
-        choices=("grid", "de"),
+        choices=SEARCH_METHODS,
         default="grid",
         help="grid: every base of the space; de: differential evolution over its box",
     )
@@ -83,7 +84,7 @@ def run(args: argparse.Namespace) -> int:
 
     if args.method == "de" and args.exact:
         raise MjhandError("--exact: accepted only with --method grid")
-    spec = load_spec(args.spec)
+    spec = hand_spec_from_flags(args.spec)
     # The folder first, before the heavy imports: a second run into it is refused at once.
     with hold(args.out or Path("search") / spec.name, fresh=args.fresh) as out:
         from mjhand.names import TARGETS

@@ -15,7 +15,7 @@ from the model's joints and links:
 A link's direction runs from its joint to the next joint (or the fingertip); its palmar
 direction is axis x link, the way its points move when it flexes. Every error is one line
 naming the file, the field, the value and what is accepted
-(:class:`mjhand.hand.description.HandError`).
+(:class:`mjhand.errors.HandError`).
 """
 
 from __future__ import annotations
@@ -23,11 +23,12 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from mjhand.hand.description import Chain, HandDescription, HandError
+from mjhand.errors import HandError
+from mjhand.hand.description import Chain, HandDescription
 from mjhand.metrics.ik import palm_bodies
 from mjhand.metrics.targets import link_radius, numeric_field
 from mjhand.names import FINGER_JOINTS, FINGER_LINKS, FINGERS
-from mjhand.units import m_from_mm
+from mjhand.units import m_from_mm, mm_from_m
 
 _CAPSULES = (int(mujoco.mjtGeom.mjGEOM_CAPSULE), int(mujoco.mjtGeom.mjGEOM_CYLINDER))
 
@@ -240,7 +241,7 @@ def add_palm_crease(spec, model, data, palm: int, held: frozenset[int] = frozens
     if not np.isfinite(best):
         raise HandError(
             f"{model.body(palm).name}: no palm collision geom under the distal palmar crease "
-            f"({', '.join(f'{v * 1e3:.1f}' for v in point[:2])} mm in the hand frame)"
+            f"({', '.join(f'{v:.1f}' for v in mm_from_m(point[:2]))} mm in the hand frame)"
         )
     point[2] = best - 0.5
     body = model.body(palm).name

@@ -1,5 +1,6 @@
 """Hand spec loading and validation: every bad input is one line naming the field."""
 
+import dataclasses
 import math
 import subprocess
 import sys
@@ -9,7 +10,7 @@ import pytest
 from mjhand.cli import main
 from mjhand.errors import SpecError
 from mjhand.names import ACTUATOR_NAMES, FINGERS
-from mjhand.spec.reader import builtin_spec_names, default_spec, load_spec, parse_spec
+from mjhand.spec.reader import builtin_spec_names, default_spec, load_hand_spec, parse_spec
 from mjhand.spec.writer import spec_text
 
 from conftest import run_cli
@@ -35,10 +36,24 @@ def test_default_is_the_papers_child_hand(spec):
 def test_load_from_file_equals_builtin(tmp_path, spec):
     path = tmp_path / "hand.toml"
     path.write_text(spec_text(spec))
-    loaded = load_spec(path)
+    loaded = load_hand_spec(path)
     assert loaded.fingers == spec.fingers and loaded.thumb == spec.thumb
     assert loaded.source == str(path)
     assert "child_hand" in builtin_spec_names()
+
+
+def test_a_shipped_spec_is_marked_by_a_field_not_by_its_source(tmp_path, spec):
+    """``builtin`` names the shipped spec it was read from; a file whose path ends like a
+    shipped spec's ``source`` is still that file, and its own text is what ``spec_text`` gives.
+
+    Mutation checked: ``spec_text`` testing ``spec.source.endswith(" (built-in)")`` again
+    (as it did) fails here: it reads the shipped file and writes the spec anew."""
+    assert spec.builtin == "child_hand" and spec.source == "child_hand (built-in)"
+    path = tmp_path / "child_hand (built-in)"
+    path.write_text("# my own copy\n" + spec_text(spec))
+    mine = load_hand_spec(path)
+    assert mine.builtin is None and mine == dataclasses.replace(spec, source=str(path))
+    assert spec_text(mine) == path.read_text()
 
 
 def _finger_table(name: str) -> str:
