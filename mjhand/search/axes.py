@@ -34,7 +34,8 @@ the hand is built with the axes;
 The result keeps the Pareto front (:mod:`mjhand.search.pareto`) of :data:`OBJECTIVES`, all
 maximised, not one weighted sum. Each candidate's score is kept in the search journal
 (:mod:`mjhand.search.journal`) the moment it is known, so a run killed and started again
-resumes, and a one-round run with more candidates extends the same journal.
+resumes; a one-round run with more candidates, or a run of several rounds with more rounds
+(the same candidates a round), extends the same journal.
 """
 
 from __future__ import annotations
@@ -282,8 +283,8 @@ def run_axes(
         "tol_mm": tol_mm,
         "eps_mm": eps_mm,
     }
-    if rounds > 1:  # the local rounds' candidates depend on the first round's size
-        identity["rounds"] = {"rounds": rounds, "candidates": candidates}
+    if rounds > 1:  # a local round depends on the rounds before it and their size only
+        identity["local_rounds"] = {"candidates": candidates}
     store = Journal(journal, identity) if journal is not None else None
     known: dict[int, dict] = store.results if store is not None else {}
     runner = runner or Runner(1)

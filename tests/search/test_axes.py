@@ -166,14 +166,18 @@ def test_the_search_recovers_a_planted_best_set_and_resumes_from_its_journal(tmp
     ]
 
 
-def test_local_rounds_close_in_on_a_planted_best_the_first_round_misses(monkeypatch):
+def test_local_rounds_close_in_on_a_planted_best_the_first_round_misses(monkeypatch, tmp_path):
     spec, space = default_spec(), AxisSpace(40.0)
     # A best set no round draws exactly, and a far one with the highest TOI.
     best = space.around(spec_candidate(spec), np.random.default_rng(99), 40.0, "abd_flex")
     far = AxisCandidate((0.0, 0.0), (90.0, 0.0), (-90.0, 0.0), 45.0, "flex_abd")
     monkeypatch.setattr(axes_module, "axis_task", _planted(best, far))
     one = run_axes(spec, 20, space=space, seed=5)
-    three = run_axes(spec, 20, space=space, rounds=3, seed=5)
+    journal = tmp_path / "journal.sqlite"
+    two = run_axes(spec, 20, space=space, rounds=2, seed=5, journal=journal)
+    three = run_axes(spec, 20, space=space, rounds=3, seed=5, journal=journal)
+    # A third round extends the two-round journal: only its own 20 are scored.
+    assert three.computed == 20 and three.scores[:40] == two.scores
     assert three.candidates[:20] == one.candidates and three.rounds == 3
     assert len(three.candidates) == 60
     gaps = [_gap(c, best) for c in three.candidates]
