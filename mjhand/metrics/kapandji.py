@@ -144,37 +144,56 @@ def render_kapandji(
     out_dir: str | Path,
     size: tuple[int, int] = (480, 360),
 ) -> list[Path]:
-    """One PNG per target (``index_tip.png``, ...) looking at the contact, and a 4x4 sheet.
+    """One PNG per target (``index_tip.png``, ...) looking at the contact, and a 4x4 sheet;
+    with the clinical score, one per clinical position (``clinical_1.png`` ...) and their
+    sheet (``clinical_sheet.png``).
 
-    Files are written atomically; returns their paths, the sheet last.
+    Files are written atomically; returns their paths, each sheet after its images.
     """
-    from mjhand.render import Renderer, contact_sheet, look_at, write_png
+    from mjhand.render import Renderer, contact_sheet, write_png
 
     out_dir = Path(out_dir)
-    data = mujoco.MjData(model)
-    images, labels, paths = [], [], []
-    # The thumb is drawn translucent, so that its pulp shows on the target (a red dot).
-    thumb = {model.body(b).id for b in CHAIN_BODIES["thumb"]}
+    paths = []
     with Renderer(model, *size) as renderer:
+        images, labels = [], []
         for target in result.targets:
-            data.qpos[:] = target.q
-            mujoco.mj_forward(model, data)
-            palm_rot = data.body("palm").xmat.reshape(3, 3)
-            point = target_point(model, target.site).position(model, data)
-            camera = look_at(point, palm_rot @ _VIEW_DIRECTION_HAND, _VIEW_DISTANCE)
-            image = renderer.render(
-                data, camera, markers=[(point, _MARKER_RADIUS)], see_through=thumb
+            images.append(_contact_image(renderer, model, target))
+            paths.append(write_png(images[-1], out_dir / f"{target.finger}_{target.position}.png"))
+            labels.append(f"{target.finger} {target.position}: {_verdict(target)}")
+        paths.append(
+            write_png(
+                contact_sheet(images, labels, columns=len(POSITIONS)), out_dir / "contact_sheet.png"
             )
-            paths.append(write_png(image, out_dir / f"{target.finger}_{target.position}.png"))
-            images.append(image)
-            verdict = "reached" if target.reached else "NOT reached"
-            labels.append(
-                f"{target.finger} {target.position}: {verdict}, {target.error_mm:.2f} mm, "
-                f"min {target.min_distance_mm:.2f} mm"
-            )
-    sheet = contact_sheet(images, labels, columns=len(POSITIONS))
-    paths.append(write_png(sheet, out_dir / "contact_sheet.png"))
+        )
+        if result.clinical:
+            images, labels = [], []
+            for number, target in result.clinical:
+                images.append(_contact_image(renderer, model, target))
+                paths.append(write_png(images[-1], out_dir / f"clinical_{number}.png"))
+                labels.append(f"clinical {number}: {_verdict(target)}")
+            sheet = contact_sheet(images, labels, columns=5)
+            paths.append(write_png(sheet, out_dir / "clinical_sheet.png"))
     return paths
+
+
+def _verdict(target: TargetResult) -> str:
+    verdict = "reached" if target.reached else "NOT reached"
+    return f"{verdict}, {target.error_mm:.2f} mm, min {target.min_distance_mm:.2f} mm"
+
+
+def _contact_image(renderer, model: mujoco.MjModel, target: TargetResult) -> np.ndarray:
+    """The contact at ``target``'s pose, seen from the palm's side, the thumb translucent so
+    that its pulp shows on the target (a red dot)."""
+    from mjhand.render import look_at
+
+    data = mujoco.MjData(model)
+    data.qpos[:] = target.q
+    mujoco.mj_forward(model, data)
+    thumb = {model.body(b).id for b in CHAIN_BODIES["thumb"]}
+    palm_rot = data.body("palm").xmat.reshape(3, 3)
+    point = target_point(model, target.site).position(model, data)
+    camera = look_at(point, palm_rot @ _VIEW_DIRECTION_HAND, _VIEW_DISTANCE)
+    return renderer.render(data, camera, markers=[(point, _MARKER_RADIUS)], see_through=thumb)
 
 
 def _home(model: mujoco.MjModel) -> np.ndarray:
