@@ -9,6 +9,7 @@
 | ``grasps`` | grasp scenarios | ``<name>.toml`` |
 | ``objects`` | the objects grasped, as MJCF | ``<name>.xml`` |
 | ``gestures`` | the gesture library and its ``sequences/`` | ``<name>.toml`` |
+| ``templates`` | the report's HTML, the model card (:mod:`mjhand.templating`) | ``<path>.j2`` |
 
 The gesture library is the repo's top-level ``gestures/``, installed as
 ``mjhand/data/gestures``; run from a source checkout it is read where it stands.
@@ -25,6 +26,7 @@ SUFFIX = {
     "grasps": ".toml",
     "objects": ".xml",
     "gestures": ".toml",
+    "templates": ".j2",
 }
 _HERE = Path(__file__).resolve().parent
 
@@ -39,11 +41,16 @@ def folder(kind: str) -> Path:
     return here
 
 
+NESTED = frozenset({"templates"})
+"""The kinds whose names are paths within their folder (``report/page.html``)."""
+
+
 def names(kind: str) -> list[str]:
     """The names of the shipped data of ``kind``, sorted."""
     here = folder(kind)
     suffix = SUFFIX[kind]
-    return sorted(p.name.removesuffix(suffix) for p in here.glob(f"*{suffix}"))
+    found = here.rglob(f"*{suffix}") if kind in NESTED else here.glob(f"*{suffix}")
+    return sorted(p.relative_to(here).as_posix().removesuffix(suffix) for p in found)
 
 
 def path(kind: str, name: str) -> Path:
