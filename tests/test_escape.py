@@ -64,3 +64,26 @@ def test_the_report_escapes_every_name(summary, tmp_path):  # noqa: F811
     page = report.write_report(hostile, tmp_path).read_text()
     assert "<script>" not in page
     assert page.count("&lt;script&gt;") >= 5
+
+
+def test_the_engine_escapes_what_the_page_does_not_mark(summary, tmp_path, monkeypatch):  # noqa: F811
+    """A column named by a summary key the page has no words for, and the message of a section
+    that could not be rendered, reach the template as text: the engine escapes them, as
+    html.escape does (``&quot;``, not markupsafe's ``&#34;``). Mutation checked:
+    ``autoescape=False`` for mjhand.templating's HTML environment fails here."""
+    import html
+
+    from mjhand import report
+    from mjhand.report import document
+
+    hostile = copy.deepcopy(summary)
+    hostile["search"]["top"][0][HOSTILE] = 1
+
+    def broken(_page):
+        raise ValueError(HOSTILE)
+
+    monkeypatch.setitem(document._CONTEXTS, "gestures", broken)
+    page = report.write_report(hostile, tmp_path).read_text()
+    assert "<script>" not in page and "&#34;" not in page
+    assert f"<th>{html.escape(HOSTILE)}</th>" in page
+    assert f"could not be rendered: ValueError: {html.escape(HOSTILE)}</p>" in page

@@ -8,12 +8,14 @@ browser and the folder can be archived or mailed as it is. It is built from the 
 - :mod:`~mjhand.report.publish`: :func:`write_report`, ``summary.json`` and the folder, atomically;
 - :mod:`~mjhand.report.folder`: the folder's file names, the images copied in, the swap;
 - :mod:`~mjhand.report.document`: the page, its sections in order (:data:`SECTIONS`);
-- one module per section of the page: :mod:`~mjhand.report.overview` ("Summary"),
+- one module per section of the page, which reads the section's figures from the summary
+  into the context of its template (``report/<section>.html`` of :mod:`mjhand.templating`,
+  which holds the page's markup and words): :mod:`~mjhand.report.overview` ("Summary"),
   :mod:`~mjhand.report.hand`, :mod:`~mjhand.report.placement`, :mod:`~mjhand.report.kapandji`,
   :mod:`~mjhand.report.opposability`, :mod:`~mjhand.report.search`,
-  :mod:`~mjhand.report.gestures`, :mod:`~mjhand.report.grasps`;
+  :mod:`~mjhand.report.axes`, :mod:`~mjhand.report.gestures`, :mod:`~mjhand.report.grasps`;
 - :mod:`~mjhand.report.page`: reading the summary and marking up its values;
-- :mod:`~mjhand.report.markup`: the formatter :func:`fmt` and HTML fragments.
+- :mod:`~mjhand.report.markup`: the formatter :func:`fmt` and HTML escaping.
 """
 
 from mjhand.report.document import SECTIONS

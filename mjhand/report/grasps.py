@@ -1,96 +1,59 @@
 """The section "Grasps": a row per scenario, then each one's image, forces per chain, minimal
-torques and MuJoCo warnings."""
+torques and MuJoCo warnings (template ``report/grasps.html``)."""
 
 from __future__ import annotations
 
-from mjhand.report.markup import note, table
-from mjhand.report.page import MISSING, Column, Key, Page
+from typing import Any
+
+from mjhand.report.page import MISSING, Key, Page
+
+_ROW_FIELDS = {
+    "object": "object",
+    "design_goal": "design_goal",
+    "passed": "passed",
+    "held": "held",
+    "max_slip_mm": "max_slip_mm",
+    "max_slip_deg": "max_slip_deg",
+    "final_slip_mm": "final_slip_mm",
+    "contacts": "contacts",
+    "normal_force_n": "normal_force_n",
+    "epsilon_l1": "quality.epsilon_l1",
+    "epsilon_linf": "quality.epsilon_linf",
+    "volume": "quality.volume",
+    "min_force_scale": "min_force_scale",
+}
+"""A grasp's row of the table: context name -> dotted path within the grasp."""
+
+FORCES = "per_finger_force_n"
+"""The grasp's entry of the normal force [N] per chain (the chains' table)."""
+
+CONTACTS = "contacts_per_chain"
+"""The grasp's entry of the contacts per chain (the chains' table)."""
 
 
-def _grasp_failure(p: Page, g: Key) -> str:
-    if isinstance(p.get(*g, "error"), str):
-        return f'<span class="fail">failed: {p.v(*g, "error")}</span>'
-    if p.get(*g, "failure") is None:
-        return "none"
-    return p.v(*g, "failure")
+def _grasp(p: Page, g: Key) -> dict[str, Any]:
+    """A grasp's row, and its part below the table: image, chains, torques, warnings."""
+    obj = p.get(*g, "object")
+    failed = isinstance(p.get(*g, "error"), str)
+    has_image = isinstance(obj, str) and p.get("images", "grasps", obj) is not MISSING
+    return {
+        **p.values(g, _ROW_FIELDS),
+        "error": p.v(*g, "error") if failed else None,
+        "failure": None if p.get(*g, "failure") is None else p.v(*g, "failure"),
+        "dropped": p.get(*g, "passed") is False,
+        "why": p.cell(*g, "failure"),
+        "image": p.named_figure("images", "grasps", obj) if has_image else None,
+        "chains": [
+            (p.name(*g, FORCES, c), p.v(*g, CONTACTS, c), p.v(*g, FORCES, c))
+            for c, _ in p.items(*g, FORCES)
+        ],
+        "torques": p.entries(*g, "min_torque_nm"),
+        "warnings": p.entries(*g, "warnings"),
+    }
 
 
-_GRASP_COLUMNS: tuple[Column, ...] = (
-    ("object", "object"),
-    ("design goal", "design_goal"),
-    ("passed", "passed"),
-    ("held", "held"),
-    ("max slip [mm]", "max_slip_mm"),
-    ("max turn [deg]", "max_slip_deg"),
-    ("final slip [mm]", "final_slip_mm"),
-    ("contacts", "contacts"),
-    ("normal force [N]", "normal_force_n"),
-    ("epsilon, sum norm", "quality.epsilon_l1"),
-    ("epsilon, max norm", "quality.epsilon_linf"),
-    ("wrench space volume", "quality.volume"),
-    ("min force scale", "min_force_scale"),
-    ("failure", _grasp_failure),
-)
-"""The grasps' table: (header, the entry of a grasp it shows)."""
-
-
-def grasps_section(p: Page) -> str:
-    """The "Grasps" section."""
-    if (stage_note := p.list_stage("grasps", "the grasp checks")) is not None:
-        return stage_note
-    out = [
-        p.record_table(("grasps",), _GRASP_COLUMNS),
-        "<p>Design goal: a grasp the hand is designed for; the grasps check passes when every "
-        "design goal passes, and the other scenarios, the repertoire, are reported held or not. "
-        "Slip: the object's motion in the palm frame from the moment the hand carries it; "
-        "contacts and force at the end of the hold. Passed: held (lift, hold and shake) by the "
-        "chains the scenario names. Epsilon (Ferrari-Canny, the normal forces bounded in sum "
-        "or each; the max norm is not computed beyond three contacts) and the wrench space "
-        "volume, of the hand's contacts at the start of the lift, per newton of normal force: "
-        "zero without force closure. Min force scale: the smallest common scale "
-        "on the actuators' force limits at which the grasp still holds (n/a: not measured, or "
-        "the grasp fails at full force).</p>",
-    ]
-    for i in range(p.length("grasps")):
-        g = ("grasps", i)
-        obj = p.get(*g, "object")
-        out.append(f'<h3 id="grasp-{i}">{p.v(*g, "object")}</h3>')
-        if isinstance(p.get(*g, "error"), str):
-            out.append(note("failed", f"Failed: {p.v(*g, 'error')}"))
-            continue
-        if p.get(*g, "passed") is False:
-            out.append(note("failed", f"Grasp failed: {p.cell(*g, 'failure')}"))
-        parts = []
-        if isinstance(obj, str) and p.get("images", "grasps", obj) is not MISSING:
-            parts.append(p.figure(p.name("images", "grasps", obj), "images", "grasps", obj))
-        forces = p.items(*g, "per_finger_force_n")
-        if forces:
-            parts.append(
-                table(
-                    ["chain", "contacts", "normal force [N]"],
-                    [
-                        [
-                            p.name(*g, "per_finger_force_n", c),
-                            p.v(*g, "contacts_per_chain", c),
-                            p.v(*g, "per_finger_force_n", c),
-                        ]
-                        for c, _ in forces
-                    ],
-                )
-            )
-        torques = p.entries(*g, "min_torque_nm")
-        if torques:
-            parts.append(table(["actuator", "minimal torque [N m]"], torques))
-        else:
-            parts.append(
-                note(
-                    "notrun",
-                    "Minimal torques not available: not measured, or the grasp fails at the "
-                    "full force limits.",
-                )
-            )
-        warnings = p.entries(*g, "warnings")
-        if warnings:
-            parts.append(table(["MuJoCo warning", "count"], warnings))
-        out.append(f'<div class="grasp">{"".join(parts)}</div>')
-    return "\n".join(out)
+def grasps_context(p: Page) -> dict[str, Any]:
+    """The context of the "Grasps" section."""
+    if (stage := p.list_stage("grasps")) is not None:
+        return {"stage": stage}
+    return {"stage": None, "grasps": [_grasp(p, ("grasps", i)) for i in range(p.length("grasps"))]}

@@ -1,7 +1,7 @@
-"""HTML fragments of the report: the one value formatter, escaping, notes, tables, verdicts.
+"""The report's values as text: the one formatter, HTML escaping and its inverse.
 
-None of these reads the summary (:class:`mjhand.report.page.Page` does); they only build
-markup from text already formatted and escaped.
+None of these reads the summary (:class:`mjhand.report.page.Page` does); the markup around the
+values is in the templates (``report/*.html``, :mod:`mjhand.templating`).
 """
 
 from __future__ import annotations
@@ -47,23 +47,3 @@ def esc(text: str) -> str:
 def plain_text(markup: str) -> str:
     """The text of ``markup``: its tags dropped, its entities decoded."""
     return html.unescape(re.sub(r"<[^>]+>", "", markup))
-
-
-def note(kind: str, body: str) -> str:
-    """A note paragraph of class ``kind`` (``notrun``, ``failed``, ``error``, ``info``)."""
-    return f'<p class="note {kind}">{body}</p>'
-
-
-def table(header: list[str], rows: list[list[str]], css: str = "") -> str:
-    """A table of the header cells and rows of cells given (markup), of class ``css``."""
-    head = "".join(f"<th>{h}</th>" for h in header)
-    body = "".join("<tr>" + "".join(f"<td>{c}</td>" for c in row) + "</tr>" for row in rows)
-    cls = f' class="{css}"' if css else ""
-    return f"<table{cls}><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
-
-
-def verdict(ok: bool | None) -> str:
-    """The page's own yes / no (or n/a, when it cannot be told) on a comparison."""
-    if ok is None:
-        return '<span class="verdict">n/a</span>'
-    return f'<span class="verdict {"yes" if ok else "no"}">{"yes" if ok else "no"}</span>'

@@ -1,4 +1,5 @@
-"""Reading the summary and marking up its values: :class:`Page`, which every section uses.
+"""Reading the summary and marking up its values: :class:`Page`, which every section's context
+uses; the markup around the values is in the section's template (:mod:`mjhand.report.document`).
 
 Numbers: every value on the page is read from the summary as written to ``summary.json`` (it is
 serialised, then parsed back, so the page and the file cannot disagree), formatted by
@@ -14,15 +15,19 @@ data-name="toi.per_finger_mm3.index">index</span>``. The page's own words contai
 nothing on the page is a number the summary does not hold.
 
 Missing parts: a stage that did not run is ``None`` (or absent) in the summary, one that failed
-is ``{"error": "<message>"}``; either renders as a note in its section (:meth:`Page.stage`).
+is ``{"error": "<message>"}``; either renders as a note in its section (:meth:`Page.stage`,
+the macro ``stage`` of ``report/macros.html``).
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
-from mjhand.report.markup import esc, fmt, note, plain_text, table
+from markupsafe import Markup
+
+from mjhand.report.markup import esc, fmt, plain_text
 
 Key = tuple[str | int, ...]
 """A place in the summary: dict keys and list indices, outermost first."""
@@ -33,9 +38,9 @@ MISSING = object()
 BASE_KEYS = ("x_mm", "y_mm", "z_mm", "theta_deg")
 """The entries of a thumb base in the summary: its position [mm] and its angle about z."""
 
-Column = tuple[str, "str | Callable[[Page, Key], str]"]
-"""A column of :meth:`Page.record_table`: its header, and the dotted path of the value it shows
-within each record (marked by :meth:`Page.v`) or a function of (page, the record's key)."""
+Cell = Markup | list["Cell"] | dict[Markup, "Cell"]
+"""Any value of the summary as :meth:`Page.cell` marks it: a marked scalar, or a list or dict
+(keyed by marked names) of cells; the macro ``cell`` writes it."""
 
 
 def is_number(value: Any) -> bool:
@@ -46,6 +51,19 @@ def is_number(value: Any) -> bool:
 def close(a: Any, b: Any, tolerance: float) -> bool | None:
     """Whether ``a`` is within ``tolerance`` of ``b``; ``None`` unless both are numbers."""
     return abs(a - b) <= tolerance if is_number(a) and is_number(b) else None
+
+
+@dataclass(frozen=True)
+class StageNote:
+    """Why a stage's section shows a note instead of its figures (the macro ``stage``).
+
+    ``kind``: ``notrun`` (skipped), ``failed`` (``error``: its marked message) or ``empty``
+    (a list stage that checked nothing; ``key``: the stage's summary key).
+    """
+
+    kind: str
+    key: str
+    error: Markup | None = None
 
 
 class Page:
@@ -83,11 +101,11 @@ class Page:
         parts = [str(k) for k in key]
         return None if any("." in p for p in parts) else ".".join(parts)
 
-    def v(self, *key: str | int, tag: str = "span") -> str:
+    def v(self, *key: str | int, tag: str = "span") -> Markup:
         """The value at ``key``, formatted and marked with its path."""
         value = self.get(*key)
         if value is MISSING:
-            return '<span class="missing">n/a</span>'
+            return Markup('<span class="missing">n/a</span>')
         if isinstance(value, bool):
             css = f"flag {'yes' if value else 'no'}"
         elif isinstance(value, int | float):
@@ -96,75 +114,62 @@ class Page:
             css = "val"
         path = self._path(key)
         marker = "" if path is None else f' data-key="{esc(path)}"'
-        return f'<{tag} class="{css}"{marker}>{esc(fmt(value))}</{tag}>'
+        return Markup(f'<{tag} class="{css}"{marker}>{esc(fmt(value))}</{tag}>')
 
-    def name(self, *key: str | int, tag: str = "span") -> str:
+    def name(self, *key: str | int, tag: str = "span") -> Markup:
         """The last part of ``key`` (a dict key of the summary) as a label, marked."""
         path = self._path(key)
         marker = "" if path is None else f' data-name="{esc(path)}"'
-        return f'<{tag} class="name"{marker}>{esc(str(key[-1]))}</{tag}>'
+        return Markup(f'<{tag} class="name"{marker}>{esc(str(key[-1]))}</{tag}>')
 
-    def cell(self, *key: str | int) -> str:
-        """Any value: scalars marked, lists comma-separated, dicts as ``key: value`` lines."""
+    def values(self, key: Key, paths: Mapping[str, str]) -> dict[str, Markup]:
+        """Context name -> the value at ``key`` + its dotted path in ``paths``, marked."""
+        return {name: self.v(*key, *path.split(".")) for name, path in paths.items()}
+
+    def cell(self, *key: str | int) -> Cell:
+        """Any value: scalars marked, lists and dicts (by their marked keys) of cells."""
         value = self.get(*key)
         if isinstance(value, list):
-            return ", ".join(self.cell(*key, i) for i in range(len(value))) or "none"
+            return [self.cell(*key, i) for i in range(len(value))]
         if isinstance(value, dict):
-            lines = [f"{self.name(*key, k)}: {self.cell(*key, k)}" for k in value]
-            return "<br>".join(lines) or "none"
+            return {self.name(*key, k): self.cell(*key, k) for k in value}
         return self.v(*key)
 
-    def entries(self, *key: str | int) -> list[list[str]]:
+    def entries(self, *key: str | int) -> list[list[Markup]]:
         """A table row [label, value] per entry of the dict at ``key``, both marked."""
         return [[self.name(*key, k), self.v(*key, k)] for k, _ in self.items(*key)]
 
-    def thumb_base(self, *key: str | int) -> str:
-        """The thumb base at ``key`` (entries :data:`BASE_KEYS`) as a position and an angle."""
-        x, y, z, theta = (self.v(*key, k) for k in BASE_KEYS)
-        return f"({x}, {y}, {z}) mm, θ<sub>z</sub> {theta} deg"
+    def thumb_base(self, *key: str | int) -> tuple[Markup, ...]:
+        """The thumb base at ``key`` (entries :data:`BASE_KEYS`), marked (macro ``thumb_base``)."""
+        return tuple(self.v(*key, k) for k in BASE_KEYS)
 
-    def record_table(self, key: Key, columns: Sequence[Column]) -> str:
-        """A table with a row per record (a dict) of the list at ``key``, a cell per column."""
-        rows = []
-        for i in range(self.length(*key)):
-            record = (*key, i)
-            rows.append([self._record_cell(record, field) for _, field in columns])
-        return table([header for header, _ in columns], rows)
+    def figure(self, *key: str | int) -> dict[str, Any]:
+        """The image the summary names at ``key`` (macro ``figure``): ``src``, the copy's
+        path, ``None`` when it has no file; ``where``, the summary's path, marked."""
+        return {"src": self.images.get(tuple(key)), "where": self.v(*key, tag="code")}
 
-    def _record_cell(self, record: Key, field: str | Callable[[Page, Key], str]) -> str:
-        if isinstance(field, str):
-            return self.v(*record, *field.split("."))
-        return field(self, record)
+    def named_figure(self, *key: str | int) -> dict[str, Any]:
+        """As :meth:`figure`, captioned by the marked name of its entry."""
+        caption = self.name(*key)
+        return {**self.figure(*key), "caption": caption, "alt": plain_text(caption)}
 
-    def figure(self, caption: str, *key: str | int) -> str:
-        """The image the summary names at ``key``, linked, or a note when it has no file."""
-        src = self.images.get(tuple(key))
-        if src is None:
-            where = self.v(*key, tag="code")
-            return f'<p class="note missing">image not available: {where}</p>'
-        return (
-            f'<figure><a href="{esc(src)}"><img src="{esc(src)}" alt="{esc(plain_text(caption))}">'
-            f"</a><figcaption>{caption}</figcaption></figure>"
-        )
+    def gallery(self, *key: str | int) -> list[dict[str, Any]]:
+        """A figure per entry of the dict of images at ``key``, captioned by it."""
+        return [self.named_figure(*key, n) for n, _ in self.items(*key)]
 
-    def gallery(self, *key: str | int) -> str:
-        """A row of figures, one per entry of the dict of images at ``key``, captioned by it."""
-        figures = [self.figure(self.name(*key, n), *key, n) for n, _ in self.items(*key)]
-        return f'<div class="figures">{"".join(figures)}</div>'
-
-    def stage(self, key: str, what: str) -> str | None:
-        """A note when the stage ``key`` did not run or failed, else ``None``."""
+    def stage(self, key: str) -> StageNote | None:
+        """Why the stage ``key`` shows a note: it did not run or it failed; else ``None``."""
         value = self.get(key)
         if value is MISSING or value is None:
-            return note("notrun", f"Not run: {what} was skipped in this run.")
+            return StageNote("notrun", key)
         if isinstance(value, dict) and "error" in value:
-            return note("failed", f"Failed: {what} raised {self.v(key, 'error')}.")
+            return StageNote("failed", key, self.v(key, "error"))
         return None
 
-    def list_stage(self, key: str, what: str) -> str | None:
+    def list_stage(self, key: str) -> StageNote | None:
         """As :meth:`stage`, for a stage whose result is a list: a note too when it is empty."""
-        if (stage_note := self.stage(key, what)) is not None:
+        if (stage_note := self.stage(key)) is not None:
             return stage_note
         if not isinstance(self.get(key), list) or not self.get(key):
-            return note("notrun", f"Not run: no {key} were checked.")
+            return StageNote("empty", key)
         return None
