@@ -1,6 +1,7 @@
 """Text from files people share (a spec's, a hand's or a gesture's name and description),
-made safe inside the Markdown mjhand writes: the model card and ``compare.md``. The HTML
-report escapes with :func:`mjhand.report.markup.esc`.
+made safe inside the Markdown mjhand writes: the model card (the filter ``text`` of its
+template, :mod:`mjhand.templating`) and ``compare.md``. The HTML report is escaped by its
+template engine and :func:`mjhand.report.markup.esc`.
 """
 
 from __future__ import annotations
