@@ -32,6 +32,23 @@ def test_shipped_data_is_found_one_way():
     assert shipped.folder("gestures") == REPO / "gestures"
     assert "pointing" in shipped.names("gestures")
     assert shipped.read("specs", "child_hand").startswith("#")
+    assert {"model_card.md", "report/page.html", "report/kapandji.html"} <= set(
+        shipped.names("templates")
+    )
+
+
+def test_the_templates_ship_in_the_wheel():
+    """Every template is package data, and jinja2 is a dependency: an installed mjhand writes
+    its report and model card. Mutation checked: ``templates/*.j2`` in place of
+    ``templates/**/*.j2`` in pyproject's package data fails here (the report's are in a
+    folder)."""
+    project = tomllib.loads((REPO / "pyproject.toml").read_text())
+    patterns = project["tool"]["setuptools"]["package-data"]["mjhand.data"]
+    here = REPO / "mjhand" / "data"
+    packaged = {p for pattern in patterns for p in here.glob(pattern)}
+    templates = set((here / "templates").rglob("*.j2"))
+    assert templates and templates <= packaged, sorted(map(str, templates - packaged))
+    assert any(d.startswith("jinja2") for d in project["project"]["dependencies"])
 
 
 def test_public_api_resolves_and_import_stays_light():
