@@ -8,20 +8,21 @@ approach, close, lift, hold and shake, and gives the verdict
 (:class:`~mjhand.grasp.result.GraspResult`). :mod:`~mjhand.grasp.margins` bisects the force
 limits for the torque margin. :mod:`~mjhand.grasp.check` is the entry point, and
 :mod:`~mjhand.grasp.renders` writes the images and videos. :mod:`~mjhand.grasp.quality`
-gives the grasp's epsilon and volume.
+gives the grasp's epsilon and volume. :mod:`~mjhand.grasp.errors` holds the package's
+exceptions.
 """
 
 from mjhand.grasp.check import check_grasp, run_grasps
 from mjhand.grasp.contacts import contact_side
+from mjhand.grasp.errors import GraspError, PinchError
 from mjhand.grasp.margins import min_torques, static_force_scale
-from mjhand.grasp.pads import Pinch, PinchError
+from mjhand.grasp.pads import Pinch
 from mjhand.grasp.pinch import solve_pinch
 from mjhand.grasp.protocol import simulate
 from mjhand.grasp.renders import held_image, write_grasp_renders
 from mjhand.grasp.result import FORCE_SCALE_RESOLUTION, GraspResult
 from mjhand.grasp.scenario import (
     CHAINS,
-    GraspError,
     Scenario,
     load_scenario,
     parse_scenario,

@@ -12,13 +12,13 @@ from dataclasses import replace
 from pathlib import Path
 
 from mjhand.grasp.described import build_described_scene, position_actuators
+from mjhand.grasp.errors import GraspError, PinchError
 from mjhand.grasp.margins import min_common_scale, min_torques
-from mjhand.grasp.pads import PinchError
 from mjhand.grasp.power import WRAP_PLACES
 from mjhand.grasp.protocol import simulate
 from mjhand.grasp.renders import run_rendered
 from mjhand.grasp.result import GraspResult
-from mjhand.grasp.scenario import CHAINS, GraspError, load_scenario, scenario_names
+from mjhand.grasp.scenario import CHAINS, load_scenario, scenario_names
 from mjhand.grasp.scene import build_scene
 from mjhand.hand import PreparedHand
 from mjhand.model import HandModel, build_model

@@ -12,7 +12,7 @@ values, its couplings (:func:`mjhand.metrics.ik.joint_couplings`) applied to the
 Nothing is typed for one hand: the power grasps (``[power]`` in the scenario: the can, the
 phone) are solved on it from its own geometry by the planner mjhand's own hands use
 (:func:`mjhand.grasp.power.plan_grasp`; its docstring says what is measured and how). A grasp
-the hand cannot make is a :class:`~mjhand.grasp.pads.PinchError`, a failed grasp with its
+the hand cannot make is a :class:`~mjhand.grasp.errors.PinchError`, a failed grasp with its
 reason (:func:`mjhand.grasp.check.check_grasp`).
 """
 
@@ -21,8 +21,9 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from mjhand.grasp.errors import GraspError
 from mjhand.grasp.power import Plan, chain_of_body, hand_frame_of, plan_grasp
-from mjhand.grasp.scenario import GraspError, Scenario
+from mjhand.grasp.scenario import Scenario
 from mjhand.grasp.scene import (
     HAND_SOLREF,
     MOCAP_WELD_SOLREF,

@@ -5,8 +5,8 @@ Shared by the two-pad pinch (:mod:`mjhand.grasp.pinch`) and the tripod
 An object of a given radius rests on it with its centre (for a pen, its axis) one radius out
 along the pad's outward normal (:func:`pad_centres`). The solvers take these points over a
 :data:`STEP_DEG` grid of the chain's DoFs, by vectorised forward kinematics
-(:mod:`mjhand.model.kinematics`). :class:`Pinch` is the answer; :class:`PinchError` says
-there is none.
+(:mod:`mjhand.model.kinematics`). :class:`Pinch` is the answer;
+:class:`~mjhand.grasp.errors.PinchError` says there is none.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mjhand.errors import MjhandError
+from mjhand.grasp.errors import PinchError
 from mjhand.model.geometry import Chain, HandGeometry
 from mjhand.model.kinematics import chain_grid, expand_actuated, link_frames, times
 from mjhand.names import ACTUATOR_NAMES
@@ -70,10 +70,6 @@ class Pinch:
         if self.axis is not None:
             out["axis"] = [round(float(v), 4) for v in self.axis]
         return out
-
-
-class PinchError(MjhandError):
-    """No pose of the hand makes the pinch."""
 
 
 def pinch_actuators(geometry: HandGeometry, pads: tuple[str, ...]) -> tuple[str, ...]:

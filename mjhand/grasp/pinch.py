@@ -35,10 +35,10 @@ from __future__ import annotations
 import numpy as np
 
 from mjhand.grasp.clearance import MIN_CLEARANCE, hand_clearance
+from mjhand.grasp.errors import PinchError
 from mjhand.grasp.pads import (
     GAP_TOLERANCE,
     Pinch,
-    PinchError,
     angles,
     chain_of,
     columns,

@@ -31,7 +31,7 @@ goes on past the close pose, along the way from the preshape, by the error at wh
 thumb's position actuators reach their force limit (:func:`press_angle`): the object stops
 the thumb and it presses with its full force, whatever the hand's size. A pose the thumb
 cannot take (the close within :data:`REACH_TOL`) is a grasp the hand cannot make:
-:class:`~mjhand.grasp.pads.PinchError`, a failed grasp with its reason
+:class:`~mjhand.grasp.errors.PinchError`, a failed grasp with its reason
 (:func:`mjhand.grasp.check.check_grasp`).
 """
 
@@ -43,9 +43,9 @@ from dataclasses import dataclass, replace
 import mujoco
 import numpy as np
 
+from mjhand.grasp.errors import PinchError
 from mjhand.grasp.goals import cylinder_goal, narrowed, plane_goal, sphere_goal
 from mjhand.grasp.objects import object_xml
-from mjhand.grasp.pads import PinchError
 from mjhand.grasp.scenario import GRASPS, Scenario, load_scenario, scenario_names
 from mjhand.metrics.ik import joint_couplings
 from mjhand.model import HandModel
@@ -227,7 +227,7 @@ def _solve(thumb: _Thumb, goal, weight=None, accept=None, cone_deg=PAD_CONE_DEG)
 def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> Plan:
     """The power grasp ``scenario`` (its ``[power]``) made concrete on the hand ``model`` at
     its ``home`` qpos, from its geometry; see the module docstring. Raises
-    :class:`~mjhand.grasp.pads.PinchError` when the hand cannot make it."""
+    :class:`~mjhand.grasp.errors.PinchError` when the hand cannot make it."""
     s = scenario
     if s.power not in GRASPS:
         raise PinchError(

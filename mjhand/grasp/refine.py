@@ -15,7 +15,8 @@ import numpy as np
 from scipy.optimize import minimize
 
 from mjhand.grasp.clearance import MIN_CLEARANCE
-from mjhand.grasp.pads import PinchError, columns, expand, pinch_actuators
+from mjhand.grasp.errors import PinchError
+from mjhand.grasp.pads import columns, expand, pinch_actuators
 from mjhand.names import ACTUATOR_NAMES
 from mjhand.units import mm_from_m
 

@@ -14,10 +14,10 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
-from mjhand.grasp.pads import PinchError
+from mjhand.grasp.errors import GraspError, PinchError
 from mjhand.grasp.protocol import VIDEO_FPS, simulate
 from mjhand.grasp.result import GraspResult
-from mjhand.grasp.scenario import GraspError, load_scenario, scenario_names
+from mjhand.grasp.scenario import load_scenario, scenario_names
 from mjhand.grasp.scene import Scene, build_scene
 from mjhand.model import build_model
 from mjhand.spec import HandSpec

@@ -5,7 +5,7 @@ scenario (``mjhand/data/grasps/<name>.toml``) with an object
 (``mjhand/data/objects/<object>.xml``, :mod:`mjhand.grasp.objects`), both data.
 :func:`load_scenario` reads a shipped one; :class:`ScenarioReader`, the project's TOML
 reader (:class:`mjhand.config.Reader`) for this format, validates it. Every error is one
-:class:`GraspError` line naming the field, its value and what is accepted.
+:class:`~mjhand.grasp.errors.GraspError` line naming the field, its value and what is accepted.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ import numpy as np
 
 from mjhand import data as shipped
 from mjhand.config import Reader, join
-from mjhand.errors import MjhandError
+from mjhand.grasp.errors import GraspError
 from mjhand.grasp.objects import object_names, object_xml
 from mjhand.grasp.pads import PADS, TRIPOD
 from mjhand.names import ACTUATOR_NAMES
@@ -35,10 +35,6 @@ GRASPS = ("wrap", "flat")
 """The power grasps solved on each hand (``[power] grasp``, :mod:`mjhand.grasp.power`): a
 cylinder wrapped by the fingers against the palm, the thumb opposite; a flat object held
 against the straight fingers by the thumb's pad."""
-
-
-class GraspError(MjhandError):
-    """A grasp scenario or a grasp check was asked for with bad values."""
 
 
 @dataclass(frozen=True)

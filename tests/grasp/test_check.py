@@ -8,10 +8,11 @@ import pytest
 from mjhand.errors import MjhandError
 from mjhand.grasp.check import check_grasp, run_grasps
 from mjhand.grasp.contacts import THUMB_SIDES
+from mjhand.grasp.errors import GraspError
 from mjhand.grasp.margins import static_force_scale
 from mjhand.grasp.protocol import simulate
 from mjhand.grasp.result import FORCE_SCALE_RESOLUTION
-from mjhand.grasp.scenario import CHAINS, GraspError, load_scenario
+from mjhand.grasp.scenario import CHAINS, load_scenario
 from mjhand.grasp.scene import build_scene
 from mjhand.names import ACTUATOR_NAMES
 

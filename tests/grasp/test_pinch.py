@@ -6,7 +6,7 @@ import pytest
 
 from mjhand.errors import MjhandError
 from mjhand.grasp.clearance import MIN_CLEARANCE
-from mjhand.grasp.pads import PinchError
+from mjhand.grasp.errors import PinchError
 from mjhand.grasp.pinch import solve_pinch
 from mjhand.grasp.protocol import simulate
 from mjhand.grasp.scenario import load_scenario

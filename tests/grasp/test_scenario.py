@@ -5,7 +5,8 @@ import tomllib
 import pytest
 
 from mjhand import data as shipped
-from mjhand.grasp.scenario import GraspError, load_scenario, parse_scenario, scenario_names
+from mjhand.grasp.errors import GraspError
+from mjhand.grasp.scenario import load_scenario, parse_scenario, scenario_names
 
 
 def test_scenarios_and_objects_ship_as_data():
