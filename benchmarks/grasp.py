@@ -123,7 +123,7 @@ def main() -> None:
     wall = time.perf_counter() - start
     total = 0
     for result in results:
-        runs = dict(result.simulations)
+        runs = dict(result.bisection_simulations)
         common = runs.pop("min_force_scale", 0)
         total += 1 + common + sum(runs.values())
         q = result.quality

@@ -108,17 +108,17 @@ def check_grasp(
         # The full-force run above is the bisection's upper end and gives its static
         # estimate: reuse it.
         full = result if force_scale == 1.0 else simulate(scene, 1.0)
-        result.simulations = {"min_force_scale": 0}
+        result.bisection_simulations = {"min_force_scale": 0}
         if full.passed:
             scale, estimate, runs, common = min_common_scale(scene, full)
             result.min_force_scale = round(scale, 4)
             result.static_force_scale = round(estimate, 4)
-            result.simulations = {"min_force_scale": runs}
+            result.bisection_simulations = {"min_force_scale": runs}
             torques, runs = min_torques(scene, scale, full, common)
             result.min_torque_nm = {
                 a: float(t) for a, t in zip(ACTUATOR_NAMES, torques, strict=True)
             }
-            result.simulations.update(zip(ACTUATOR_NAMES, runs, strict=True))
+            result.bisection_simulations.update(zip(ACTUATOR_NAMES, runs, strict=True))
     return result
 
 
@@ -133,7 +133,7 @@ def _without_pose(name: str, exc: PinchError) -> GraspResult:
         final_slip_mm=0.0,
         contacts=0,
         normal_force_n=0.0,
-        per_finger_force_n=dict.fromkeys(CHAINS, 0.0),
+        per_chain_force_n=dict.fromkeys(CHAINS, 0.0),
         per_chain_contacts=dict.fromkeys(CHAINS, 0),
         warnings={},
         failure=f"no grasp pose on this hand: {exc}",

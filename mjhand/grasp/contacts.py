@@ -90,7 +90,9 @@ def hand_forces(
             if scene.link_frames is not None:
                 R_world_link = R_world_link @ scene.link_frames[g1]
             side = contact_side(normal, R_world_link, palmar)
-            thumb.append({"link": link, "side": side, "normal_force_n": float(force[0])})
+            thumb.append(
+                {"link": link, "thumb_contact_side": side, "normal_force_n": float(force[0])}
+            )
     return count, per_chain, thumb
 
 

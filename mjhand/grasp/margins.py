@@ -34,7 +34,7 @@ def static_force_scale(
     lift's peak is 0.6 m/s^2), ``mu`` the largest sliding friction of a hand or object geom
     (MuJoCo takes the larger of a pair). A chain pressing with torque ``tau`` over its lever
     arm ``r`` (joint to contact [m]) gives ``N = tau / r``; the full-force run measures
-    ``sum tau / r`` per chain at the end of its hold (``per_finger_force_n``; the lever arms
+    ``sum tau / r`` per chain at the end of its hold (``per_chain_force_n``; the lever arms
     are where the contacts settled), so at a scale ``s`` a chain presses ``s`` times that.
 
     Args:
@@ -56,7 +56,7 @@ def static_force_scale(
         float(np.linalg.norm(model.opt.gravity)) + acceleration
     )
     chain_of = [a if a in CHAINS else "thumb" for a in ACTUATOR_NAMES]
-    per_scale = {c: full.per_finger_force_n[c] / full.force_scale for c in CHAINS if c != "palm"}
+    per_scale = {c: full.per_chain_force_n[c] / full.force_scale for c in CHAINS if c != "palm"}
     if k is None:
         return needed / mu / max(sum(per_scale.values()), 1e-9)
     others = sum(
@@ -113,11 +113,11 @@ def _same_run_scale(scene: Scene, run: GraspResult, scale: float, k: int | None)
     the passing ``run`` (``scale`` there) would be the same run, step for step.
 
     A force limit clamps an actuator only where its force reaches it: a limit lowered to the
-    run's peak force (:attr:`~mjhand.grasp.result.GraspResult.peak_force_nm`) changes no
+    run's peak torque (:attr:`~mjhand.grasp.result.GraspResult.peak_torque_nm`) changes no
     step. The common scale can drop to the largest peak of all, one actuator's to its own;
     not below the resolution.
     """
-    used = run.peak_force_nm / scene.force_limits
+    used = run.peak_torque_nm / scene.force_limits
     peak = float(used.max() if k is None else used[k])
     return min(scale, max(peak, FORCE_SCALE_RESOLUTION))
 
@@ -166,7 +166,7 @@ def min_torques(
     """Per-actuator force limits [N m] that still hold, starting from the common minimum.
 
     Each actuator in turn is bisected down from ``common_scale`` times its limit (or from
-    the peak force it used, when lower: the same run), from its own static estimate
+    the peak torque it used, when lower: the same run), from its own static estimate
     (:func:`static_force_scale` with ``k``), with the ones already lowered kept at their new
     values and the rest at ``common_scale``: the returned set passes the check all together
     (the bisection's upper end always held). ``full`` is the full-force run the estimates

@@ -242,11 +242,11 @@ def simulate(
         per_chain_contacts=contacts,
         quality=grasp_quality,
         normal_force_n=sum(per_chain.values()),
-        per_finger_force_n=per_chain,
+        per_chain_force_n=per_chain,
         warnings=_warnings(data),
         failure=failure,
         force_scale=force_scale,
         duration_s=data.time,
         thumb_contacts=thumb,
-        peak_force_nm=peak,
+        peak_torque_nm=peak,
     )

@@ -27,7 +27,7 @@ class GraspResult:
     """Hand-object contacts at the end of the hold (or at the failure, if it came before)."""
     normal_force_n: float
     """Sum of the hand-object normal forces, same moment."""
-    per_finger_force_n: dict[str, float]
+    per_chain_force_n: dict[str, float]
     """Normal force per chain (:data:`~mjhand.grasp.scenario.CHAINS`: each finger, the thumb,
     the palm), same moment."""
     warnings: dict[str, int]
@@ -38,19 +38,19 @@ class GraspResult:
     duration_s: float = 0.0
     """Simulated time until the end of the check or the failure."""
     thumb_contacts: list[dict] = field(default_factory=list)
-    """Each thumb-object contact, same moment: ``link`` (the thumb body), ``side``
-    (``palmar``, ``dorsal`` or ``lateral``, :func:`~mjhand.grasp.contacts.contact_side`) and
-    ``normal_force_n``."""
+    """Each thumb-object contact, same moment: ``link`` (the thumb body),
+    ``thumb_contact_side`` (``palmar``, ``dorsal`` or ``lateral``,
+    :func:`~mjhand.grasp.contacts.contact_side`) and ``normal_force_n``."""
     static_force_scale: float | None = None
     """The static lower estimate the common bisection started from
     (:func:`~mjhand.grasp.margins.static_force_scale`)."""
-    simulations: dict[str, int] = field(default_factory=dict)
+    bisection_simulations: dict[str, int] = field(default_factory=dict)
     """Simulations each torque bisection ran: ``min_force_scale``, then one per actuator."""
     held: bool = False
     """The lift, hold and shake passed (slip, support, warnings), whichever chains held it;
     ``passed`` also needs the scenario's ``[contacts]``."""
     per_chain_contacts: dict[str, int] = field(default_factory=dict)
-    """Hand-object contacts per chain, at the moment of ``per_finger_force_n``."""
+    """Hand-object contacts per chain, at the moment of ``per_chain_force_n``."""
     quality: GraspQuality | None = None
     """Epsilon and volume of the hand's contacts (:func:`mjhand.grasp.quality.from_mujoco`, each
     contact's friction as MuJoCo uses it) at the held pose: the start of the lift, after the
@@ -67,8 +67,8 @@ class GraspResult:
     design_goal: bool = False
     """The scenario is one the hand is designed for
     (:attr:`~mjhand.grasp.scenario.Scenario.design_goal`)."""
-    peak_force_nm: np.ndarray | None = None
-    """Each actuator's largest force over every step of the run [N m], actuator order. An
+    peak_torque_nm: np.ndarray | None = None
+    """Each actuator's largest torque over every step of the run [N m], actuator order. An
     actuator whose peak stays under its limit was never clamped: the same run with its limit
     lowered to the peak is the same run, step for step (the bisections use it)."""
 
@@ -76,7 +76,7 @@ class GraspResult:
     def thumb_force_share(self) -> float:
         """The thumb's part of the total hand-object normal force (0 when there is none)."""
         total = self.normal_force_n
-        return self.per_finger_force_n.get("thumb", 0.0) / total if total > 0 else 0.0
+        return self.per_chain_force_n.get("thumb", 0.0) / total if total > 0 else 0.0
 
     def as_dict(self) -> dict:
         return {
@@ -88,26 +88,21 @@ class GraspResult:
             "final_slip_mm": round(self.final_slip_mm, 3),
             "contacts": self.contacts,
             "normal_force_n": round(self.normal_force_n, 3),
-            "per_finger_force_n": {k: round(v, 3) for k, v in self.per_finger_force_n.items()},
-            "contacts_per_chain": dict(self.per_chain_contacts),
+            "per_chain_force_n": {k: round(v, 3) for k, v in self.per_chain_force_n.items()},
+            "per_chain_contacts": dict(self.per_chain_contacts),
             "quality": None if self.quality is None else self.quality.as_dict(),
             "pinch": self.pinch,
             "placement": self.placement,
             "design_goal": self.design_goal,
             "thumb_force_share": round(self.thumb_force_share, 3),
             "thumb_contacts": [
-                {
-                    "link": c["link"],
-                    "thumb_contact_side": c["side"],
-                    "normal_force_n": round(c["normal_force_n"], 3),
-                }
-                for c in self.thumb_contacts
+                {**c, "normal_force_n": round(c["normal_force_n"], 3)} for c in self.thumb_contacts
             ],
             "min_force_scale": self.min_force_scale,
             "min_torque_nm": self.min_torque_nm,
             "force_scale_resolution": FORCE_SCALE_RESOLUTION,
             "static_force_scale": self.static_force_scale,
-            "bisection_simulations": dict(self.simulations),
+            "bisection_simulations": dict(self.bisection_simulations),
             "warnings": dict(self.warnings),
             "failure": self.failure,
         }

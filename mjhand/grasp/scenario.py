@@ -25,7 +25,7 @@ from mjhand.names import ACTUATOR_NAMES
 from mjhand.units import m_from_mm, mm_from_m, rad_from_deg
 
 CHAINS = ("index", "middle", "ring", "little", "thumb", "palm")
-"""Per-finger force report: the hand's bodies grouped by the chain they belong to."""
+"""Per-chain force report: the hand's bodies grouped by the chain they belong to."""
 
 
 PLACES = ("hook",)

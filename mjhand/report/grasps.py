@@ -63,16 +63,16 @@ def grasps_section(p: Page) -> str:
         parts = []
         if isinstance(obj, str) and p.get("images", "grasps", obj) is not MISSING:
             parts.append(p.figure(p.name("images", "grasps", obj), "images", "grasps", obj))
-        forces = p.items(*g, "per_finger_force_n")
+        forces = p.items(*g, "per_chain_force_n")
         if forces:
             parts.append(
                 table(
                     ["chain", "contacts", "normal force [N]"],
                     [
                         [
-                            p.name(*g, "per_finger_force_n", c),
-                            p.v(*g, "contacts_per_chain", c),
-                            p.v(*g, "per_finger_force_n", c),
+                            p.name(*g, "per_chain_force_n", c),
+                            p.v(*g, "per_chain_contacts", c),
+                            p.v(*g, "per_chain_force_n", c),
                         ]
                         for c, _ in forces
                     ],

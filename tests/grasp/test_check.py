@@ -24,7 +24,7 @@ KEYS = {
     "final_slip_mm",
     "contacts",
     "normal_force_n",
-    "per_finger_force_n",
+    "per_chain_force_n",
     "thumb_force_share",
     "thumb_contacts",
     "min_force_scale",
@@ -36,7 +36,7 @@ KEYS = {
     "warnings",
     "failure",
     "held",
-    "contacts_per_chain",
+    "per_chain_contacts",
     "quality",
     "pinch",
     "design_goal",
@@ -73,8 +73,8 @@ def test_the_thumb_opposes_the_fingers_with_its_palmar_side(results, name):
     """The thumb touches the object with its pad or the palmar surface of its phalanges,
     and the fingers press from the other side."""
     d = results[name].as_dict()
-    assert set(d["per_finger_force_n"]) == set(CHAINS)
-    assert d["per_finger_force_n"]["thumb"] > 0, "the thumb must touch the object"
+    assert set(d["per_chain_force_n"]) == set(CHAINS)
+    assert d["per_chain_force_n"]["thumb"] > 0, "the thumb must touch the object"
     assert d["thumb_contacts"], "the thumb must touch the object"
     for contact in d["thumb_contacts"]:
         assert contact["link"].startswith("thumb_")
@@ -82,15 +82,15 @@ def test_the_thumb_opposes_the_fingers_with_its_palmar_side(results, name):
     palmar = sum(
         c["normal_force_n"] for c in d["thumb_contacts"] if c["thumb_contact_side"] == "palmar"
     )
-    assert palmar >= 0.9 * d["per_finger_force_n"]["thumb"], d["thumb_contacts"]
-    fingers = sum(d["per_finger_force_n"][f] for f in ("index", "middle", "ring", "little"))
+    assert palmar >= 0.9 * d["per_chain_force_n"]["thumb"], d["thumb_contacts"]
+    fingers = sum(d["per_chain_force_n"][f] for f in ("index", "middle", "ring", "little"))
     assert fingers > 0, "the fingers must hold the other side"
 
 
 def test_the_thumb_carries_at_least_15_percent_of_the_can(results):
     d = results["can"].as_dict()
-    share = d["per_finger_force_n"]["thumb"] / d["normal_force_n"]
-    assert share >= 0.15, d["per_finger_force_n"]
+    share = d["per_chain_force_n"]["thumb"] / d["normal_force_n"]
+    assert share >= 0.15, d["per_chain_force_n"]
     assert d["thumb_force_share"] == pytest.approx(share, abs=1e-3)
 
 
@@ -137,8 +137,8 @@ def test_the_static_estimate_is_below_the_minimum(results, hand, name):
     estimate = static_force_scale(scene, simulate(scene))
     assert 0 < estimate < r.min_force_scale
     assert r.static_force_scale == pytest.approx(estimate, abs=1e-4)
-    assert r.simulations["min_force_scale"] <= 7
-    assert set(r.simulations) == {"min_force_scale", *ACTUATOR_NAMES}
+    assert r.bisection_simulations["min_force_scale"] <= 7
+    assert set(r.bisection_simulations) == {"min_force_scale", *ACTUATOR_NAMES}
 
 
 @pytest.mark.parametrize("name", ["can", "phone"])
@@ -194,10 +194,10 @@ def test_the_repertoire_is_held_by_the_chains_it_names(repertoire, name):
     assert set(d) == KEYS
     assert s.required and "thumb" in s.required
     for chain in s.required:
-        assert d["per_finger_force_n"][chain] > 0.05 and d["contacts_per_chain"][chain] >= 1
+        assert d["per_chain_force_n"][chain] > 0.05 and d["per_chain_contacts"][chain] >= 1
     for chain in s.forbidden:
-        assert d["per_finger_force_n"][chain] <= 0.05, chain
-    assert sum(d["contacts_per_chain"].values()) == d["contacts"]
+        assert d["per_chain_force_n"][chain] <= 0.05, chain
+    assert sum(d["per_chain_contacts"].values()) == d["contacts"]
     assert d["warnings"] == {}
 
 
@@ -207,7 +207,7 @@ def test_the_thumb_pinches_the_table_tennis_ball_with_its_pad(repertoire):
     d = repertoire["table_tennis_ball"].as_dict()
     assert [c["link"] for c in d["thumb_contacts"]] == ["thumb_distal"]
     assert all(c["thumb_contact_side"] == "palmar" for c in d["thumb_contacts"])
-    assert {c for c, n in d["contacts_per_chain"].items() if n} == {"thumb", "index"}
+    assert {c for c, n in d["per_chain_contacts"].items() if n} == {"thumb", "index"}
 
 
 def test_epsilon_and_volume_of_the_held_grasps(results, repertoire):
@@ -253,7 +253,7 @@ def test_the_repertoire_on_another_thumb_base(spec):
     whatever the spec gives the same forces."""
     (a,) = run_grasps(spec, ["phone"], torque_margin=False)
     (b,) = run_grasps(spec.with_thumb_base(10.0, 2.0, -5.0, 50.0), ["phone"], torque_margin=False)
-    assert a.per_finger_force_n != b.per_finger_force_n
+    assert a.per_chain_force_n != b.per_chain_force_n
 
 
 def test_a_pinch_the_hand_cannot_make_is_a_failed_grasp(hand, monkeypatch):

@@ -31,18 +31,18 @@ def test_min_torques_of_the_tennis_ball(hand, spec):
 
 def test_a_limit_lowered_to_the_peak_force_changes_no_step(can_scene):
     """The bisections' shortcut: an actuator that never reached its limit in a run (its
-    ``peak_force_nm`` below it) runs the same, step for step, with the limit lowered to that
+    ``peak_torque_nm`` below it) runs the same, step for step, with the limit lowered to that
     peak; 10 % under the peak, the run changes. Mutation checked: the peak taken at the 50 Hz
     checks instead of every step (``np.maximum`` moved out of the stepping loop) leaves
     steps whose force exceeded the recorded peak, and the lowered run's forces differ."""
     full = simulate(can_scene)
-    scales = full.peak_force_nm / can_scene.force_limits
+    scales = full.peak_torque_nm / can_scene.force_limits
     (unsaturated,) = np.nonzero(scales < 0.9)[0][:1]
     trial = np.ones(len(scales))
     trial[unsaturated] = scales[unsaturated]
     same = simulate(can_scene, trial)
     assert json.dumps(same.as_dict()) == json.dumps(full.as_dict())
-    assert np.array_equal(same.peak_force_nm, full.peak_force_nm)
+    assert np.array_equal(same.peak_torque_nm, full.peak_torque_nm)
     trial[unsaturated] = 0.9 * scales[unsaturated]
     lower = simulate(can_scene, trial)
     assert lower.max_slip_mm != full.max_slip_mm

@@ -101,7 +101,7 @@ def test_the_pinch_follows_the_thumb_base(hands, scenes):
     assert not wrong.passed and "the thumb does not touch the object" in wrong.failure
     right = simulate(build_scene(hands["second"], load_scenario("table_tennis_ball")))
     assert right.passed, right.failure
-    assert right.per_finger_force_n["thumb"] > 0.05 and right.per_finger_force_n["index"] > 0.05
+    assert right.per_chain_force_n["thumb"] > 0.05 and right.per_chain_force_n["index"] > 0.05
 
 
 def test_no_pinch_for_an_object_wider_than_the_span(hands):
@@ -166,5 +166,5 @@ def test_the_tripod_follows_the_thumb_base(hands, pens):
     right = simulate(pens["near"])
     assert right.passed, right.failure
     for chain in ("thumb", "index", "middle"):
-        assert right.per_finger_force_n[chain] > 0.05, (chain, right.per_finger_force_n)
-    assert {c["side"] for c in right.thumb_contacts} == {"palmar"}
+        assert right.per_chain_force_n[chain] > 0.05, (chain, right.per_chain_force_n)
+    assert {c["thumb_contact_side"] for c in right.thumb_contacts} == {"palmar"}

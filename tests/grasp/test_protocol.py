@@ -29,8 +29,10 @@ def test_a_thumb_left_flat_is_seen(hand):
     close = {a: (0.0 if a in thumb else v) for a, v in s.close.items()}
     r = simulate(build_scene(hand, replace(s, preshape=preshape, close=close)))
     assert not r.passed, "the fingers alone push the can away"
-    assert r.per_finger_force_n["thumb"] < 0.15 * max(r.normal_force_n, 1e-9)
-    assert not any(c["side"] == "palmar" and c["normal_force_n"] > 0.5 for c in r.thumb_contacts)
+    assert r.per_chain_force_n["thumb"] < 0.15 * max(r.normal_force_n, 1e-9)
+    assert not any(
+        c["thumb_contact_side"] == "palmar" and c["normal_force_n"] > 0.5 for c in r.thumb_contacts
+    )
 
 
 @pytest.mark.parametrize("name", ["can", "phone"])

@@ -27,7 +27,7 @@ def results(hand):
 
 
 def _touches(result, chain):
-    return result.per_finger_force_n[chain] > TOUCH_FORCE
+    return result.per_chain_force_n[chain] > TOUCH_FORCE
 
 
 def test_mug_hook_holds_on_the_three_fingers_through_the_handle(results):
@@ -39,9 +39,9 @@ def test_mug_hook_holds_on_the_three_fingers_through_the_handle(results):
     assert r.held
     assert r.max_slip_mm < MAX_SLIP * 1000 and r.max_slip_deg < MAX_SLIP_DEG
     for chain in s.required:
-        assert _touches(r, chain), (chain, r.per_finger_force_n)
+        assert _touches(r, chain), (chain, r.per_chain_force_n)
     # Thumb free, nothing on the palm.
-    assert r.per_finger_force_n["thumb"] == 0.0 and r.thumb_contacts == []
+    assert r.per_chain_force_n["thumb"] == 0.0 and r.thumb_contacts == []
     assert not _touches(r, "palm")
     assert r.quality is not None and r.quality.epsilon_l1 > 0
 
@@ -54,11 +54,11 @@ def test_pen_tripod_holds_on_the_thumb_pad_and_two_fingertips(results):
     assert r.held
     assert r.max_slip_mm < MAX_SLIP * 1000 and r.max_slip_deg < MAX_SLIP_DEG
     for chain in ("thumb", "index", "middle"):
-        assert _touches(r, chain), (chain, r.per_finger_force_n)
+        assert _touches(r, chain), (chain, r.per_chain_force_n)
     for chain in ("ring", "little", "palm"):
-        assert not _touches(r, chain), (chain, r.per_finger_force_n)
+        assert not _touches(r, chain), (chain, r.per_chain_force_n)
     # The thumb presses with its pad, not its tip's end or its back.
-    assert r.thumb_contacts and {c["side"] for c in r.thumb_contacts} == {"palmar"}
+    assert r.thumb_contacts and {c["thumb_contact_side"] for c in r.thumb_contacts} == {"palmar"}
     assert r.quality is not None and r.quality.epsilon_l1 > 0
 
 
@@ -71,7 +71,7 @@ def test_card_lateral_pinch_is_not_held_and_the_thumb_never_touches_with_its_pad
     assert r.max_slip_mm > 10.0
     # The thumb reaches the card only with the side of its distal phalanx.
     assert r.thumb_contacts
-    assert all(c["side"] != "palmar" for c in r.thumb_contacts)
+    assert all(c["thumb_contact_side"] != "palmar" for c in r.thumb_contacts)
 
 
 def _pulp_against_index_middle(geometry, step_deg=GRID_DEG):

@@ -94,7 +94,7 @@ def _grasps() -> list[dict]:
         final_slip_mm=0.9,
         contacts=7,
         normal_force_n=12.3456,
-        per_finger_force_n={"index": 2.5, "middle": 2.25, "ring": 1.0, "little": 0.5, "thumb": 6.1},
+        per_chain_force_n={"index": 2.5, "middle": 2.25, "ring": 1.0, "little": 0.5, "thumb": 6.1},
         warnings={},
         failure=None,
         min_force_scale=0.3125,
@@ -111,7 +111,7 @@ def _grasps() -> list[dict]:
         final_slip_mm=14.5,
         contacts=0,
         normal_force_n=0.0,
-        per_finger_force_n={"index": 0.0, "thumb": 0.0},
+        per_chain_force_n={"index": 0.0, "thumb": 0.0},
         warnings={"mjWARN_BADQACC": 2},
         failure="slip 14.5 mm >= 5 mm at t = 2.75 s (lift)",
     )

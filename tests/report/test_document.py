@@ -33,7 +33,7 @@ def test_the_report_shows_every_section_link_and_number(summary, tmp_path):  # n
         "grasps.0.quality.epsilon_l1",
         "grasps.0.quality.epsilon_linf",
         "grasps.0.quality.volume",
-        "grasps.0.contacts_per_chain.thumb",
+        "grasps.0.per_chain_contacts.thumb",
         "grasps.0.min_torque_nm.thumb_curl",
         "grasps.1.failure",
         "gestures.1.dynamic.settle_s",
