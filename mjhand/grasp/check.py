@@ -16,10 +16,9 @@ from mjhand.grasp.errors import GraspError, PinchError
 from mjhand.grasp.margins import min_common_scale, min_torques
 from mjhand.grasp.power import WRAP_PLACES
 from mjhand.grasp.protocol import simulate
-from mjhand.grasp.renders import run_rendered
 from mjhand.grasp.result import GraspResult
-from mjhand.grasp.scenario import CHAINS, load_scenario, scenario_names
-from mjhand.grasp.scene import build_scene
+from mjhand.grasp.scenario import CHAINS, Scenario, load_scenario, scenario_names
+from mjhand.grasp.scene import Scene, build_scene
 from mjhand.hand import PreparedHand
 from mjhand.model import HandModel, build_model
 from mjhand.names import ACTUATOR_NAMES
@@ -90,43 +89,72 @@ def check_grasp(
         last = k == len(places) - 1
         if result is not None and not last and not simulate(candidate, force_scale).passed:
             continue
-        scene, result = candidate, run_rendered(candidate, force_scale, image, video)
+        scene, result = candidate, _run(candidate, force_scale, image, video)
         if result.passed:
             break
     if scene is None or result is None:
-        return replace(_without_pose(name, error), design_goal=scenario.design_goal)
-    result.design_goal = scenario.design_goal
-    result.pinch = None if scene.pinch is None else scene.pinch.as_dict()
-    if scenario.power is not None:
-        solved = scene.scenario
-        result.placement = {"object_pos_mm": [round(v, 2) for v in mm_from_m(solved.p_hand_object)]}
-        if scenario.power == "wrap":
-            offset, gap = solved.wrap_place or WRAP_PLACES[0]
-            result.placement.update(wrap_offset_radii=offset, wrap_gap_radii=gap)
+        return _without_pose(scenario, error)
+    fields = {
+        "design_goal": scenario.design_goal,
+        "pinch": None if scene.pinch is None else scene.pinch.as_dict(),
+        "placement": _placement(scene, scenario.power),
+    }
     # The torque bisections know mjhand's seven actuators only: not run on a described hand.
     if torque_margin and with_object and not described:
-        # The full-force run above is the bisection's upper end and gives its static
-        # estimate: reuse it.
-        full = result if force_scale == 1.0 else simulate(scene, 1.0)
-        result.bisection_simulations = {"min_force_scale": 0}
-        if full.passed:
-            scale, estimate, runs, common = min_common_scale(scene, full)
-            result.min_force_scale = round(scale, 4)
-            result.static_force_scale = round(estimate, 4)
-            result.bisection_simulations = {"min_force_scale": runs}
-            torques, runs = min_torques(scene, scale, full, common)
-            result.min_torque_nm = {
-                a: float(t) for a, t in zip(ACTUATOR_NAMES, torques, strict=True)
-            }
-            result.bisection_simulations.update(zip(ACTUATOR_NAMES, runs, strict=True))
-    return result
+        fields.update(_torque_margin(scene, result, force_scale))
+    return replace(result, **fields)
 
 
-def _without_pose(name: str, exc: PinchError) -> GraspResult:
+def _run(scene: Scene, force_scale: float, image: Path | None, video: Path | None) -> GraspResult:
+    """The check's run on ``scene``, with its quality; through the renderers only when a
+    picture is asked for (:func:`~mjhand.grasp.renders.run_rendered`, the same run)."""
+    if image is None and video is None:
+        return simulate(scene, force_scale, with_quality=True)
+    from mjhand.grasp.renders import run_rendered
+
+    return run_rendered(scene, force_scale, image, video)
+
+
+def _placement(scene: Scene, power: str | None) -> dict | None:
+    """Where the power grasp ``power`` (the scenario's; ``None``: not one) was solved on this
+    hand (:attr:`GraspResult.placement`)."""
+    if power is None:
+        return None
+    solved = scene.scenario
+    placement = {"object_pos_mm": [round(v, 2) for v in mm_from_m(solved.p_hand_object)]}
+    if power == "wrap":
+        offset, gap = solved.wrap_place or WRAP_PLACES[0]
+        placement.update(wrap_offset_radii=offset, wrap_gap_radii=gap)
+    return placement
+
+
+def _torque_margin(scene: Scene, result: GraspResult, force_scale: float) -> dict:
+    """The torque bisections' fields of the result (:mod:`mjhand.grasp.margins`): none but
+    ``bisection_simulations`` when the grasp fails at full force."""
+    # The full-force run is the bisection's upper end and gives its static estimate: the
+    # check's own run when it was at full force.
+    full = result if force_scale == 1.0 else simulate(scene, 1.0)
+    if not full.passed:
+        return {"bisection_simulations": {"min_force_scale": 0}}
+    scale, estimate, common_runs, common = min_common_scale(scene, full)
+    torques, runs = min_torques(scene, scale, full, common)
+    return {
+        "min_force_scale": round(scale, 4),
+        "static_force_scale": round(estimate, 4),
+        "min_torque_nm": {a: float(t) for a, t in zip(ACTUATOR_NAMES, torques, strict=True)},
+        "bisection_simulations": {
+            "min_force_scale": common_runs,
+            **dict(zip(ACTUATOR_NAMES, runs, strict=True)),
+        },
+    }
+
+
+def _without_pose(scenario: Scenario, exc: PinchError) -> GraspResult:
     """The result of a scenario that has no grasp pose on this hand: failed, not simulated
     (``duration_s`` 0)."""
     return GraspResult(
-        object=name,
+        object=scenario.name,
+        design_goal=scenario.design_goal,
         passed=False,
         max_slip_mm=0.0,
         max_slip_deg=0.0,

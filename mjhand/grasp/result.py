@@ -14,9 +14,10 @@ fraction of the full force limit: 0.01 N m on a 0.5 N m limit). The reported min
 one resolution step below it may or may not."""
 
 
-@dataclass
+@dataclass(frozen=True)
 class GraspResult:
-    """The outcome of one grasp check. Lengths in [mm], angles [deg], forces [N]."""
+    """The outcome of one grasp check. Lengths in [mm], angles [deg], forces [N]. Built whole
+    (:func:`dataclasses.replace` adds to a run's result), never changed after."""
 
     object: str
     passed: bool

@@ -36,3 +36,25 @@ def test_committed_repertoire_renders_match_fresh_ones(hand, name):
     committed = iio.imread(REPO / "renders" / "grasps" / f"{name}.png")
     scene = build_scene(hand, load_scenario(name))
     assert_no_drift(committed, held_image(scene), "renders/grasps drifted: mjhand grasp --renders")
+
+
+def test_a_check_without_pictures_runs_no_render_code(hand, monkeypatch, tmp_path):
+    """A check asked for no image and no video simulates directly: neither
+    ``run_rendered`` nor a renderer is touched, and its result is the one a check with a
+    picture gives (the same run). Mutation checked: ``check_grasp`` going through
+    ``run_rendered`` whatever is asked (as it did) fails here."""
+    import mjhand.grasp.renders as renders
+    import mjhand.render
+    from mjhand.grasp.check import check_grasp
+
+    pictured = check_grasp(hand, "phone", torque_margin=False, image=tmp_path / "phone.png")
+    assert (tmp_path / "phone.png").is_file()
+
+    def trap(*args, **kwargs):
+        raise AssertionError("a check with no picture went through the render code")
+
+    monkeypatch.setattr(renders, "run_rendered", trap)
+    monkeypatch.setattr(mjhand.render, "Renderer", trap)
+    plain = check_grasp(hand, "phone", torque_margin=False)
+    assert plain.passed, plain.failure
+    assert plain.as_dict() == pictured.as_dict()
