@@ -13,7 +13,7 @@ from mjhand.cli.parsers import (
     sources,
     thumb_base_option,
 )
-from mjhand.cli.values import Name, Number, OutputPath
+from mjhand.cli.values import NameOrFile, Number, OutputPath
 from mjhand.errors import MjhandError
 
 
@@ -43,8 +43,9 @@ def add_parser(commands) -> None:
             selection_options(
                 "SCENARIO",
                 "every scenario",
-                help="scenario names (default: all)",
-                type=Name("grasp scenario", _scenarios),
+                help="shipped scenario names, or scenario files (TOML, in the shipped "
+                "scenarios' format; named by their stem) (default: all)",
+                type=NameOrFile("grasp scenario", _scenarios, "a scenario .toml file"),
             ),
             sources(
                 "spec",
@@ -65,7 +66,9 @@ def add_parser(commands) -> None:
         "--renders",
         type=OutputPath(),
         metavar="DIR",
-        help="write every scenario's PNG and MP4 renders into DIR",
+        help="write the renders of the scenarios named (default: all) into DIR, <name>.png "
+        "and <name>.mp4, instead of checking them (with --hand: check them and write each "
+        "one's PNG)",
     )
     grasp.set_defaults(run=run)
 
@@ -83,11 +86,11 @@ def run(args: argparse.Namespace) -> int:
     if args.hand is not None:
         return _run_hand(args)
     spec = load_spec(args.spec, args.thumb_base)
+    names = None if args.all else (args.names or None)
     if args.renders is not None:
-        paths = write_grasp_renders(spec, args.renders)
+        paths = write_grasp_renders(spec, args.renders, names)
         print(f"wrote {len(paths)} files to {args.renders}")
         return EXIT_OK
-    names = None if args.all else (args.names or None)
     results = run_grasps(
         spec, names, args.force_scale, args.friction, args.video, not args.no_margin
     )

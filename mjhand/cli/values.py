@@ -2,12 +2,13 @@
 
 Every flag that takes a value declares one of these as its argparse ``type``: a number in a
 range (:class:`Number`), a file or folder that must exist (:class:`InputPath`), a place to
-write (:class:`OutputPath`), a name from a known list (:class:`Name`), a hand
-(:class:`HandName`) or a cluster address (:class:`Address`). A bad value is then argparse's
-one line, ``mjhand <command>: error: argument --flag: <value>: <what is wrong>; accepted:
-<what is>``, exit status 2, before the library is imported or a model compiled. Each type
-keeps what it accepts as attributes (``lo``, ``hi``, ``names``...), so that a test can derive
-bad values for every flag of every command. Light: no numpy, no mujoco.
+write (:class:`OutputPath`), a name from a known list (:class:`Name`) or a file in its place
+(:class:`NameOrFile`), a hand (:class:`HandName`) or a cluster address (:class:`Address`).
+A bad value is then argparse's one line, ``mjhand <command>: error: argument --flag:
+<value>: <what is wrong>; accepted: <what is>``, exit status 2, before the library is
+imported or a model compiled. Each type keeps what it accepts as attributes (``lo``, ``hi``,
+``names``...), so that a test can derive bad values for every flag of every command. Light:
+no numpy, no mujoco.
 """
 
 from __future__ import annotations
@@ -121,6 +122,25 @@ class Name:
         if text not in self.names:
             raise _unknown(text, self.names, self.what)
         return text
+
+
+class NameOrFile(Name):
+    """One of the names ``names()`` lists (kept a string), or a file that exists (made a
+    :class:`~pathlib.Path`, read later by the command): ``file`` says what it holds."""
+
+    def __init__(self, what: str, names: Callable[[], Sequence[str]], file: str):
+        super().__init__(what, names)
+        self.file = file
+
+    def __call__(self, text: str) -> str | Path:
+        if text and text in self.names:
+            return text
+        path = Path(text)
+        if text and path.is_file():
+            return path
+        if text and path.is_dir():
+            raise _refuse(text, f"a folder; accepted: {', '.join(self.names)}, or {self.file}")
+        raise _unknown(text, [*self.names, self.file], f"{self.what} or file")
 
 
 class HandName:

@@ -8,6 +8,7 @@ image and the video asked for), then, unless told not to, the torque margin
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 
@@ -26,15 +27,12 @@ from mjhand.spec import HandSpec
 from mjhand.units import mm_from_m
 
 
-def _check_inputs(names: list[str] | None, force_scale: float, friction: float | None) -> list:
-    available = scenario_names()
-    if names is None or len(names) == 0:
-        names = available
-    for name in names:
-        if name not in available:
-            raise GraspError(
-                f"grasp scenario {name!r} does not exist; available: {', '.join(available)}"
-            )
+def _check_inputs(
+    scenarios: Sequence[str | Path | Scenario], force_scale: float, friction: float | None
+) -> list[Scenario]:
+    """The scenarios, each read (a name or a file, :func:`~mjhand.grasp.scenario.load_scenario`)
+    before any is run; a bad one, a bad force scale or friction is a :class:`GraspError`."""
+    loaded = [s if isinstance(s, Scenario) else load_scenario(s) for s in scenarios]
     if isinstance(force_scale, bool) or not isinstance(force_scale, int | float):
         raise GraspError(f"force scale {force_scale!r}: accepted: a finite number > 0")
     if not (math.isfinite(force_scale) and force_scale > 0):
@@ -45,12 +43,12 @@ def _check_inputs(names: list[str] | None, force_scale: float, friction: float |
         or not (math.isfinite(friction) and 0 < friction <= 10)
     ):
         raise GraspError(f"friction {friction!r}: accepted: a finite number > 0 and <= 10")
-    return list(names)
+    return loaded
 
 
 def check_grasp(
     spec: HandSpec | HandModel | PreparedHand,
-    name: str,
+    scenario: str | Path | Scenario,
     force_scale: float = 1.0,
     friction: float | None = None,
     video: Path | None = None,
@@ -58,14 +56,14 @@ def check_grasp(
     with_object: bool = True,
     image: Path | None = None,
 ) -> GraspResult:
-    """Run one scenario; see :func:`run_grasps`. ``with_object=False`` is a negative control.
+    """Run one scenario (a shipped name, a scenario file or a :class:`Scenario`); see
+    :func:`run_grasps`. ``with_object=False`` is a negative control.
     A described hand (:class:`~mjhand.hand.PreparedHand`) runs through its own position
     actuators (:mod:`mjhand.grasp.described`), without the torque bisections; one without
     them is a :class:`GraspError`.
     ``image``: also write the still of :func:`~mjhand.grasp.renders.held_image` there (PNG),
     from the same run."""
-    (name,) = _check_inputs([name], force_scale, friction)
-    scenario = load_scenario(name)
+    (scenario,) = _check_inputs([scenario], force_scale, friction)
     described = isinstance(spec, PreparedHand)
     if described:
         position_actuators(spec)  # a hand without them: one line, before any scenario
@@ -170,7 +168,7 @@ def _without_pose(scenario: Scenario, exc: PinchError) -> GraspResult:
 
 def run_grasps(
     spec: HandSpec,
-    names: list[str] | None = None,
+    names: Sequence[str | Path | Scenario] | None = None,
     force_scale: float = 1.0,
     friction: float | None = None,
     video: Path | None = None,
@@ -180,7 +178,9 @@ def run_grasps(
 
     Args:
         spec: the hand.
-        names: scenario names (``can``, ``phone``); ``None`` or empty for all.
+        names: shipped scenario names (``can``, ``phone``) or scenario files (TOML, named by
+            their stem), each at most once; ``None`` or empty for all. Every one is read
+            before the first runs.
         force_scale: multiplies every actuator's force limit (the spec's
             ``actuators.force_limit_nm``).
         friction: if given, the sliding friction of every hand and object geom.
@@ -190,15 +190,21 @@ def run_grasps(
             to :data:`~mjhand.grasp.result.FORCE_SCALE_RESOLUTION` of the force limits.
 
     Raises:
-        GraspError: unknown scenario, force scale not finite and > 0, friction not > 0.
+        GraspError: unknown scenario, a bad scenario file, one given twice, force scale not
+            finite and > 0, friction not > 0.
     """
-    names = _check_inputs(names, force_scale, friction)
+    scenarios = _check_inputs(names or scenario_names(), force_scale, friction)
+    seen = [s.name for s in scenarios]
+    for name in seen:
+        if seen.count(name) > 1:
+            raise GraspError(f"grasp scenario {name!r}: given twice; accepted: each once")
     hand = build_model(spec)
     results = []
-    for name in names:
+    for scenario in scenarios:
+        name = scenario.name
         path = None
         if video is not None:
             video = Path(video)
-            path = video if len(names) == 1 else video.with_name(f"{video.stem}_{name}.mp4")
-        results.append(check_grasp(hand, name, force_scale, friction, path, torque_margin))
+            path = video if len(scenarios) == 1 else video.with_name(f"{video.stem}_{name}.mp4")
+        results.append(check_grasp(hand, scenario, force_scale, friction, path, torque_margin))
     return results

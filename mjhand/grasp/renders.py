@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import copy
+from collections.abc import Sequence
 from pathlib import Path
 
 import mujoco
@@ -99,18 +100,24 @@ def held_image(scene: Scene, camera: str = "closeup", size=IMAGE_SIZE) -> np.nda
 
 
 def write_grasp_renders(
-    spec: HandSpec, out_dir: Path, names: list[str] | None = None, videos: bool = True
+    spec: HandSpec,
+    out_dir: Path,
+    names: Sequence[str | Path] | None = None,
+    videos: bool = True,
 ) -> list[Path]:
     """Write ``<name>.png`` (held, end of the hold) and ``<name>.mp4`` (unless not
-    ``videos``) per scenario (all, or ``names``); a scenario with no grasp pose on this hand
-    (a pinch it cannot make) has none."""
+    ``videos``) per scenario: all, or ``names`` (shipped names or scenario files, every one
+    read before the first is drawn); a scenario with no grasp pose on this hand (a pinch it
+    cannot make) has none."""
 
     out_dir = Path(out_dir)
+    scenarios = [load_scenario(name) for name in names or scenario_names()]
     hand = build_model(spec)
     written = []
-    for name in names or scenario_names():
+    for scenario in scenarios:
+        name = scenario.name
         try:
-            scene = build_scene(hand, load_scenario(name))
+            scene = build_scene(hand, scenario)
         except PinchError:
             continue  # no grasp pose on this hand: nothing to show
         video = out_dir / f"{name}.mp4" if videos else None

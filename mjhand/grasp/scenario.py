@@ -3,21 +3,24 @@
 The paper (design-method section 6) only inspected its grasps in CAD. Here each grasp is a
 scenario (``mjhand/data/grasps/<name>.toml``) with an object
 (``mjhand/data/objects/<object>.xml``, :mod:`mjhand.grasp.objects`), both data.
-:func:`load_scenario` reads a shipped one; :class:`ScenarioReader`, the project's TOML
-reader (:class:`mjhand.config.Reader`) for this format, validates it. Every error is one
+:func:`load_scenario` reads a shipped one by name, or a scenario file of the same format
+(its name is the file's stem); :class:`ScenarioReader`, the project's TOML reader
+(:class:`mjhand.config.Reader`) for this format, validates it. Every error is one
 :class:`~mjhand.grasp.errors.GraspError` line naming the field, its value and what is accepted.
 """
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import mujoco
 import numpy as np
 
 from mjhand import data as shipped
-from mjhand.config import Reader, join
+from mjhand.config import Reader, join, read_text
 from mjhand.grasp.errors import GraspError
 from mjhand.grasp.objects import object_names, object_xml
 from mjhand.grasp.pads import PADS, TRIPOD
@@ -120,14 +123,31 @@ def scenario_names() -> list[str]:
     return shipped.names("grasps")
 
 
-def load_scenario(name: str) -> Scenario:
-    """Read and validate the built-in scenario ``name``."""
+def is_scenario_file(name_or_path: str | Path) -> bool:
+    """Whether :func:`load_scenario` reads ``name_or_path`` as a file: a :class:`~pathlib.Path`,
+    or a string ending in ``.toml`` or holding a folder separator (no shipped name does)."""
+    if isinstance(name_or_path, Path):
+        return True
+    text = str(name_or_path)
+    return text.endswith(".toml") or os.sep in text or "/" in text
+
+
+def load_scenario(name_or_path: str | Path) -> Scenario:
+    """Read and validate a scenario: a shipped one by name (:func:`scenario_names`), or a
+    scenario file (:func:`is_scenario_file`), named by its stem."""
+    if is_scenario_file(name_or_path):
+        path = Path(name_or_path)
+        reader = ScenarioReader(str(path), name=path.stem)
+        return reader.scenario(reader.loads(read_text(path, reader.what, GraspError)))
+    name = str(name_or_path)
     names = scenario_names()
     if name not in names:
-        raise GraspError(f"grasp scenario {name!r} does not exist; available: {', '.join(names)}")
-    text = shipped.read("grasps", name)
+        raise GraspError(
+            f"grasp scenario {name!r} does not exist; available: {', '.join(names)}; "
+            "or a scenario file (.toml)"
+        )
     reader = ScenarioReader(name)
-    return reader.scenario(reader.loads(text))
+    return reader.scenario(reader.loads(shipped.read("grasps", name)))
 
 
 def parse_scenario(data: dict, name: str) -> Scenario:
@@ -136,14 +156,20 @@ def parse_scenario(data: dict, name: str) -> Scenario:
 
 
 class ScenarioReader(Reader):
-    """The reader of a grasp scenario's TOML; the source is the scenario's name."""
+    """The reader of a grasp scenario's TOML. ``source`` names it in messages (the shipped
+    scenario's name, or the file's path); ``name`` is the scenario's (default: ``source``),
+    which its ``name`` field must repeat."""
 
     what = "grasp"
     error = GraspError
 
+    def __init__(self, source: str, name: str | None = None):
+        super().__init__(source)
+        self.name = source if name is None else name
+
     def scenario(self, data: dict) -> Scenario:
         """The scenario of the parsed TOML ``data``."""
-        name = self.source
+        name = self.name
         keys = ("name", "description", "object", "support", "hand", "approach")
         optional = ("view", "contacts", "pinch", "design_goal", "object_pose", "power")
         power = self.power(data["power"]) if "power" in data else None

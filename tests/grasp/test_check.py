@@ -158,6 +158,8 @@ def test_no_object_fails_with_a_message(hand):
     "kwargs, match",
     [
         ({"names": ["cup"]}, "'cup' does not exist; available: can, card, mug, pen, phone, "),
+        ({"names": ["phone", "phone"]}, "grasp scenario 'phone': given twice; accepted: each once"),
+        ({"names": ["no_such/can.toml"]}, "grasp no_such/can.toml: no such file"),
         ({"force_scale": 0.0}, "force scale 0.0"),
         ({"force_scale": float("nan")}, "force scale nan"),
         ({"force_scale": -1.0}, "force scale -1.0"),
