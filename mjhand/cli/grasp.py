@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 
 from mjhand.cli.common import EXIT_FAILED, EXIT_OK, load_spec
 from mjhand.cli.parsers import (
@@ -62,7 +63,15 @@ def add_parser(commands) -> None:
         ],
     )
     grasp.add_argument("--video", type=OutputPath((".mp4", ".gif")), help="MP4 of the check")
-    grasp.add_argument(
+    outputs = grasp.add_mutually_exclusive_group()
+    outputs.add_argument(
+        "--out",
+        type=OutputPath(),
+        metavar="DIR",
+        help="also write each scenario's result into DIR as it is checked: <name>.json (what "
+        "--json prints for it) and <name>.png (the object held, from the same run)",
+    )
+    outputs.add_argument(
         "--renders",
         type=OutputPath(),
         metavar="DIR",
@@ -83,47 +92,45 @@ def run(args: argparse.Namespace) -> int:
     """Simulate the scenarios (or write their renders); print one line each (or JSON)."""
     from mjhand.grasp import run_grasps, write_grasp_renders
 
-    if args.hand is not None:
-        return _run_hand(args)
-    spec = load_spec(args.spec, args.thumb_base)
     names = None if args.all else (args.names or None)
+    if args.hand is not None:
+        from mjhand.hand import prepared
+
+        if args.thumb_base is not None:
+            raise MjhandError(
+                "--thumb-base: accepted only with --spec (a described hand fixes its base)"
+            )
+        # Through the hand's own actuators, without the torque bisections; --renders: each
+        # one's still beside its result.
+        results = run_grasps(
+            prepared(args.hand),
+            names,
+            args.force_scale,
+            args.friction,
+            torque_margin=False,
+            out_dir=args.out,
+            images=args.renders,
+        )
+        return _report(args, results)
+    spec = load_spec(args.spec, args.thumb_base)
     if args.renders is not None:
         paths = write_grasp_renders(spec, args.renders, names)
         print(f"wrote {len(paths)} files to {args.renders}")
         return EXIT_OK
     results = run_grasps(
-        spec, names, args.force_scale, args.friction, args.video, not args.no_margin
+        spec,
+        names,
+        args.force_scale,
+        args.friction,
+        args.video,
+        not args.no_margin,
+        out_dir=args.out,
     )
     return _report(args, results)
 
 
-def _run_hand(args: argparse.Namespace) -> int:
-    """The scenarios on a described hand, through its own actuators; with ``--renders``,
-    each one's still (PNG) beside its result."""
-    from mjhand.grasp import check_grasp
-    from mjhand.grasp.described import position_actuators
-    from mjhand.grasp.power import solved_names
-    from mjhand.hand import prepared
-
-    if args.thumb_base is not None:
-        raise MjhandError(
-            "--thumb-base: accepted only with --spec (a described hand fixes its base)"
-        )
-    hand = prepared(args.hand)
-    position_actuators(hand)
-    names = solved_names() if args.all or not args.names else args.names
-    results = []
-    for name in names:
-        image = None if args.renders is None else args.renders / f"{name}.png"
-        if image is not None:
-            image.parent.mkdir(parents=True, exist_ok=True)
-        results.append(
-            check_grasp(hand, name, args.force_scale, args.friction, None, False, image=image)
-        )
-    return _report(args, results)
-
-
 def _report(args: argparse.Namespace, results) -> int:
+    """Print one line per result (or the JSON); say what ``--out`` holds; the exit status."""
     if args.json:
         print(json.dumps([r.as_dict() for r in results], indent=2))
     else:
@@ -144,4 +151,15 @@ def _report(args: argparse.Namespace, results) -> int:
                 f"{d['contacts']} contacts, {d['normal_force_n']:.1f} N{quality}{torque}: "
                 f"{verdict}"
             )
+    if args.out is not None:
+        where = sys.stderr if args.json else sys.stdout
+        stills = sum(r.duration_s > 0 for r in results)  # none without a grasp pose
+        print(
+            f"wrote {_count(len(results), 'result')} and {_count(stills, 'still')} to {args.out}",
+            file=where,
+        )
     return EXIT_OK if all(r.passed for r in results) else EXIT_FAILED
+
+
+def _count(n: int, noun: str) -> str:
+    return f"{n} {noun}{'' if n == 1 else 's'}"

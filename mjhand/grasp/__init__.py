@@ -20,7 +20,7 @@ from mjhand.grasp.pads import Pinch
 from mjhand.grasp.pinch import solve_pinch
 from mjhand.grasp.protocol import simulate
 from mjhand.grasp.renders import held_image, write_grasp_renders
-from mjhand.grasp.result import FORCE_SCALE_RESOLUTION, GraspResult
+from mjhand.grasp.result import FORCE_SCALE_RESOLUTION, GraspResult, write_result
 from mjhand.grasp.scenario import (
     CHAINS,
     Scenario,
@@ -54,4 +54,5 @@ __all__ = [
     "solve_tripod",
     "static_force_scale",
     "write_grasp_renders",
+    "write_result",
 ]

@@ -15,9 +15,9 @@ from pathlib import Path
 from mjhand.grasp.described import build_described_scene, position_actuators
 from mjhand.grasp.errors import GraspError, PinchError
 from mjhand.grasp.margins import min_common_scale, min_torques
-from mjhand.grasp.power import WRAP_PLACES
+from mjhand.grasp.power import WRAP_PLACES, solved_names
 from mjhand.grasp.protocol import simulate
-from mjhand.grasp.result import GraspResult
+from mjhand.grasp.result import GraspResult, write_result
 from mjhand.grasp.scenario import CHAINS, Scenario, load_scenario, scenario_names
 from mjhand.grasp.scene import Scene, build_scene
 from mjhand.hand import PreparedHand
@@ -167,17 +167,21 @@ def _without_pose(scenario: Scenario, exc: PinchError) -> GraspResult:
 
 
 def run_grasps(
-    spec: HandSpec,
+    spec: HandSpec | PreparedHand,
     names: Sequence[str | Path | Scenario] | None = None,
     force_scale: float = 1.0,
     friction: float | None = None,
     video: Path | None = None,
     torque_margin: bool = True,
+    out_dir: Path | None = None,
+    images: Path | None = None,
 ) -> list[GraspResult]:
     """Check the grasp scenarios ``names`` (all by default) on the hand ``spec``.
 
     Args:
-        spec: the hand.
+        spec: the hand; a described one (:class:`~mjhand.hand.PreparedHand`) runs through its
+            own actuators, without the torque bisections (by default the power grasps,
+            :func:`~mjhand.grasp.power.solved_names`).
         names: shipped scenario names (``can``, ``phone``) or scenario files (TOML, named by
             their stem), each at most once; ``None`` or empty for all. Every one is read
             before the first runs.
@@ -188,17 +192,25 @@ def run_grasps(
         torque_margin: also find the smallest force scale that passes (a bisection from a
             static estimate, a few more checks) and the per-actuator torques it means [N m],
             to :data:`~mjhand.grasp.result.FORCE_SCALE_RESOLUTION` of the force limits.
+        out_dir: write each scenario's result there as soon as it is checked,
+            ``<name>.json`` (:meth:`GraspResult.as_dict`), and its still, ``<name>.png``
+            (the object held, from the same run), each atomically.
+        images: the stills' folder instead of ``out_dir`` (or without it).
 
     Raises:
         GraspError: unknown scenario, a bad scenario file, one given twice, force scale not
             finite and > 0, friction not > 0.
     """
-    scenarios = _check_inputs(names or scenario_names(), force_scale, friction)
+    described = isinstance(spec, PreparedHand)
+    if not names:
+        names = solved_names() if described else scenario_names()
+    scenarios = _check_inputs(names, force_scale, friction)
     seen = [s.name for s in scenarios]
     for name in seen:
         if seen.count(name) > 1:
             raise GraspError(f"grasp scenario {name!r}: given twice; accepted: each once")
-    hand = build_model(spec)
+    hand = spec if described else build_model(spec)
+    images = out_dir if images is None else images
     results = []
     for scenario in scenarios:
         name = scenario.name
@@ -206,5 +218,11 @@ def run_grasps(
         if video is not None:
             video = Path(video)
             path = video if len(scenarios) == 1 else video.with_name(f"{video.stem}_{name}.mp4")
-        results.append(check_grasp(hand, scenario, force_scale, friction, path, torque_margin))
+        image = None if images is None else Path(images) / f"{name}.png"
+        result = check_grasp(
+            hand, scenario, force_scale, friction, path, torque_margin, image=image
+        )
+        if out_dir is not None:
+            write_result(result, Path(out_dir) / f"{name}.json")
+        results.append(result)
     return results

@@ -1,12 +1,16 @@
-"""The outcome of a grasp check: :class:`GraspResult`, and its JSON (``as_dict``)."""
+"""The outcome of a grasp check: :class:`GraspResult`, and its JSON (``as_dict``,
+:func:`write_result`)."""
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from mjhand.grasp.quality import GraspQuality
+from mjhand.io import atomic_path
 
 FORCE_SCALE_RESOLUTION = 0.02
 """The torque bisections stop when the bracket on a force scale is no wider than this (a
@@ -107,3 +111,12 @@ class GraspResult:
             "warnings": dict(self.warnings),
             "failure": self.failure,
         }
+
+
+def write_result(result: GraspResult, path: str | Path) -> Path:
+    """Write ``result``'s JSON (:meth:`GraspResult.as_dict`, as ``mjhand grasp --json`` prints
+    each) to ``path``, atomically: the whole file or, on a failure, the previous one."""
+    path = Path(path)
+    with atomic_path(path) as tmp:
+        tmp.write_text(json.dumps(result.as_dict(), indent=2) + "\n", encoding="utf-8")
+    return path
