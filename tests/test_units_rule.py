@@ -14,11 +14,6 @@ SCALES = (1e-3, 1e3)
 NOT_UNITS = {
     # imageio's frame duration is in milliseconds: a time, not one of the spec's units.
     ("mjhand/render.py", "1000 / fps"),
-    # grasp: converted on its own branch
-    ("mjhand/grasp/protocol.py", "slip * 1000"),
-    ("mjhand/grasp/protocol.py", "MAX_SLIP * 1000"),
-    ("mjhand/grasp/protocol.py", "max_slip * 1000.0"),
-    ("mjhand/grasp/protocol.py", "slip * 1000.0"),
 }
 """(module, expression) pairs that scale by 1000 and are allowed, each with its reason."""
 
@@ -88,7 +83,7 @@ def test_ruff_bans_the_angle_conversions_outside_units():
         "math.degrees",
     }
     ignored = {path for path, rules in lint["per-file-ignores"].items() if "TID251" in rules}
-    assert {p for p in ignored if not p.startswith("mjhand/grasp/")} == {
+    assert ignored == {
         "mjhand/units.py",
         "tests/**",
         "benchmarks/**",

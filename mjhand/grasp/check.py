@@ -8,18 +8,18 @@ image and the video asked for), then, unless told not to, the torque margin
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 
 from mjhand.grasp.described import build_described_scene, position_actuators
+from mjhand.grasp.errors import GraspError, PinchError
 from mjhand.grasp.margins import min_common_scale, min_torques
-from mjhand.grasp.pads import PinchError
-from mjhand.grasp.power import WRAP_PLACES
+from mjhand.grasp.power import WRAP_PLACES, solved_names
 from mjhand.grasp.protocol import simulate
-from mjhand.grasp.renders import run_rendered
-from mjhand.grasp.result import GraspResult
-from mjhand.grasp.scenario import CHAINS, GraspError, load_scenario, scenario_names
-from mjhand.grasp.scene import build_scene
+from mjhand.grasp.result import GraspResult, write_result
+from mjhand.grasp.scenario import CHAINS, Scenario, load_scenario, scenario_names
+from mjhand.grasp.scene import Scene, build_scene
 from mjhand.hand import PreparedHand
 from mjhand.model import HandModel, build_model
 from mjhand.names import ACTUATOR_NAMES
@@ -27,15 +27,12 @@ from mjhand.spec import HandSpec
 from mjhand.units import mm_from_m
 
 
-def _check_inputs(names: list[str] | None, force_scale: float, friction: float | None) -> list:
-    available = scenario_names()
-    if names is None or len(names) == 0:
-        names = available
-    for name in names:
-        if name not in available:
-            raise GraspError(
-                f"grasp scenario {name!r} does not exist; available: {', '.join(available)}"
-            )
+def _check_inputs(
+    scenarios: Sequence[str | Path | Scenario], force_scale: float, friction: float | None
+) -> list[Scenario]:
+    """The scenarios, each read (a name or a file, :func:`~mjhand.grasp.scenario.load_scenario`)
+    before any is run; a bad one, a bad force scale or friction is a :class:`GraspError`."""
+    loaded = [s if isinstance(s, Scenario) else load_scenario(s) for s in scenarios]
     if isinstance(force_scale, bool) or not isinstance(force_scale, int | float):
         raise GraspError(f"force scale {force_scale!r}: accepted: a finite number > 0")
     if not (math.isfinite(force_scale) and force_scale > 0):
@@ -46,12 +43,12 @@ def _check_inputs(names: list[str] | None, force_scale: float, friction: float |
         or not (math.isfinite(friction) and 0 < friction <= 10)
     ):
         raise GraspError(f"friction {friction!r}: accepted: a finite number > 0 and <= 10")
-    return list(names)
+    return loaded
 
 
 def check_grasp(
     spec: HandSpec | HandModel | PreparedHand,
-    name: str,
+    scenario: str | Path | Scenario,
     force_scale: float = 1.0,
     friction: float | None = None,
     video: Path | None = None,
@@ -59,14 +56,14 @@ def check_grasp(
     with_object: bool = True,
     image: Path | None = None,
 ) -> GraspResult:
-    """Run one scenario; see :func:`run_grasps`. ``with_object=False`` is a negative control.
+    """Run one scenario (a shipped name, a scenario file or a :class:`Scenario`); see
+    :func:`run_grasps`. ``with_object=False`` is a negative control.
     A described hand (:class:`~mjhand.hand.PreparedHand`) runs through its own position
     actuators (:mod:`mjhand.grasp.described`), without the torque bisections; one without
     them is a :class:`GraspError`.
     ``image``: also write the still of :func:`~mjhand.grasp.renders.held_image` there (PNG),
     from the same run."""
-    (name,) = _check_inputs([name], force_scale, friction)
-    scenario = load_scenario(name)
+    (scenario,) = _check_inputs([scenario], force_scale, friction)
     described = isinstance(spec, PreparedHand)
     if described:
         position_actuators(spec)  # a hand without them: one line, before any scenario
@@ -90,50 +87,79 @@ def check_grasp(
         last = k == len(places) - 1
         if result is not None and not last and not simulate(candidate, force_scale).passed:
             continue
-        scene, result = candidate, run_rendered(candidate, force_scale, image, video)
+        scene, result = candidate, _run(candidate, force_scale, image, video)
         if result.passed:
             break
     if scene is None or result is None:
-        return replace(_without_pose(name, error), design_goal=scenario.design_goal)
-    result.design_goal = scenario.design_goal
-    result.pinch = None if scene.pinch is None else scene.pinch.as_dict()
-    if scenario.power is not None:
-        solved = scene.scenario
-        result.placement = {"object_pos_mm": [round(v, 2) for v in mm_from_m(solved.p_hand_object)]}
-        if scenario.power == "wrap":
-            offset, gap = solved.wrap_place or WRAP_PLACES[0]
-            result.placement.update(wrap_offset_radii=offset, wrap_gap_radii=gap)
+        return _without_pose(scenario, error)
+    fields = {
+        "design_goal": scenario.design_goal,
+        "pinch": None if scene.pinch is None else scene.pinch.as_dict(),
+        "placement": _placement(scene, scenario.power),
+    }
     # The torque bisections know mjhand's seven actuators only: not run on a described hand.
     if torque_margin and with_object and not described:
-        # The full-force run above is the bisection's upper end and gives its static
-        # estimate: reuse it.
-        full = result if force_scale == 1.0 else simulate(scene, 1.0)
-        result.simulations = {"min_force_scale": 0}
-        if full.passed:
-            scale, estimate, runs, common = min_common_scale(scene, full)
-            result.min_force_scale = round(scale, 4)
-            result.static_force_scale = round(estimate, 4)
-            result.simulations = {"min_force_scale": runs}
-            torques, runs = min_torques(scene, scale, full, common)
-            result.min_torque_nm = {
-                a: float(t) for a, t in zip(ACTUATOR_NAMES, torques, strict=True)
-            }
-            result.simulations.update(zip(ACTUATOR_NAMES, runs, strict=True))
-    return result
+        fields.update(_torque_margin(scene, result, force_scale))
+    return replace(result, **fields)
 
 
-def _without_pose(name: str, exc: PinchError) -> GraspResult:
+def _run(scene: Scene, force_scale: float, image: Path | None, video: Path | None) -> GraspResult:
+    """The check's run on ``scene``, with its quality; through the renderers only when a
+    picture is asked for (:func:`~mjhand.grasp.renders.run_rendered`, the same run)."""
+    if image is None and video is None:
+        return simulate(scene, force_scale, with_quality=True)
+    from mjhand.grasp.renders import run_rendered
+
+    return run_rendered(scene, force_scale, image, video)
+
+
+def _placement(scene: Scene, power: str | None) -> dict | None:
+    """Where the power grasp ``power`` (the scenario's; ``None``: not one) was solved on this
+    hand (:attr:`GraspResult.placement`)."""
+    if power is None:
+        return None
+    solved = scene.scenario
+    placement = {"object_pos_mm": [round(v, 2) for v in mm_from_m(solved.p_hand_object)]}
+    if power == "wrap":
+        offset, gap = solved.wrap_place or WRAP_PLACES[0]
+        placement.update(wrap_offset_radii=offset, wrap_gap_radii=gap)
+    return placement
+
+
+def _torque_margin(scene: Scene, result: GraspResult, force_scale: float) -> dict:
+    """The torque bisections' fields of the result (:mod:`mjhand.grasp.margins`): none but
+    ``bisection_simulations`` when the grasp fails at full force."""
+    # The full-force run is the bisection's upper end and gives its static estimate: the
+    # check's own run when it was at full force.
+    full = result if force_scale == 1.0 else simulate(scene, 1.0)
+    if not full.passed:
+        return {"bisection_simulations": {"min_force_scale": 0}}
+    scale, estimate, common_runs, common = min_common_scale(scene, full)
+    torques, runs = min_torques(scene, scale, full, common)
+    return {
+        "min_force_scale": round(scale, 4),
+        "static_force_scale": round(estimate, 4),
+        "min_torque_nm": {a: float(t) for a, t in zip(ACTUATOR_NAMES, torques, strict=True)},
+        "bisection_simulations": {
+            "min_force_scale": common_runs,
+            **dict(zip(ACTUATOR_NAMES, runs, strict=True)),
+        },
+    }
+
+
+def _without_pose(scenario: Scenario, exc: PinchError) -> GraspResult:
     """The result of a scenario that has no grasp pose on this hand: failed, not simulated
     (``duration_s`` 0)."""
     return GraspResult(
-        object=name,
+        object=scenario.name,
+        design_goal=scenario.design_goal,
         passed=False,
         max_slip_mm=0.0,
         max_slip_deg=0.0,
         final_slip_mm=0.0,
         contacts=0,
         normal_force_n=0.0,
-        per_finger_force_n=dict.fromkeys(CHAINS, 0.0),
+        per_chain_force_n=dict.fromkeys(CHAINS, 0.0),
         per_chain_contacts=dict.fromkeys(CHAINS, 0),
         warnings={},
         failure=f"no grasp pose on this hand: {exc}",
@@ -141,18 +167,24 @@ def _without_pose(name: str, exc: PinchError) -> GraspResult:
 
 
 def run_grasps(
-    spec: HandSpec,
-    names: list[str] | None = None,
+    spec: HandSpec | PreparedHand,
+    names: Sequence[str | Path | Scenario] | None = None,
     force_scale: float = 1.0,
     friction: float | None = None,
     video: Path | None = None,
     torque_margin: bool = True,
+    out_dir: Path | None = None,
+    images: Path | None = None,
 ) -> list[GraspResult]:
     """Check the grasp scenarios ``names`` (all by default) on the hand ``spec``.
 
     Args:
-        spec: the hand.
-        names: scenario names (``can``, ``phone``); ``None`` or empty for all.
+        spec: the hand; a described one (:class:`~mjhand.hand.PreparedHand`) runs through its
+            own actuators, without the torque bisections (by default the power grasps,
+            :func:`~mjhand.grasp.power.solved_names`).
+        names: shipped scenario names (``can``, ``phone``) or scenario files (TOML, named by
+            their stem), each at most once; ``None`` or empty for all. Every one is read
+            before the first runs.
         force_scale: multiplies every actuator's force limit (the spec's
             ``actuators.force_limit_nm``).
         friction: if given, the sliding friction of every hand and object geom.
@@ -160,17 +192,37 @@ def run_grasps(
         torque_margin: also find the smallest force scale that passes (a bisection from a
             static estimate, a few more checks) and the per-actuator torques it means [N m],
             to :data:`~mjhand.grasp.result.FORCE_SCALE_RESOLUTION` of the force limits.
+        out_dir: write each scenario's result there as soon as it is checked,
+            ``<name>.json`` (:meth:`GraspResult.as_dict`), and its still, ``<name>.png``
+            (the object held, from the same run), each atomically.
+        images: the stills' folder instead of ``out_dir`` (or without it).
 
     Raises:
-        GraspError: unknown scenario, force scale not finite and > 0, friction not > 0.
+        GraspError: unknown scenario, a bad scenario file, one given twice, force scale not
+            finite and > 0, friction not > 0.
     """
-    names = _check_inputs(names, force_scale, friction)
-    hand = build_model(spec)
+    described = isinstance(spec, PreparedHand)
+    if not names:
+        names = solved_names() if described else scenario_names()
+    scenarios = _check_inputs(names, force_scale, friction)
+    seen = [s.name for s in scenarios]
+    for name in seen:
+        if seen.count(name) > 1:
+            raise GraspError(f"grasp scenario {name!r}: given twice; accepted: each once")
+    hand = spec if described else build_model(spec)
+    images = out_dir if images is None else images
     results = []
-    for name in names:
+    for scenario in scenarios:
+        name = scenario.name
         path = None
         if video is not None:
             video = Path(video)
-            path = video if len(names) == 1 else video.with_name(f"{video.stem}_{name}.mp4")
-        results.append(check_grasp(hand, name, force_scale, friction, path, torque_margin))
+            path = video if len(scenarios) == 1 else video.with_name(f"{video.stem}_{name}.mp4")
+        image = None if images is None else Path(images) / f"{name}.png"
+        result = check_grasp(
+            hand, scenario, force_scale, friction, path, torque_margin, image=image
+        )
+        if out_dir is not None:
+            write_result(result, Path(out_dir) / f"{name}.json")
+        results.append(result)
     return results

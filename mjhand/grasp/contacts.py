@@ -19,6 +19,7 @@ import numpy as np
 
 from mjhand.grasp.scenario import CHAINS, Scenario
 from mjhand.grasp.scene import Scene
+from mjhand.units import rad_from_deg
 
 TOUCH_FORCE = 0.05
 """A chain touches the object when it presses on it with more than this [N] (for the
@@ -51,10 +52,10 @@ def contact_side(normal: np.ndarray, R_world_link: np.ndarray, palmar: np.ndarra
     n = R_world_link.T @ np.asarray(normal, dtype=float)
     n = n / np.linalg.norm(n)
     across = n - n[0] * np.array([1.0, 0.0, 0.0])
-    if np.linalg.norm(across) < math.sin(math.radians(END_CONE_DEG)):
+    if np.linalg.norm(across) < math.sin(rad_from_deg(END_CONE_DEG)):
         return "lateral"
     cos = float(across @ palmar) / float(np.linalg.norm(across) * np.linalg.norm(palmar))
-    limit = math.cos(math.radians(SIDE_CONE_DEG))
+    limit = math.cos(rad_from_deg(SIDE_CONE_DEG))
     if cos >= limit:
         return "palmar"
     if cos <= -limit:
@@ -90,7 +91,9 @@ def hand_forces(
             if scene.link_frames is not None:
                 R_world_link = R_world_link @ scene.link_frames[g1]
             side = contact_side(normal, R_world_link, palmar)
-            thumb.append({"link": link, "side": side, "normal_force_n": float(force[0])})
+            thumb.append(
+                {"link": link, "thumb_contact_side": side, "normal_force_n": float(force[0])}
+            )
     return count, per_chain, thumb
 
 

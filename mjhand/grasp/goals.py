@@ -6,9 +6,9 @@ the direction into the object there.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
+
+from mjhand.units import rad_from_deg
 
 SECTOR_DEG = 45.0
 """The can's near side: within this of the direction toward the wrist and the palm's front."""
@@ -21,7 +21,7 @@ def cylinder_goal(pulp, c, axis, u, radius, span):
     rel = pulp - c
     t = np.clip(rel @ axis, *span)
     phi = np.arctan2(rel @ w, rel @ u)
-    phi = np.clip(phi, -math.radians(SECTOR_DEG), math.radians(SECTOR_DEG))
+    phi = np.clip(phi, -rad_from_deg(SECTOR_DEG), rad_from_deg(SECTOR_DEG))
     radial = np.cos(phi)[:, None] * u + np.sin(phi)[:, None] * w
     return c + t[:, None] * axis + radius * radial, -radial
 
@@ -34,7 +34,7 @@ def sphere_goal(pulp, c, u, radius):
     across = d - np.outer(d @ u, u)
     norm = np.linalg.norm(across, axis=1)
     e = np.where(norm[:, None] > 1e-12, across / np.maximum(norm, 1e-12)[:, None], 0.0)
-    phi = np.minimum(np.arccos(np.clip(d @ u, -1.0, 1.0)), math.radians(SECTOR_DEG))
+    phi = np.minimum(np.arccos(np.clip(d @ u, -1.0, 1.0)), rad_from_deg(SECTOR_DEG))
     radial = np.cos(phi)[:, None] * u + np.sin(phi)[:, None] * e
     return c + radius * radial, -radial
 

@@ -5,8 +5,8 @@ Shared by the two-pad pinch (:mod:`mjhand.grasp.pinch`) and the tripod
 An object of a given radius rests on it with its centre (for a pen, its axis) one radius out
 along the pad's outward normal (:func:`pad_centres`). The solvers take these points over a
 :data:`STEP_DEG` grid of the chain's DoFs, by vectorised forward kinematics
-(:mod:`mjhand.model.kinematics`). :class:`Pinch` is the answer; :class:`PinchError` says
-there is none.
+(:mod:`mjhand.model.kinematics`). :class:`Pinch` is the answer;
+:class:`~mjhand.grasp.errors.PinchError` says there is none.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mjhand.errors import MjhandError
+from mjhand.grasp.errors import PinchError
 from mjhand.model.geometry import Chain, HandGeometry
 from mjhand.model.kinematics import chain_grid, expand_actuated, link_frames, times
 from mjhand.names import ACTUATOR_NAMES
@@ -72,10 +72,6 @@ class Pinch:
         return out
 
 
-class PinchError(MjhandError):
-    """No pose of the hand makes the pinch."""
-
-
 def pinch_actuators(geometry: HandGeometry, pads: tuple[str, ...]) -> tuple[str, ...]:
     """The actuators that move the chains of ``pads``, in actuator order."""
     chains = {chain_of(geometry, pad).name for pad in pads}
@@ -112,7 +108,7 @@ def pad_grids(geometry: HandGeometry, chains: list[Chain], pads, radius: float):
 
 def angles(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Angles between unit vectors, row by row [deg]."""
-    return np.degrees(np.arccos(np.clip(np.einsum("ij,ij->i", a, b), -1.0, 1.0)))
+    return deg_from_rad(np.arccos(np.clip(np.einsum("ij,ij->i", a, b), -1.0, 1.0)))
 
 
 def chain_of(geometry: HandGeometry, pad: str) -> Chain:

@@ -31,7 +31,7 @@ goes on past the close pose, along the way from the preshape, by the error at wh
 thumb's position actuators reach their force limit (:func:`press_angle`): the object stops
 the thumb and it presses with its full force, whatever the hand's size. A pose the thumb
 cannot take (the close within :data:`REACH_TOL`) is a grasp the hand cannot make:
-:class:`~mjhand.grasp.pads.PinchError`, a failed grasp with its reason
+:class:`~mjhand.grasp.errors.PinchError`, a failed grasp with its reason
 (:func:`mjhand.grasp.check.check_grasp`).
 """
 
@@ -43,14 +43,14 @@ from dataclasses import dataclass, replace
 import mujoco
 import numpy as np
 
+from mjhand.grasp.errors import PinchError
 from mjhand.grasp.goals import cylinder_goal, narrowed, plane_goal, sphere_goal
 from mjhand.grasp.objects import object_xml
-from mjhand.grasp.pads import PinchError
 from mjhand.grasp.scenario import GRASPS, Scenario, load_scenario, scenario_names
 from mjhand.metrics.ik import joint_couplings
 from mjhand.model import HandModel
 from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, FINGER_JOINTS, FINGERS, PULP
-from mjhand.units import mm_from_m
+from mjhand.units import mm_from_m, rad_from_deg
 
 GAP = 0.002
 """Between the object and the palm (a wrap) or the straight fingers (a flat hold) [m]."""
@@ -186,7 +186,7 @@ class _Thumb:
 
     def grid(self, step_deg: float, around: np.ndarray | None = None) -> np.ndarray:
         ranges = self.model.jnt_range[self.joints]
-        step = math.radians(step_deg)
+        step = rad_from_deg(step_deg)
         axes = []
         for i, (lo, hi) in enumerate(ranges):
             if around is None:
@@ -201,7 +201,7 @@ def _solve(thumb: _Thumb, goal, weight=None, accept=None, cone_deg=PAD_CONE_DEG)
     """The grid pose whose pulp is nearest its goal with the pulp facing the object within
     ``cone_deg`` (plus ``weight(angles)``), refined once on the fine grid; (angles, distance
     to goal [m])."""
-    cone = math.cos(math.radians(cone_deg))
+    cone = math.cos(rad_from_deg(cone_deg))
     best = None
     for step, around in ((GRID_DEG, None), (FINE_DEG, "best")):
         grid = thumb.grid(step, None if around is None else best)
@@ -227,7 +227,7 @@ def _solve(thumb: _Thumb, goal, weight=None, accept=None, cone_deg=PAD_CONE_DEG)
 def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> Plan:
     """The power grasp ``scenario`` (its ``[power]``) made concrete on the hand ``model`` at
     its ``home`` qpos, from its geometry; see the module docstring. Raises
-    :class:`~mjhand.grasp.pads.PinchError` when the hand cannot make it."""
+    :class:`~mjhand.grasp.errors.PinchError` when the hand cannot make it."""
     s = scenario
     if s.power not in GRASPS:
         raise PinchError(
@@ -395,7 +395,7 @@ def _backed_off(thumb: _Thumb, close: np.ndarray, clear: _Clearance) -> np.ndarr
     """The first pose clear of the object and the hand on the way from ``close`` to the open
     thumb (its joints at their lower limits), in :data:`FINE_DEG` steps; ``None`` if none."""
     open_thumb = thumb.model.jnt_range[thumb.joints][:, 0]
-    steps = max(1, math.ceil(np.abs(open_thumb - close).max() / math.radians(FINE_DEG)))
+    steps = max(1, math.ceil(np.abs(open_thumb - close).max() / rad_from_deg(FINE_DEG)))
     for f in np.linspace(0.0, 1.0, steps + 1)[1:]:
         q = close + f * (open_thumb - close)
         if clear.ok(thumb.pose(q)):

@@ -40,6 +40,7 @@ from mjhand.grasp.scene import Scene
 from mjhand.grasp.timeline import phases, wrist_target
 from mjhand.model.stability import unstable_reason
 from mjhand.names import ACTUATOR_NAMES
+from mjhand.units import deg_from_rad, mm_from_m
 
 LIFT_OFF = 0.005
 """The object has left its table once it has risen this much [m]; from then on it must not
@@ -83,7 +84,7 @@ def _pose_in_palm(data: mujoco.MjData, scene: Scene) -> tuple[np.ndarray, np.nda
 
 
 def _angle_deg(R: np.ndarray) -> float:
-    return math.degrees(math.acos(min(1.0, max(-1.0, (np.trace(R) - 1.0) / 2.0))))
+    return deg_from_rad(math.acos(min(1.0, max(-1.0, (np.trace(R) - 1.0) / 2.0))))
 
 
 def _warnings(data: mujoco.MjData) -> dict[str, int]:
@@ -189,7 +190,7 @@ def simulate(
             if lifted_off and touching:
                 failure = f"the object touched the support or the floor at t = {t:.2f} s ({phase})"
             elif slip >= MAX_SLIP:
-                mm, limit = slip * 1000, MAX_SLIP * 1000
+                mm, limit = mm_from_m(slip), mm_from_m(MAX_SLIP)
                 failure = f"slip {mm:.1f} mm >= {limit:g} mm at t = {t:.2f} s ({phase})"
             elif angle >= MAX_SLIP_DEG:
                 failure = f"slip {angle:.1f} deg >= {MAX_SLIP_DEG:g} deg at t = {t:.2f} s ({phase})"
@@ -235,18 +236,18 @@ def simulate(
         object=s.name,
         passed=failure is None,
         held=held,
-        max_slip_mm=max_slip * 1000.0,
+        max_slip_mm=mm_from_m(max_slip),
         max_slip_deg=max_deg,
-        final_slip_mm=slip * 1000.0,
+        final_slip_mm=mm_from_m(slip),
         contacts=sum(contacts.values()),
         per_chain_contacts=contacts,
         quality=grasp_quality,
         normal_force_n=sum(per_chain.values()),
-        per_finger_force_n=per_chain,
+        per_chain_force_n=per_chain,
         warnings=_warnings(data),
         failure=failure,
         force_scale=force_scale,
         duration_s=data.time,
         thumb_contacts=thumb,
-        peak_force_nm=peak,
+        peak_torque_nm=peak,
     )

@@ -24,10 +24,10 @@ _ROW_FIELDS = {
 }
 """A grasp's row of the table: context name -> dotted path within the grasp."""
 
-FORCES = "per_finger_force_n"
+FORCES = "per_chain_force_n"
 """The grasp's entry of the normal force [N] per chain (the chains' table)."""
 
-CONTACTS = "contacts_per_chain"
+CONTACTS = "per_chain_contacts"
 """The grasp's entry of the contacts per chain (the chains' table)."""
 
 
