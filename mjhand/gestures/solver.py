@@ -156,18 +156,13 @@ class GestureSolver:
         """A thumb given by its meaning alone: the pose nearest the extended thumb (every
         joint at its lower limit) that means it and is clear by :data:`THUMB_CLEARANCE_MM`.
 
-        The curled fingers may make room for it: the ``flexed`` fingers curl
-        :data:`RELAX_STEP_DEG` less at a time, up to :data:`MAX_RELAX_DEG`, as long as they
-        still read curled (every candidate passes the gesture's checks). Of these, the thumb
-        nearest the extended one wins, the fingers curled most among equals: on the child
-        hand the curled index's tip meets the extended thumb's metacarpal, and a thumbs-up
-        whose thumb hooks over the fist to stay clear of it reads worse than one with the
-        fingers curled 10 deg less. Without any, the extended thumb, whose check says why.
+        Where the curled fingers leave the thumb no such pose (on the child hand the curled
+        index's tip meets the extended thumb's metacarpal), the ``flexed`` fingers curl
+        :data:`RELAX_STEP_DEG` less at a time, as long as they still read curled (the meaning
+        check fails them past that). Without any, the extended thumb, whose check says why.
         """
         step = rad_from_deg(RELAX_STEP_DEG)
-        adr = [self._qadr(f"thumb_{dof}") for dof in THUMB_DOFS]
-        extended = best = None
-        nearest = np.inf
+        extended = None
         for k in range(round(MAX_RELAX_DEG / RELAX_STEP_DEG) + 1):
             q = self._fingers(gesture, relax=k * step)
             for dof in THUMB_DOFS:
@@ -175,14 +170,9 @@ class GestureSolver:
             q = self.ik.couple(q)
             extended = q if extended is None else extended
             found = self._nearest_clear_thumb(gesture, q)
-            if found is None:
-                continue
-            distance = float(np.linalg.norm(found[adr] - q[adr]))
-            if distance < nearest - 1e-9:
-                best, nearest = found, distance
-            if nearest < 1e-9:  # the extended thumb itself: nothing nearer
-                break
-        return extended if best is None else best
+            if found is not None:
+                return found
+        return extended
 
     def _nearest_clear_thumb(self, gesture: Gesture, q: np.ndarray) -> np.ndarray | None:
         """The thumb configuration nearest to ``q``'s (in joint space, on a grid of

@@ -155,9 +155,8 @@ def write_front(result, path: str | Path) -> Path:
         ax.plot(*xy(others), ".", color="#bbbbbb", ms=4, label="dominated")
     front = list(result.front)
     if front:
-        # The colour scale spans every candidate's TOI: the front's own spread may be tiny.
-        every = [result.scores[k]["toi"] for k in started]
-        lo, hi = min(every), max(every)
+        toi = [result.scores[k]["toi"] for k in front]
+        lo, hi = min(toi), max(toi)
         points = None
         for marker, pinch, label in (("o", 0, None), ("D", 1, "lateral pinch held")):
             ks = [k for k in front if result.scores[k]["pinch"] == pinch]
@@ -174,9 +173,7 @@ def write_front(result, path: str | Path) -> Path:
                     lw=0.5,
                     label=label,
                 )
-        fig.colorbar(
-            points, ax=ax, label="TOI (front; the scale spans every candidate)", format="%.3f"
-        )
+        fig.colorbar(points, ax=ax, label="TOI (front)")
         for k, x, y in zip(front, *xy(front), strict=True):
             ax.annotate(
                 f"{result.scores[k]['gestures']}g",

@@ -33,13 +33,14 @@
     <material name="palm" class="/" specular="0.3" shininess="0.4" rgba="0.85 0.86 0.88 1"/>
     <material name="joint" class="/" specular="0.3" shininess="0.4" rgba="0.25 0.27 0.3 1"/>
     <material name="pad" class="/" specular="0.3" shininess="0.4" rgba="0.12 0.12 0.13 1"/>
-    <mesh name="palm_index" class="/" vertex="0.03588407218 0.00905 -0.0104 0.0518 0.00905 -0.0104 0.0518 0.02496592782 -0.0104 0.03588407218 0.00905 0.01 0.0518 0.00905 0.01 0.0518 0.02496592782 0.01"/>
-    <mesh name="palm_index_thenar" class="/" vertex="0 0.00905 -0.0104 0.03190196685 0.00905 -0.0104 0.01535196685 0.0256 -0.0104 0 0.0256 -0.0104 0 0.00905 0.01 0.03190196685 0.00905 0.01 0.01535196685 0.0256 0.01 0 0.0256 0.01"/>
-    <mesh name="palm_index_web0" class="/" vertex="0.03248502884 0.00905 -0.004026349051 0.03588407218 0.00905 -0.004026349051 0.0518 0.02496592782 -0.004026349051 0.0518 0.0256 -0.004026349051 0.04903502884 0.0256 -0.004026349051 0.03248502884 0.00905 0.01 0.03588407218 0.00905 0.01 0.0518 0.02496592782 0.01 0.0518 0.0256 0.01 0.04903502884 0.0256 0.01"/>
-    <mesh name="palm_index_web1" class="/" vertex="0.03190196685 0.00905 -0.004026349051 0.03248502884 0.00905 -0.004026349051 0.03377888886 0.01034386002 -0.004026349051 0.01852274888 0.0256 -0.004026349051 0.01535196685 0.0256 -0.004026349051 0.03190196685 0.00905 0.01 0.03248502884 0.00905 0.01 0.03377888886 0.01034386002 0.01 0.01852274888 0.0256 0.01 0.01535196685 0.0256 0.01"/>
-    <mesh name="palm_middle" class="/" vertex="0.01823407218 -0.0086 -0.0104 0.053 -0.0086 -0.0104 0.053 0.00905 -0.0104 0.03588407218 0.00905 -0.0104 0.01823407218 -0.0086 0.01 0.053 -0.0086 0.01 0.053 0.00905 0.01 0.03588407218 0.00905 0.01"/>
-    <mesh name="palm_middle_thenar" class="/" vertex="0 -0.0086 -0.0104 0.01823407218 -0.0086 -0.0104 0.03389301951 0.007058947334 -0.0104 0.03190196685 0.00905 -0.0104 0 0.00905 -0.0104 0 -0.0086 0.01 0.01823407218 -0.0086 0.01 0.03389301951 0.007058947334 0.01 0.03190196685 0.00905 0.01 0 0.00905 0.01"/>
-    <mesh name="palm_middle_web0" class="/" vertex="0.03389301951 0.007058947334 -0.004026349051 0.03588407218 0.00905 -0.004026349051 0.03248502884 0.00905 -0.004026349051 0.03219349785 0.008758469004 -0.004026349051 0.03389301951 0.007058947334 0.01 0.03588407218 0.00905 0.01 0.03248502884 0.00905 0.01 0.03219349785 0.008758469004 0.01"/>
+    <mesh name="palm_index" class="/" vertex="0.04636061377 0.00905 -0.0104 0.0518 0.00905 -0.0104 0.0518 0.01448938623 -0.0104 0.04636061377 0.00905 0.01 0.0518 0.00905 0.01 0.0518 0.01448938623 0.01"/>
+    <mesh name="palm_index_thenar" class="/" vertex="0 0.00905 -0.0104 0.02732087461 0.00905 -0.0104 0.01077087461 0.0256 -0.0104 0 0.0256 -0.0104 0 0.00905 0.01 0.02732087461 0.00905 0.01 0.01077087461 0.0256 0.01 0 0.0256 0.01"/>
+    <mesh name="palm_index_web0" class="/" vertex="0.03248502884 0.00905 -0.002316213704 0.04636061377 0.00905 -0.002316213704 0.0518 0.01448938623 -0.002316213704 0.0518 0.0256 -0.002316213704 0.04903502884 0.0256 -0.002316213704 0.03248502884 0.00905 0.01 0.04636061377 0.00905 0.01 0.0518 0.01448938623 0.01 0.0518 0.0256 0.01 0.04903502884 0.0256 0.01"/>
+    <mesh name="palm_index_web1" class="/" vertex="0.02732087461 0.00905 -0.002316213704 0.03248502884 0.00905 -0.002316213704 0.03377888886 0.01034386002 -0.002316213704 0.01852274888 0.0256 -0.002316213704 0.01077087461 0.0256 -0.002316213704 0.02732087461 0.00905 0.01 0.03248502884 0.00905 0.01 0.03377888886 0.01034386002 0.01 0.01852274888 0.0256 0.01 0.01077087461 0.0256 0.01"/>
+    <mesh name="palm_middle" class="/" vertex="0.02871061377 -0.0086 -0.0104 0.053 -0.0086 -0.0104 0.053 0.00905 -0.0104 0.04636061377 0.00905 -0.0104 0.02871061377 -0.0086 0.01 0.053 -0.0086 0.01 0.053 0.00905 0.01 0.04636061377 0.00905 0.01"/>
+    <mesh name="palm_middle_thenar" class="/" vertex="0 -0.0086 -0.0104 0.02871061377 -0.0086 -0.0104 0.03684074419 -0.000469869583 -0.0104 0.02732087461 0.00905 -0.0104 0 0.00905 -0.0104 0 -0.0086 0.01 0.02871061377 -0.0086 0.01 0.03684074419 -0.000469869583 0.01 0.02732087461 0.00905 0.01 0 0.00905 0.01"/>
+    <mesh name="palm_middle_web0" class="/" vertex="0.03684074419 -0.000469869583 -0.002316213704 0.04636061377 0.00905 -0.002316213704 0.03248502884 0.00905 -0.002316213704 0.02990295173 0.006467922882 -0.002316213704 0.03684074419 -0.000469869583 0.01 0.04636061377 0.00905 0.01 0.03248502884 0.00905 0.01 0.02990295173 0.006467922882 0.01"/>
+    <mesh name="palm_middle_web1" class="/" vertex="0.03248502884 0.00905 -0.002316213704 0.02732087461 0.00905 -0.002316213704 0.02990295173 0.006467922882 -0.002316213704 0.03248502884 0.00905 0.01 0.02732087461 0.00905 0.01 0.02990295173 0.006467922882 0.01"/>
   </asset>
   <worldbody>
     <body name="palm" childclass="child_hand" pos="0 0 0.1" xyaxes="0 0 1 1 0 0">
@@ -57,6 +58,8 @@
       <geom name="palm_middle_thenar_visual" class="visual" type="mesh" material="palm" mesh="palm_middle_thenar"/>
       <geom name="palm_middle_web0_collision" class="palm_collision" type="mesh" mesh="palm_middle_web0"/>
       <geom name="palm_middle_web0_visual" class="visual" type="mesh" material="palm" mesh="palm_middle_web0"/>
+      <geom name="palm_middle_web1_collision" class="palm_collision" type="mesh" mesh="palm_middle_web1"/>
+      <geom name="palm_middle_web1_visual" class="visual" type="mesh" material="palm" mesh="palm_middle_web1"/>
       <geom name="palm_ring_collision" class="palm_collision" type="box" size="0.0243 0.007775 0.0102" pos="0.0243 -0.016375 -0.0002"/>
       <geom name="palm_ring_visual" class="visual" type="box" size="0.0243 0.007775 0.0102" material="palm" pos="0.0243 -0.016375 -0.0002"/>
       <geom name="palm_little_collision" class="palm_collision" type="box" size="0.0198 0.006725 0.0102" pos="0.0198 -0.030875 -0.0002"/>
@@ -67,12 +70,12 @@
       <geom name="electronics" class="lumped_mass" size="0.01584 0.02 0.001" mass="0.025" pos="0.0198 -0.006 0.008"/>
       <site name="palm_center" pos="0.0265 -0.006 -0.0104"/>
       <site name="palm_crease_target" pos="0.0331 -0.02415 -0.0104"/>
-      <camera name="front" fovy="45" pos="0.06375 0.004720232727 -0.2122547394" xyaxes="0 1 0 1 0 0"/>
-      <camera name="palm" fovy="45" pos="0.001371129511 0.03307426477 -0.1363741415" xyaxes="0 0.9701425001 0.242535625 0.8822631571 0.1141752321 -0.4567009284"/>
-      <camera name="side" fovy="45" pos="0.06375 0.1937807806 -0.03241104071" xyaxes="0 0.04993761694 0.9987523389 1 0 0"/>
-      <camera name="back" fovy="45" pos="0.06375 0.004720232727 0.1663387127" xyaxes="0 -1 0 1 0 0"/>
-      <camera name="perspective" fovy="45" pos="0.01658928765 0.1619226072 -0.117279438" xyaxes="0 0.5144957554 0.8574929257 0.9684683962 0.2136327345 -0.1281796407"/>
-      <camera name="radial_up" fovy="45" pos="0.06375 0.004720232727 -0.2122547394" xyaxes="-1 0 0 0 1 0"/>
+      <camera name="front" fovy="45" pos="0.06375 0.006842216549 -0.205136158" xyaxes="0 1 0 1 0 0"/>
+      <camera name="palm" fovy="45" pos="0.001371129511 0.03519624859 -0.1292555601" xyaxes="0 0.9701425001 0.242535625 0.8822631571 0.1141752321 -0.4567009284"/>
+      <camera name="side" fovy="45" pos="0.06375 0.1959027644 -0.02529245936" xyaxes="0 0.04993761694 0.9987523389 1 0 0"/>
+      <camera name="back" fovy="45" pos="0.06375 0.006842216549 0.1734572941" xyaxes="0 -1 0 1 0 0"/>
+      <camera name="perspective" fovy="45" pos="0.01658928765 0.1640445911 -0.1101608567" xyaxes="0 0.5144957554 0.8574929257 0.9684683962 0.2136327345 -0.1281796407"/>
+      <camera name="radial_up" fovy="45" pos="0.06375 0.006842216549 -0.205136158" xyaxes="-1 0 0 0 1 0"/>
       <body name="index_proximal" pos="0.0593 0.0181 -0.0018" xyaxes="0.9924822049 0.1223890226 0 -0.1223890226 0.9924822049 0">
         <joint name="index_mcp" class="range_0_90" axis="0 1 0"/>
         <geom name="index_proximal_collision" class="collision" size="0.0075" fromto="0 0 0 0.0264 0 0"/>
@@ -168,23 +171,23 @@
         </body>
       </body>
       <body name="thumb_metacarpal" pos="0.012 0.002 -0.005" xyaxes="0.7071067812 0.7071067812 0 -0.7071067812 0.7071067812 0">
-        <joint name="thumb_cmc_abd" class="range_0_90" axis="0.01349968776 -0.007999814966 -0.9998768731"/>
-        <joint name="thumb_cmc_flex" class="range_0_90" axis="0.01710008054 0.9789046107 -0.203600959"/>
+        <joint name="thumb_cmc_abd" class="range_0_90" axis="0.2379023433 -0.4775047034 -0.8458083313"/>
+        <joint name="thumb_cmc_flex" class="range_0_90" axis="-0.1262014488 0.8482097375 -0.5144059054"/>
         <geom name="thumb_metacarpal_collision" class="collision" size="0.0125" fromto="0 0 0 0.0308 0 0"/>
         <geom name="thumb_metacarpal_visual" class="visual" type="capsule" size="0.01225" material="shell" fromto="0 0 0 0.0308 0 0"/>
-        <geom name="thumb_metacarpal_axle_visual" class="visual" type="cylinder" size="0.005625" material="joint" fromto="-0.000218026027 -0.01248103379 0.002595912227 0.000218026027 0.01248103379 -0.002595912227"/>
+        <geom name="thumb_metacarpal_axle_visual" class="visual" type="cylinder" size="0.005625" material="joint" fromto="0.001609068472 -0.01081467415 0.006558675294 -0.001609068472 0.01081467415 -0.006558675294"/>
         <body name="thumb_proximal" pos="0.0308 0 0">
-          <joint name="thumb_mcp" class="range_0_90" axis="0.2928841759 -0.8573536784 0.423277131"/>
+          <joint name="thumb_mcp" class="range_0_90" axis="0.3103179695 -0.8471490556 0.4313249766"/>
           <geom name="thumb_proximal_collision" class="collision" size="0.008" fromto="0 0 0 0.0226 0 0"/>
           <geom name="thumb_proximal_visual" class="visual" type="capsule" size="0.00784" material="shell" fromto="0 0 0 0.0226 0 0"/>
-          <geom name="thumb_proximal_axle_visual" class="visual" type="cylinder" size="0.0036" material="joint" fromto="-0.002389934875 0.006996006016 -0.003453941389 0.002389934875 -0.006996006016 0.003453941389"/>
+          <geom name="thumb_proximal_axle_visual" class="visual" type="cylinder" size="0.0036" material="joint" fromto="-0.002532194631 0.006912736294 -0.003519611809 0.002532194631 -0.006912736294 0.003519611809"/>
           <body name="thumb_distal" pos="0.0226 0 0">
-            <joint name="thumb_ip" class="range_0_90" axis="0.2928841759 -0.8573536784 0.423277131"/>
+            <joint name="thumb_ip" class="range_0_90" axis="0.3103179695 -0.8471490556 0.4313249766"/>
             <geom name="thumb_distal_collision" class="collision" size="0.008" fromto="0 0 0 0.0127 0 0"/>
             <geom name="thumb_distal_visual" class="visual" type="capsule" size="0.00784" material="shell" fromto="0 0 0 0.0127 0 0"/>
-            <geom name="thumb_distal_axle_visual" class="visual" type="cylinder" size="0.0036" material="joint" fromto="-0.002389934875 0.006996006016 -0.003453941389 0.002389934875 -0.006996006016 0.003453941389"/>
-            <geom name="thumb_distal_pad_visual" class="visual" type="ellipsoid" size="0.006 0.006 0.00576" material="pad" pos="0.01536745215 0.0003768587124 0.0007633325302" zaxis="0.9526614813 0.1345923973 0.2726187608"/>
-            <site name="thumb_pulp" pos="0.02032129185 0.001076739178 0.002180950086"/>
+            <geom name="thumb_distal_axle_visual" class="visual" type="cylinder" size="0.0036" material="joint" fromto="-0.002532194631 0.006912736294 -0.003519611809 0.002532194631 -0.006912736294 0.003519611809"/>
+            <geom name="thumb_distal_pad_visual" class="visual" type="ellipsoid" size="0.006 0.006 0.00576" material="pad" pos="0.01533113934 0.0004345117445 0.0008534080658" zaxis="0.9396926208 0.1551827659 0.3047885949"/>
+            <site name="thumb_pulp" pos="0.02021754097 0.001241462127 0.00243830876"/>
             <site name="thumb_tip" pos="0.0207 0 0"/>
           </body>
         </body>
@@ -225,7 +228,7 @@
     <position name="thumb_curl" class="range_0_90" forcerange="-0.5 0.5" joint="thumb_mcp"/>
   </actuator>
   <keyframe>
-    <key name="home" qpos="0 0 0 0 0 0 0 0 0 0 0 0 0 1.396263402 0.872664626 0.872664626" ctrl="0 0 0 0 0 1.396263402 0.872664626"/>
+    <key name="home" qpos="0 0 0 0 0 0 0 0 0 0 0 0 1.221730476 1.570796327 0.5235987756 0.5235987756" ctrl="0 0 0 0 1.221730476 1.570796327 0.5235987756"/>
   </keyframe>
 </mujoco>
 

@@ -133,19 +133,19 @@ BAD_SPECS = {
         "joints.armature_kg_m2 = 0.0: out of range; accepted: > 0",
     ),
     "flexion axis along the thumb": (
-        ("cmc_flex = [0.0171, 0.9789, -0.2036]", "cmc_flex = [1.0, 0.0, 0.0]"),
+        ("cmc_flex = [-0.1262, 0.8482, -0.5144]", "cmc_flex = [1.0, 0.0, 0.0]"),
         "thumb.axis.cmc_flex = [1.0, 0.0, 0.0]: (nearly) parallel",
     ),
     "pulp past the tip": (
-        ("pulp_deg = 72.3", "pulp_deg = 95.0"),
+        ("pulp_deg = 70.0", "pulp_deg = 95.0"),
         "thumb.pulp_deg = 95.0: out of range; accepted: >= 0 and <= 90 deg",
     ),
     "unknown CMC order": (
-        ("pulp_deg = 72.3", 'pulp_deg = 72.3\ncmc_order = "flex_first"'),
+        ("pulp_deg = 70.0", 'pulp_deg = 70.0\ncmc_order = "flex_first"'),
         "thumb.cmc_order = 'flex_first': accepted: abd_flex, flex_abd",
     ),
     "missing pulp": (
-        ("pulp_deg = 72.3", ""),
+        ("pulp_deg = 70.0", ""),
         "thumb.pulp_deg: missing",
     ),
     "distal shorter than its radius": (
