@@ -113,8 +113,9 @@ def test_the_layout_rules_hold():
 
 
 def test_every_error_class_is_in_the_errors_module():
-    """Every :class:`mjhand.errors.MjhandError` subclass is defined in mjhand/errors.py, so
-    that the errors a user can meet are read in one place (docs/errors.md lists them).
+    """Every :class:`mjhand.errors.MjhandError` subclass is defined in mjhand/errors.py, or in
+    its package's own ``errors.py`` (the grasp package's), so that the errors a user can meet
+    are read in one place a package (docs/errors.md lists them).
 
     Mutation checked: ``class BusyError(MjhandError)`` put back in mjhand/lock.py fails here."""
     import ast
@@ -124,8 +125,7 @@ def test_every_error_class_is_in_the_errors_module():
         for node in ast.walk(ast.parse((REPO / "mjhand" / "errors.py").read_text()))
         if isinstance(node, ast.ClassDef)
     }
-    # The grasp package's own: gathered on its own branch.
-    elsewhere_allowed = {"mjhand/grasp/pads.py: PinchError", "mjhand/grasp/scenario.py: GraspError"}
+    elsewhere_allowed = {"mjhand/grasp/errors.py: PinchError", "mjhand/grasp/errors.py: GraspError"}
     elsewhere = []
     for rel, _, tree in _modules():
         if rel.as_posix() == "mjhand/errors.py":
