@@ -94,7 +94,36 @@ def xml_text(root: mjcf.RootElement) -> str:
 
 
 def model_root(geometry: HandGeometry) -> mjcf.RootElement:
-    spec = geometry.spec
+    """The MJCF of ``geometry`` without its home keyframe: options, default classes,
+    materials, the palm and its chains, their couplings and actuators."""
+    root = _options_root(geometry.spec)
+    range_classes = _add_defaults(root, geometry)
+    for name, rgba in _MATERIALS.items():
+        root.asset.add("material", name=name, rgba=list(rgba), specular=0.3, shininess=0.4)
+    palm = _add_palm(root, geometry)
+    for chain in geometry.chains:
+        _add_chain(palm, chain, range_classes)
+        # Each chain's first link turns about a hinge at the palm's edge and overlaps it
+        # there. MuJoCo does not filter that parent-child pair while the palm is welded to the
+        # world, so it is excluded explicitly; no other pair is.
+        root.contact.add(
+            "exclude", name=f"palm_{chain.links[0].body}", body1="palm", body2=chain.links[0].body
+        )
+    _add_couplings(root, geometry)
+    joint_classes = {j.name: range_classes[j.range] for j in geometry.joints}
+    for actuator in geometry.actuators:
+        root.actuator.add(
+            "position",
+            name=actuator.name,
+            dclass=joint_classes[actuator.joint],
+            joint=actuator.joint,
+            forcerange=[-actuator.force_limit, actuator.force_limit],
+        )
+    return root
+
+
+def _options_root(spec: HandSpec) -> mjcf.RootElement:
+    """An empty model named after ``spec``: radians, autolimits and the solver options."""
     root = mjcf.RootElement(model=spec.name)
     root.compiler.angle = "radian"
     root.compiler.autolimits = True
@@ -102,7 +131,13 @@ def model_root(geometry: HandGeometry) -> mjcf.RootElement:
     root.option.integrator = "implicitfast"
     root.option.cone = "elliptic"
     root.option.impratio = 10
+    return root
 
+
+def _add_defaults(root: mjcf.RootElement, geometry: HandGeometry) -> dict[tuple[float, float], str]:
+    """The default classes: the hand's, visual, collision, palm_collision, lumped_mass, and
+    one per joint range; returns joint range -> its class."""
+    spec = geometry.spec
     top = root.default.add("default", dclass=spec.name)
     top.joint.type = "hinge"
     top.joint.armature = spec.joints.armature_kg_m2
@@ -143,10 +178,12 @@ def model_root(geometry: HandGeometry) -> mjcf.RootElement:
             cls.joint.range = list(joint.range)
             cls.position.ctrlrange = list(joint.range)
             range_classes[joint.range] = name
+    return range_classes
 
-    for name, rgba in _MATERIALS.items():
-        root.asset.add("material", name=name, rgba=list(rgba), specular=0.3, shininess=0.4)
 
+def _add_palm(root: mjcf.RootElement, geometry: HandGeometry) -> mjcf.Element:
+    """The palm body: its pieces, the wrist, lumped masses, sites and cameras."""
+    spec = geometry.spec
     palm = root.worldbody.add(
         "body",
         name="palm",
@@ -182,16 +219,12 @@ def model_root(geometry: HandGeometry) -> mjcf.RootElement:
         palm.add("site", name=site.name, pos=_clean(site.pos))
     for camera in _cameras(geometry):
         palm.add("camera", **camera)
+    return palm
 
-    for chain in geometry.chains:
-        _add_chain(palm, chain, range_classes)
-        # Each chain's first link turns about a hinge at the palm's edge and overlaps it
-        # there. MuJoCo does not filter that parent-child pair while the palm is welded to the
-        # world, so it is excluded explicitly; no other pair is.
-        root.contact.add(
-            "exclude", name=f"palm_{chain.links[0].body}", body1="palm", body2=chain.links[0].body
-        )
 
+def _add_couplings(root: mjcf.RootElement, geometry: HandGeometry) -> None:
+    """Each coupling: a joint equality, or a fixed tendon held at zero length."""
+    spec = geometry.spec
     for coupling in geometry.couplings:
         if coupling.kind == "joint":
             root.equality.add(
@@ -216,17 +249,6 @@ def model_root(geometry: HandGeometry) -> mjcf.RootElement:
                 tendon1=tendon,
                 polycoef=[0.0, 0.0, 0.0, 0.0, 0.0],
             )
-
-    joint_classes = {j.name: range_classes[j.range] for j in geometry.joints}
-    for actuator in geometry.actuators:
-        root.actuator.add(
-            "position",
-            name=actuator.name,
-            dclass=joint_classes[actuator.joint],
-            joint=actuator.joint,
-            forcerange=[-actuator.force_limit, actuator.force_limit],
-        )
-    return root
 
 
 def _add_palm_piece(root: mjcf.RootElement, palm: mjcf.Element, piece: PalmPiece) -> None:
