@@ -296,48 +296,91 @@ def model_opposability(
     DoFs, else :data:`COARSE_THUMB_SAMPLES` / :data:`COARSE_FINGER_SAMPLES`, unless given.
     Positions are taken in the ``palm`` body's frame, where mjhand's hands measure theirs.
     """
-    import mujoco
+    sweep = _ModelSweep(model, cell_mm)
+    thumb_cells = sweep.cells(
+        "thumb",
+        {"tip": sweep.cap("thumb", "thumb_ip")},
+        DEFAULT_THUMB_SAMPLES,
+        COARSE_THUMB_SAMPLES,
+        thumb_samples,
+    )["tip"]
+    weights = {f: {p: (weights or {}).get(f, {}).get(p, 1.0) for p in POSITIONS} for f in FINGERS}
+    volumes = {}
+    for finger in FINGERS:
+        cells = sweep.cells(
+            finger,
+            sweep.finger_points(finger),
+            DEFAULT_FINGER_SAMPLES,
+            COARSE_FINGER_SAMPLES,
+            finger_samples,
+        )
+        volumes[finger] = {p: shared_cells(thumb_cells, c) * cell_mm**3 for p, c in cells.items()}
+    return _model_result(model, volumes, weights, cell_mm, sweep.used)
 
-    from mjhand.metrics.ik import joint_couplings
-    from mjhand.metrics.seeds import body_frames, chain_path
-    from mjhand.metrics.targets import link_radius
 
-    cell = m_from_mm(cell_mm)
-    couplings = joint_couplings(model)
-    data = mujoco.MjData(model)
-    key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, "home")
-    data.qpos[:] = model.key_qpos[key] if key >= 0 else model.qpos0
-    mujoco.mj_kinematics(model, data)
-    palm = model.body("palm").id
-    palm_rot, palm_pos = data.xmat[palm].reshape(3, 3), data.xpos[palm]
+class _ModelSweep:
+    """A compiled hand at its home pose (couplings known, positions in the palm's frame),
+    marking the cells its chains' balls sweep; ``used`` records the samples per DoF."""
 
-    def site(name):
-        k = model.site(name).id
-        return int(model.site_bodyid[k]), model.site_pos[k].copy()
+    def __init__(self, model, cell_mm: float):
+        import mujoco
 
-    def anchor(joint):
-        j = model.joint(joint).id
-        return int(model.jnt_bodyid[j]), model.jnt_pos[j].copy()
+        from mjhand.metrics.ik import joint_couplings
 
-    def cap(chain, last_joint):
-        body, tip = site(f"{chain}_tip")
-        base = anchor(last_joint)[1]
-        radius = link_radius(model, body)
+        self.model = model
+        self.cell = m_from_mm(cell_mm)
+        self.couplings = joint_couplings(model)
+        self.data = data = mujoco.MjData(model)
+        key = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_KEY, "home")
+        data.qpos[:] = model.key_qpos[key] if key >= 0 else model.qpos0
+        mujoco.mj_kinematics(model, data)
+        palm = model.body("palm").id
+        self.palm_rot, self.palm_pos = data.xmat[palm].reshape(3, 3), data.xpos[palm]
+        self.used = {"thumb": 0, "finger": 0}
+
+    def site(self, name: str):
+        """A site's body and its position in that body."""
+        k = self.model.site(name).id
+        return int(self.model.site_bodyid[k]), self.model.site_pos[k].copy()
+
+    def anchor(self, joint: str):
+        """A joint's body and its anchor in that body."""
+        j = self.model.joint(joint).id
+        return int(self.model.jnt_bodyid[j]), self.model.jnt_pos[j].copy()
+
+    def cap(self, chain: str, last_joint: str):
+        """The ball at a chain's distal end cap: its body, centre and radius."""
+        from mjhand.metrics.targets import link_radius
+
+        body, tip = self.site(f"{chain}_tip")
+        base = self.anchor(last_joint)[1]
+        radius = link_radius(self.model, body)
         return body, tip - radius * (tip - base) / np.linalg.norm(tip - base), radius
 
-    radius = {
-        n: [link_radius(model, model.body(b).id) for b in bs] for n, bs in CHAIN_BODIES.items()
-    }
-    used = {"thumb": 0, "finger": 0}
+    def finger_points(self, finger: str) -> dict:
+        """A finger's balls: at its three joints and its end cap."""
+        from mjhand.metrics.targets import link_radius
 
-    def cells_of(chain: str, points: dict, default: int, coarse: int, given: int | None):
+        r = [link_radius(self.model, self.model.body(b).id) for b in CHAIN_BODIES[finger]]
+        return {
+            "mcp": (*self.anchor(f"{finger}_mcp"), r[0]),
+            "pip": (*self.anchor(f"{finger}_pip"), max(r[0], r[1])),
+            "dip": (*self.anchor(f"{finger}_dip"), max(r[1], r[2])),
+            "tip": self.cap(finger, f"{finger}_dip"),
+        }
+
+    def cells(self, chain: str, points: dict, default: int, coarse: int, given: int | None):
+        """point name -> the cells its ball sweeps over ``chain``'s joint space."""
+        from mjhand.metrics.seeds import body_frames, chain_path
+
+        model, data, cell = self.model, self.data, self.cell
         joints = [model.joint(j).id for j in CHAIN_JOINTS[chain]]
         adr = [int(model.jnt_qposadr[j]) for j in joints]
-        follows = {f: (ld, r) for f, ld, r in couplings if f in adr}
+        follows = {f: (ld, r) for f, ld, r in self.couplings if f in adr}
         leaders = [k for k, a in enumerate(adr) if a not in follows]
         mjhand_dofs = 3 if chain == "thumb" else 1
         n = given or (default if len(leaders) <= mjhand_dofs else coarse)
-        used["thumb" if chain == "thumb" else "finger"] = n
+        self.used["thumb" if chain == "thumb" else "finger"] = n
         axes = [np.linspace(*model.jnt_range[joints[k]], n) for k in leaders]
         # The links and the bodies between them, from the first joint's (a described
         # thumb's base rotation may turn a body above its first link).
@@ -347,22 +390,10 @@ def model_opposability(
             + [model.body(b).id for b in CHAIN_BODIES[chain]],
         )
         parent = int(model.body_parentid[bodies[0]])
-        rot = palm_rot.T @ data.xmat[parent].reshape(3, 3)
-        pos = (data.xpos[parent] - palm_pos) @ palm_rot
+        rot = self.palm_rot.T @ data.xmat[parent].reshape(3, 3)
+        pos = (data.xpos[parent] - self.palm_pos) @ self.palm_rot
         marked = {name: [] for name in points}
-        # In chunks of the first DoF's samples, the others' grid in each: memory stays small.
-        grid = np.zeros((1, 0))
-        if len(axes) > 1:
-            grid = np.stack(np.meshgrid(*axes[1:], indexing="ij"), -1).reshape(-1, len(axes) - 1)
-        chunks = [axes[0]] if len(axes) == 1 else [[v] for v in axes[0]]
-        for values in chunks:
-            q = np.zeros((len(values) * len(grid), len(joints)))
-            q[:, leaders[0]] = np.repeat(values, len(grid))
-            q[:, leaders[1:]] = np.tile(grid, (len(values), 1))
-            for k, a in enumerate(adr):
-                if a in follows:
-                    leader, ratio = follows[a]
-                    q[:, k] = ratio * q[:, adr.index(leader)]
+        for q in _coupled_samples(axes, leaders, adr, follows):
             frames = body_frames(model, bodies, joints, q)
             for name, (body, local, _) in points.items():
                 brot, bpos = frames[body]
@@ -373,28 +404,27 @@ def model_opposability(
             for name, (_, _, r) in points.items()
         }
 
-    tb, tlocal, tr = cap("thumb", "thumb_ip")
-    thumb_cells = cells_of(
-        "thumb",
-        {"tip": (tb, tlocal, tr)},
-        DEFAULT_THUMB_SAMPLES,
-        COARSE_THUMB_SAMPLES,
-        thumb_samples,
-    )["tip"]
-    weights = {f: {p: (weights or {}).get(f, {}).get(p, 1.0) for p in POSITIONS} for f in FINGERS}
-    volumes = {}
-    for finger in FINGERS:
-        r = radius[finger]
-        points = {
-            "mcp": (*anchor(f"{finger}_mcp"), r[0]),
-            "pip": (*anchor(f"{finger}_pip"), max(r[0], r[1])),
-            "dip": (*anchor(f"{finger}_dip"), max(r[1], r[2])),
-            "tip": cap(finger, f"{finger}_dip"),
-        }
-        cells = cells_of(
-            finger, points, DEFAULT_FINGER_SAMPLES, COARSE_FINGER_SAMPLES, finger_samples
-        )
-        volumes[finger] = {p: shared_cells(thumb_cells, c) * cell_mm**3 for p, c in cells.items()}
+
+def _coupled_samples(axes: list, leaders: list[int], adr: list[int], follows: dict):
+    """A chain's joint-space grid (one column per joint, followers from their leaders), in
+    chunks of the first DoF's samples, the others' grid in each: memory stays small."""
+    grid = np.zeros((1, 0))
+    if len(axes) > 1:
+        grid = np.stack(np.meshgrid(*axes[1:], indexing="ij"), -1).reshape(-1, len(axes) - 1)
+    chunks = [axes[0]] if len(axes) == 1 else [[v] for v in axes[0]]
+    for values in chunks:
+        q = np.zeros((len(values) * len(grid), len(adr)))
+        q[:, leaders[0]] = np.repeat(values, len(grid))
+        q[:, leaders[1:]] = np.tile(grid, (len(values), 1))
+        for k, a in enumerate(adr):
+            if a in follows:
+                leader, ratio = follows[a]
+                q[:, k] = ratio * q[:, adr.index(leader)]
+        yield q
+
+
+def _model_result(model, volumes: dict, weights: dict, cell_mm: float, used: dict):
+    """TOI and balance from the shared volumes, over the thumb length of ``model``."""
     lengths = _thumb_lengths(model)
     thumb_length = float(mm_from_m(sum(lengths)))
     weighted = sum(weights[f][p] * v for f, vs in volumes.items() for p, v in vs.items())
