@@ -44,6 +44,7 @@ import hashlib
 import time
 from collections.abc import Callable, Iterator
 from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -104,201 +105,254 @@ def run_search(
     began = time.perf_counter()
     for name in targets:
         check_name("target", name, TARGETS)
-    identity = {
-        "spec": hashlib.sha256(repr(spec).encode()).hexdigest(),
-        "space": space.as_dict(),
-        "exact": exact,
-        "tol_mm": tol_mm,
-        "eps_mm": eps_mm,
-        "seed": seed,
-        "top": top,
-        "targets": list(targets),
-        "budget": budget,
-    }
-    store = Journal(journal, identity) if journal is not None else None
-    geometry = hand_geometry(spec)
-    measure = opposability or Opposability(geometry)
-    bases = space.candidates()
-    progress = progress or Silent
-    columns = [TARGETS.index(t) for t in targets]
-    bounds = ReachScreen.of(geometry).bounds(bases, progress=progress)[:, columns]
-    rows = [
-        Row(*map(float, b), screen_mm=round(float(bound.max()), 4))
-        for b, bound in zip(bases, bounds, strict=True)
-    ]
-    threshold = space.rsd_threshold_percent
-    runner = runner or Runner(1)
-    # target -> how often it was a verified base's first unreached target, and those misses.
-    failures: dict[str, int] = {}
-    misses: dict[str, list[dict]] = {}
-    stopped = ""
-
-    # Each verification known so far: the journal's (``put`` adds to it), or this run's.
-    known: dict[int, dict] = store.results if store is not None else {}
-    counted: set[int] = set()
-
-    def verified(ks: list[int], stop: bool) -> Iterator[tuple[int, dict]]:
-        """Each candidate's verification, in order: from the journal, else computed."""
-        tasks = (
-            Done((k, known[k]))
-            if k in known
-            else VerifyTask(
-                k,
-                spec,
-                rows[k].base,
-                tol_mm,
-                eps_mm,
-                seed,
-                tuple(targets),
-                hardest_first(targets, bounds[k], failures) if stop else None,
-            )
-            for k in ks
-        )
-        for k, result in runner.imap(verify_task, tasks):
-            if k not in known:
-                if store is not None:
-                    store.put(k, result)
-                known[k] = result
-            rows[k].record(result)
-            if k in counted:
-                yield k, result
-                continue
-            counted.add(k)
-            if (miss := result.get("failed")) is not None:
-                failures[miss["target"]] = failures.get(miss["target"], 0) + 1
-                misses.setdefault(miss["target"], []).append(miss)
-            yield k, result
-
-    def opposes(ks: list[int], measured: list | None = None) -> None:
-        measured = measure.measure_many(bases[ks]) if measured is None else measured
-        for k, o in zip(ks, measured, strict=True):
-            row = rows[k]
-            row.toi, row.rsd_percent, row.volumes_mm3 = o.toi, o.rsd_percent, o.volumes_mm3
-
+    search = _Search(spec, space, exact, tol_mm, eps_mm, seed, top, targets, budget, patience)
+    store = Journal(journal, search.identity()) if journal is not None else None
+    search.prepare(opposability, progress or Silent, runner or Runner(1), store)
     try:
         if exact:
-            with progress("search (exact)", len(rows)) as bar:
-                for k, _ in verified(list(range(len(rows))), stop=False):
-                    if rows[k].passed:
-                        opposes([k])
-                        rows[k].kept = rows[k].rsd_percent < threshold
-                    bar.advance()
+            search.run_exact()
         else:
-            screened = [k for k, row in enumerate(rows) if row.screen_mm <= tol_mm]
-            for row in rows:
-                if row.screen_mm > tol_mm:
-                    row.status, row.passed = "rejected", False
-            # The budget counts Kapandji tests: a base found to have no home pose costs a
-            # fraction of one and does not spend it.
-            found, spent, done, failed_run, passes = 0, 0, 0, 0, 0
-
-            def tally(k: int, result: dict) -> None:
-                nonlocal spent, failed_run, passes, stopped
-                spent += result["checked"] > 0
-                passes += bool(rows[k].passed)
-                failed_run += result["checked"] > 0 and not rows[k].passed
-                if budget is not None and spent >= budget:
-                    stopped = f"the budget of {budget} Kapandji tests is spent"
-                elif patience is not None and passes == 0 and failed_run >= patience:
-                    stopped = (
-                        f"{failed_run} Kapandji tests in a row failed, none passed "
-                        f"(patience {patience})"
-                    )
-
-            # TOI in chunks spread over the whole space (every n-th base), in threads, one a
-            # core (numpy releases the GIL). With a patience, the best bases of each chunk
-            # measured are verified on the way: when they all fail, the search stops before
-            # it has measured the rest; once one passes, it verifies in TOI order as always.
-            probing = patience is not None
-            probed: set[int] = set()
-            n = max(1, -(-len(screened) // 1024))
-            parts = [screened[i::n] for i in range(n)]
-            with (
-                progress("opposability", len(screened)) as bar,
-                ThreadPoolExecutor(local_cores()) as threads,
-            ):
-                futures = [threads.submit(measure.measure_many, bases[ks]) for ks in parts]
-                try:
-                    for part, future in zip(parts, futures, strict=True):
-                        opposes(part, future.result())
-                        bar.advance(len(part))
-                        if not probing:
-                            continue
-                        best = sorted(
-                            # The journal's bases too (served from it): a rerun probes them.
-                            (k for k in part if rows[k].rsd_percent < threshold),
-                            key=lambda k: -rows[k].toi,
-                        )[:PROBES]
-                        for k, result in verified(best, stop=True):
-                            probed.add(k)
-                            tally(k, result)
-                            probing = probing and not rows[k].passed
-                            if stopped:
-                                break
-                        if stopped:
-                            bar.stop(f"{stopped}, while measuring")
-                            for f in futures:
-                                f.cancel()
-                            break
-                except BaseException:
-                    # Interrupted (a signal, an error): the chunks not started yet are
-                    # dropped, so leaving the pool waits for the running ones only.
-                    for f in futures:
-                        f.cancel()
-                    raise
-            measured = [k for k in screened if rows[k].toi is not None]
-            order = sorted(
-                (k for k in measured if rows[k].rsd_percent < threshold),
-                key=lambda k: -rows[k].toi,
-            )
-            if stopped:
-                # Stopped while measuring: the unmeasured bases could change the answer too.
-                done = 0
-                order = [k for k in order if k not in probed] + [
-                    k for k in screened if rows[k].toi is None
-                ]
-            else:
-                with progress("kapandji", len(order)) as bar:
-                    stream = verified(order, stop=True)
-                    for k, result in stream:
-                        bar.advance()
-                        done += 1
-                        if k not in probed:
-                            tally(k, result)
-                        if rows[k].passed:
-                            rows[k].kept = True
-                            found += 1
-                        if found >= top:
-                            stopped = ""
-                            if done < len(order):
-                                bar.stop(f"{top} bases passed: the best and the ranking are known")
-                            break
-                        if stopped:
-                            if done < len(order):
-                                bar.stop(stopped)
-                            break
-                    stream.close()
-            if done >= len(order):
-                stopped = ""
-            if found < top:
-                for k in order[done:]:
-                    rows[k].status = "unverified"
+            search.run_fast()
     finally:
         if store is not None:
             store.close()
-    return SearchResult.of(
-        spec,
-        space,
-        rows,
-        began,
-        exact=exact,
-        tol_mm=tol_mm,
-        eps_mm=eps_mm,
-        seed=seed,
-        top=top,
-        stopped=stopped,
-        failures=_failures(failures, misses),
-    )
+    return search.result(began)
+
+
+@dataclass
+class _Search:
+    """One search: its settings, its candidates' rows and what is known of them so far."""
+
+    spec: HandSpec
+    space: SearchSpace
+    exact: bool
+    tol_mm: float
+    eps_mm: float
+    seed: int
+    top: int
+    targets: tuple[str, ...]
+    budget: int | None
+    patience: int | None
+
+    def identity(self) -> dict:
+        """What a journal must have been written by to be read back."""
+        return {
+            "spec": hashlib.sha256(repr(self.spec).encode()).hexdigest(),
+            "space": self.space.as_dict(),
+            "exact": self.exact,
+            "tol_mm": self.tol_mm,
+            "eps_mm": self.eps_mm,
+            "seed": self.seed,
+            "top": self.top,
+            "targets": list(self.targets),
+            "budget": self.budget,
+        }
+
+    def prepare(
+        self,
+        opposability: Opposability | None,
+        progress: Callable[[str, int], Any],
+        runner: Runner,
+        store: Journal | None,
+    ) -> None:
+        """Screen every candidate: its row with the screen's bound, the rest still unknown."""
+        geometry = hand_geometry(self.spec)
+        self.measure = opposability or Opposability(geometry)
+        self.bases = self.space.candidates()
+        self.progress = progress
+        columns = [TARGETS.index(t) for t in self.targets]
+        self.bounds = ReachScreen.of(geometry).bounds(self.bases, progress=progress)[:, columns]
+        self.rows = [
+            Row(*map(float, b), screen_mm=round(float(bound.max()), 4))
+            for b, bound in zip(self.bases, self.bounds, strict=True)
+        ]
+        self.threshold = self.space.rsd_threshold_percent
+        self.runner = runner
+        self.store = store
+        # target -> how often it was a verified base's first unreached target, and those misses.
+        self.failures: dict[str, int] = {}
+        self.misses: dict[str, list[dict]] = {}
+        self.stopped = ""
+        # Each verification known so far: the journal's (``put`` adds to it), or this run's.
+        self.known: dict[int, dict] = store.results if store is not None else {}
+        self.counted: set[int] = set()
+        # The fast path's tallies: the budget counts Kapandji tests (a base found to have no
+        # home pose costs a fraction of one and does not spend it).
+        self.spent, self.failed_run, self.passes = 0, 0, 0
+        self.probed: set[int] = set()
+
+    def verified(self, ks: list[int], stop: bool) -> Iterator[tuple[int, dict]]:
+        """Each candidate's verification, in order: from the journal, else computed."""
+        tasks = (
+            Done((k, self.known[k]))
+            if k in self.known
+            else VerifyTask(
+                k,
+                self.spec,
+                self.rows[k].base,
+                self.tol_mm,
+                self.eps_mm,
+                self.seed,
+                tuple(self.targets),
+                hardest_first(self.targets, self.bounds[k], self.failures) if stop else None,
+            )
+            for k in ks
+        )
+        for k, result in self.runner.imap(verify_task, tasks):
+            if k not in self.known:
+                if self.store is not None:
+                    self.store.put(k, result)
+                self.known[k] = result
+            self.rows[k].record(result)
+            if k in self.counted:
+                yield k, result
+                continue
+            self.counted.add(k)
+            if (miss := result.get("failed")) is not None:
+                self.failures[miss["target"]] = self.failures.get(miss["target"], 0) + 1
+                self.misses.setdefault(miss["target"], []).append(miss)
+            yield k, result
+
+    def opposes(self, ks: list[int], measured: list | None = None) -> None:
+        """Record the TOI, sigma_r and volumes of candidates ``ks`` (measured if not given)."""
+        measured = self.measure.measure_many(self.bases[ks]) if measured is None else measured
+        for k, o in zip(ks, measured, strict=True):
+            row = self.rows[k]
+            row.toi, row.rsd_percent, row.volumes_mm3 = o.toi, o.rsd_percent, o.volumes_mm3
+
+    def run_exact(self) -> None:
+        """The reference: the whole Kapandji test on every candidate, TOI on those passing."""
+        with self.progress("search (exact)", len(self.rows)) as bar:
+            for k, _ in self.verified(list(range(len(self.rows))), stop=False):
+                if self.rows[k].passed:
+                    self.opposes([k])
+                    self.rows[k].kept = self.rows[k].rsd_percent < self.threshold
+                bar.advance()
+
+    def run_fast(self) -> None:
+        """Screen, measure TOI, verify in TOI order until ``top`` pass or a limit stops it."""
+        rows = self.rows
+        screened = [k for k, row in enumerate(rows) if row.screen_mm <= self.tol_mm]
+        for row in rows:
+            if row.screen_mm > self.tol_mm:
+                row.status, row.passed = "rejected", False
+        self.measure_and_probe(screened)
+        measured = [k for k in screened if rows[k].toi is not None]
+        order = sorted(
+            (k for k in measured if rows[k].rsd_percent < self.threshold),
+            key=lambda k: -rows[k].toi,
+        )
+        found, done = 0, 0
+        if self.stopped:
+            # Stopped while measuring: the unmeasured bases could change the answer too.
+            order = [k for k in order if k not in self.probed] + [
+                k for k in screened if rows[k].toi is None
+            ]
+        else:
+            found, done = self.verify_in_order(order)
+        if done >= len(order):
+            self.stopped = ""
+        if found < self.top:
+            for k in order[done:]:
+                rows[k].status = "unverified"
+
+    def tally(self, k: int, result: dict) -> None:
+        """Count a fast-path Kapandji test; say why the search stops if a limit is reached."""
+        self.spent += result["checked"] > 0
+        self.passes += bool(self.rows[k].passed)
+        self.failed_run += result["checked"] > 0 and not self.rows[k].passed
+        if self.budget is not None and self.spent >= self.budget:
+            self.stopped = f"the budget of {self.budget} Kapandji tests is spent"
+        elif self.patience is not None and self.passes == 0 and self.failed_run >= self.patience:
+            self.stopped = (
+                f"{self.failed_run} Kapandji tests in a row failed, none passed "
+                f"(patience {self.patience})"
+            )
+
+    def measure_and_probe(self, screened: list[int]) -> None:
+        """TOI of the screened-in bases, probing the best of each chunk under a patience."""
+        # TOI in chunks spread over the whole space (every n-th base), in threads, one a
+        # core (numpy releases the GIL). With a patience, the best bases of each chunk
+        # measured are verified on the way: when they all fail, the search stops before
+        # it has measured the rest; once one passes, it verifies in TOI order as always.
+        rows = self.rows
+        probing = self.patience is not None
+        n = max(1, -(-len(screened) // 1024))
+        parts = [screened[i::n] for i in range(n)]
+        with (
+            self.progress("opposability", len(screened)) as bar,
+            ThreadPoolExecutor(local_cores()) as threads,
+        ):
+            futures = [threads.submit(self.measure.measure_many, self.bases[ks]) for ks in parts]
+            try:
+                for part, future in zip(parts, futures, strict=True):
+                    self.opposes(part, future.result())
+                    bar.advance(len(part))
+                    if not probing:
+                        continue
+                    best = sorted(
+                        # The journal's bases too (served from it): a rerun probes them.
+                        (k for k in part if rows[k].rsd_percent < self.threshold),
+                        key=lambda k: -rows[k].toi,
+                    )[:PROBES]
+                    for k, result in self.verified(best, stop=True):
+                        self.probed.add(k)
+                        self.tally(k, result)
+                        probing = probing and not rows[k].passed
+                        if self.stopped:
+                            break
+                    if self.stopped:
+                        bar.stop(f"{self.stopped}, while measuring")
+                        for f in futures:
+                            f.cancel()
+                        break
+            except BaseException:
+                # Interrupted (a signal, an error): the chunks not started yet are
+                # dropped, so leaving the pool waits for the running ones only.
+                for f in futures:
+                    f.cancel()
+                raise
+
+    def verify_in_order(self, order: list[int]) -> tuple[int, int]:
+        """Verify ``order`` until ``top`` pass or a limit stops it: (passed, verified)."""
+        found, done = 0, 0
+        with self.progress("kapandji", len(order)) as bar:
+            stream = self.verified(order, stop=True)
+            for k, result in stream:
+                bar.advance()
+                done += 1
+                if k not in self.probed:
+                    self.tally(k, result)
+                if self.rows[k].passed:
+                    self.rows[k].kept = True
+                    found += 1
+                if found >= self.top:
+                    self.stopped = ""
+                    if done < len(order):
+                        bar.stop(f"{self.top} bases passed: the best and the ranking are known")
+                    break
+                if self.stopped:
+                    if done < len(order):
+                        bar.stop(self.stopped)
+                    break
+            stream.close()
+        return found, done
+
+    def result(self, began: float) -> SearchResult:
+        """The search's result, timed from ``began``."""
+        return SearchResult.of(
+            self.spec,
+            self.space,
+            self.rows,
+            began,
+            exact=self.exact,
+            tol_mm=self.tol_mm,
+            eps_mm=self.eps_mm,
+            seed=self.seed,
+            top=self.top,
+            stopped=self.stopped,
+            failures=_failures(self.failures, self.misses),
+        )
 
 
 PROBES = 3
