@@ -19,35 +19,51 @@ _STATUS_COLOURS = {
 
 def write_plots(result, out_dir: str | Path) -> list[Path]:
     """``toi_xy.png``, ``status.png`` and ``rsd_vs_toi.png`` of a search result."""
+    out_dir = Path(out_dir)
+    table = np.array([r.base for r in result.rows])
+    values = tuple(np.unique(table[:, k]) for k in range(4))
+    return [
+        _save(_toi_map(result, *values), out_dir / "toi_xy.png"),
+        _save(_status_map(result, *values), out_dir / "status.png"),
+        _save(_balance_plot(result), out_dir / "rsd_vs_toi.png"),
+    ]
+
+
+def _pyplot():
+    """matplotlib and its pyplot, off-screen."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    out_dir = Path(out_dir)
-    rows = result.rows
-    table = np.array([r.base for r in rows])
-    xs, ys, zs, ts = (np.unique(table[:, k]) for k in range(4))
-    best = result.best
+    return matplotlib, plt
+
+
+def _save(fig, path: Path) -> Path:
+    """Write ``fig`` to ``path`` as a PNG and close it."""
+    _, plt = _pyplot()
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
+def _index(values: np.ndarray, v: float) -> int:
+    """The index of the value of ``values`` nearest ``v``."""
+    return int(np.argmin(np.abs(values - v)))
+
+
+def _toi_map(result, xs, ys, zs, ts):
+    """1. TOI over x-y at the best base's z and theta (fails and rejected bases crossed)."""
+    _, plt = _pyplot()
+    rows, best = result.rows, result.best
     # The slice shown: the best base's z and theta, else the spec-agnostic middle of the space.
     z0 = best.z_mm if best else zs[len(zs) // 2]
     t0 = best.theta_deg if best else ts[len(ts) // 2]
-    paths = []
-
-    def save(fig, name: str) -> None:
-        with atomic_path(out_dir / name) as tmp:
-            fig.savefig(tmp, dpi=110, bbox_inches="tight")
-        plt.close(fig)
-        paths.append(out_dir / name)
-
-    def index(values, v):
-        return int(np.argmin(np.abs(values - v)))
-
-    # 1. TOI over x-y at the best z and theta.
     toi = np.full((len(ys), len(xs)), np.nan)
     for r in rows:
         if r.z_mm == z0 and r.theta_deg == t0 and r.toi is not None:
-            toi[index(ys, r.y_mm), index(xs, r.x_mm)] = r.toi
+            toi[_index(ys, r.y_mm), _index(xs, r.x_mm)] = r.toi
     fig, ax = plt.subplots(figsize=(6, 4.8))
     image = ax.imshow(toi, origin="lower", extent=_extent(xs, ys), aspect="auto", cmap="viridis")
     fig.colorbar(image, ax=ax, label="TOI")
@@ -62,10 +78,13 @@ def write_plots(result, out_dir: str | Path) -> list[Path]:
         ylabel="thumb base y [mm]",
         title=f"TOI at z = {z0:g} mm, theta = {t0:g} deg (x: fails or rejected)",
     )
-    save(fig, "toi_xy.png")
+    return fig
 
-    # 2. Status over the whole space: one x-y panel per theta, each cell the furthest any of
-    # its z values got (pass > fail > not needed > rejected).
+
+def _status_map(result, xs, ys, zs, ts):
+    """2. Status over the whole space: one x-y panel per theta, each cell the furthest any of
+    its z values got (pass > fail > not needed > rejected)."""
+    matplotlib, plt = _pyplot()
     rank = {"rejected": 0, "not_needed": 1, "unverified": 2, "fail": 3, "pass": 4}
     names = sorted(rank, key=rank.get)
     cols = min(len(ts), 4)
@@ -75,9 +94,9 @@ def write_plots(result, out_dir: str | Path) -> list[Path]:
     )
     for k, theta in enumerate(ts):
         grid = np.zeros((len(ys), len(xs)))
-        for r in rows:
+        for r in result.rows:
             if r.theta_deg == theta:
-                i, j = index(ys, r.y_mm), index(xs, r.x_mm)
+                i, j = _index(ys, r.y_mm), _index(xs, r.x_mm)
                 grid[i, j] = max(grid[i, j], rank[r.status])
         ax = axes[k // cols, k % cols]
         cmap = matplotlib.colors.ListedColormap([_STATUS_COLOURS[n] for n in names])
@@ -103,12 +122,18 @@ def write_plots(result, out_dir: str | Path) -> list[Path]:
     fig.suptitle("Kapandji status over the space (the furthest any z got)")
     fig.tight_layout(rect=(0, 0.06, 1, 1))
     fig.legend(handles=handles, loc="lower center", ncol=len(names), bbox_to_anchor=(0.5, 0.0))
-    save(fig, "status.png")
+    return fig
 
-    # 3. sigma_r against TOI, the threshold drawn.
+
+def _balance_plot(result):
+    """3. sigma_r against TOI, the threshold drawn."""
+    _, plt = _pyplot()
+    best = result.best
     fig, ax = plt.subplots(figsize=(6, 4.5))
     for status in ("not_needed", "unverified", "fail", "pass"):
-        pts = [(r.toi, r.rsd_percent) for r in rows if r.status == status and r.toi is not None]
+        pts = [
+            (r.toi, r.rsd_percent) for r in result.rows if r.status == status and r.toi is not None
+        ]
         if pts:
             p = np.array(pts)
             ax.plot(p[:, 0], p[:, 1], ".", color=_STATUS_COLOURS[status], ms=3, label=status)
@@ -118,8 +143,7 @@ def write_plots(result, out_dir: str | Path) -> list[Path]:
         ax.plot(best.toi, best.rsd_percent, "*", color="red", ms=14, label="best base")
     ax.set(xlabel="TOI", ylabel="sigma_r [%]", title="Balance against opposability")
     ax.legend(loc="upper right", fontsize=8)
-    save(fig, "rsd_vs_toi.png")
-    return paths
+    return fig
 
 
 def _extent(xs: np.ndarray, ys: np.ndarray) -> tuple[float, float, float, float]:
@@ -133,10 +157,7 @@ def write_front(result, path: str | Path) -> Path:
     16-target count against the clinical score, the TOI as colour; every candidate grey,
     the front coloured (a diamond where the lateral pinch holds, the number of gestures that
     pass beside each), the spec's own axes (candidate 0) a star."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    _, plt = _pyplot()
 
     path = Path(path)
     started = [k for k, s in enumerate(result.scores) if "note" not in s]
