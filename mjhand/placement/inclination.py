@@ -185,81 +185,120 @@ def scan_inclinations(
     """
     model = search_model(spec) if model is None else model
     scanner = _Scanner(model, spec, flexion_step_deg)
-    threshold = m_from_mm(clearance_mm)
-    step = inclination_step_deg
-    n_max = math.floor(max_inclination_deg / step + 1e-9)
-    geom_name = [model.geom(i).name for i in range(model.ngeom)]
+    walk = _Walk(
+        threshold=m_from_mm(clearance_mm),
+        step=inclination_step_deg,
+        n_max=math.floor(max_inclination_deg / inclination_step_deg + 1e-9),
+        skip_certain=skip_certain,
+    )
+    for name in FINGERS:
+        if name != REFERENCE_FINGER:
+            scanner.set_inclination(name, 0.0)
+    # Each finger is fixed at its inclination before its outer neighbour is scanned.
+    return {
+        name: _scan_finger(scanner, spec, name, neighbour, walk)
+        for name, neighbour in _outward_order()
+    }
+
+
+@dataclass(frozen=True)
+class _Walk:
+    """A scan's settings: collision threshold [m], step [deg], last step, skipping."""
+
+    threshold: float
+    step: float
+    n_max: int
+    skip_certain: bool
+
+    def angle(self, k: int, sign: int) -> float:
+        """The inclination of step ``k`` outward [deg] (no -0.0)."""
+        return round(sign * k * self.step, 9) + 0.0
+
+
+def _outward_order() -> list[tuple[str, str]]:
+    """(finger, inner neighbour) walking outward from the reference finger: index; then
+    ring, then little."""
     centre = FINGERS.index(REFERENCE_FINGER)
     order = []
     for distance in range(1, len(FINGERS)):
         for k in (centre - distance, centre + distance):
             if 0 <= k < len(FINGERS):
                 order.append((FINGERS[k], FINGERS[k + (1 if k < centre else -1)]))
-    for name in FINGERS:
-        if name != REFERENCE_FINGER:
-            scanner.set_inclination(name, 0.0)
-    middle_y = spec.finger(REFERENCE_FINGER).base_mm[1]
-    results = {}
-    for name, neighbour in order:
-        finger = spec.finger(name)
-        sign = 1 if finger.base_mm[1] > middle_y else -1
-        pairs = scanner.finger_pairs(name, neighbour)
-        if not pairs:
-            raise PlacementError(f"place: {name} and {neighbour} have no collision pairs to test")
-        per_step = _reach_m(finger) * rad_from_deg(step)
+    return order
 
-        def angle(k: int, sign: int = sign) -> float:
-            return round(sign * k * step, 9) + 0.0
 
-        k, first_sample = 0, 0
-        clear_from = kept = collision = None
-        evaluations = 0
-        while k <= n_max:
-            scanner.set_inclination(name, angle(k))
-            distance, sample, pair = scanner.sweep(pairs, threshold, first_sample)
-            evaluations += 1
-            first_sample = sample
-            if distance < threshold:
-                if clear_from is not None:
-                    collision = (k, sample, pairs[pair])
-                    break
-                k += 1
-                continue
-            if clear_from is None:
-                clear_from = k
-            # The next `safe` steps are certain to stay clear: keep the last of them.
-            safe = math.floor((distance - threshold) / per_step * (1.0 - 1e-9))
-            safe = safe if skip_certain else 0
-            kept = min(k + max(safe, 0), n_max)
-            k = kept + 1
-        if clear_from is None:
-            raise PlacementError(
-                f"place: the {name} finger touches the {neighbour} finger at every inclination "
-                f"0 .. {angle(n_max):g} deg; accepted: hands whose fingers can clear "
-                "(a larger breadth or narrower links)"
-            )
-        scanner.set_inclination(name, angle(kept))
-        kept_distance, _, _ = scanner.sweep(pairs, -math.inf)
-        if collision is None:
-            first, flexion, geoms = None, None, None
-        else:
-            c_k, c_sample, c_pair = collision
-            first = angle(c_k)
-            flexion = float(scanner.mcp_deg[name][c_sample])
-            geoms = (geom_name[c_pair.geom1], geom_name[c_pair.geom2])
-        results[name] = InclinationScan(
-            finger=name,
-            neighbour=neighbour,
-            sign=sign,
-            inclination_deg=angle(kept),
-            clear_from_deg=angle(clear_from),
-            first_collision_deg=first,
-            collision_flexion_deg=flexion,
-            collision_geoms=geoms,
-            min_distance_mm=float(mm_from_m(kept_distance)),
-            evaluations=evaluations,
+def _scan_finger(
+    scanner: _Scanner, spec: HandSpec, name: str, neighbour: str, walk: _Walk
+) -> InclinationScan:
+    """Scan one finger against its inner neighbour and leave it at the kept inclination."""
+    finger = spec.finger(name)
+    sign = 1 if finger.base_mm[1] > spec.finger(REFERENCE_FINGER).base_mm[1] else -1
+    pairs = scanner.finger_pairs(name, neighbour)
+    if not pairs:
+        raise PlacementError(f"place: {name} and {neighbour} have no collision pairs to test")
+    per_step = _reach_m(finger) * rad_from_deg(walk.step)
+    clear_from, kept, collision, evaluations = _walk_out(scanner, name, pairs, sign, per_step, walk)
+    if clear_from is None:
+        raise PlacementError(
+            f"place: the {name} finger touches the {neighbour} finger at every inclination "
+            f"0 .. {walk.angle(walk.n_max, sign):g} deg; accepted: hands whose fingers can "
+            "clear (a larger breadth or narrower links)"
         )
-    return results
+    scanner.set_inclination(name, walk.angle(kept, sign))
+    kept_distance, _, _ = scanner.sweep(pairs, -math.inf)
+    if collision is None:
+        first, flexion, geoms = None, None, None
+    else:
+        c_k, c_sample, c_pair = collision
+        first = walk.angle(c_k, sign)
+        flexion = float(scanner.mcp_deg[name][c_sample])
+        geoms = (scanner.model.geom(c_pair.geom1).name, scanner.model.geom(c_pair.geom2).name)
+    return InclinationScan(
+        finger=name,
+        neighbour=neighbour,
+        sign=sign,
+        inclination_deg=walk.angle(kept, sign),
+        clear_from_deg=walk.angle(clear_from, sign),
+        first_collision_deg=first,
+        collision_flexion_deg=flexion,
+        collision_geoms=geoms,
+        min_distance_mm=float(mm_from_m(kept_distance)),
+        evaluations=evaluations,
+    )
+
+
+def _walk_out(
+    scanner: _Scanner,
+    name: str,
+    pairs: list[GeomPair],
+    sign: int,
+    per_step: float,
+    walk: _Walk,
+) -> tuple[int | None, int | None, tuple[int, int, GeomPair] | None, int]:
+    """Turn finger ``name`` outward step by step until it collides after clearing:
+    (first clear step, kept step, (step, sample, pair) of the collision, sweeps made)."""
+    k, first_sample = 0, 0
+    clear_from = kept = collision = None
+    evaluations = 0
+    while k <= walk.n_max:
+        scanner.set_inclination(name, walk.angle(k, sign))
+        distance, sample, pair = scanner.sweep(pairs, walk.threshold, first_sample)
+        evaluations += 1
+        first_sample = sample
+        if distance < walk.threshold:
+            if clear_from is not None:
+                collision = (k, sample, pairs[pair])
+                break
+            k += 1
+            continue
+        if clear_from is None:
+            clear_from = k
+        # The next `safe` steps are certain to stay clear: keep the last of them.
+        safe = math.floor((distance - walk.threshold) / per_step * (1.0 - 1e-9))
+        safe = safe if walk.skip_certain else 0
+        kept = min(k + max(safe, 0), walk.n_max)
+        k = kept + 1
+    return clear_from, kept, collision, evaluations
 
 
 def neighbour_distance_mm(

@@ -53,6 +53,7 @@ import dataclasses
 import re
 from collections.abc import Mapping
 from pathlib import Path
+from typing import NamedTuple
 
 from mjhand.errors import PlacementError
 from mjhand.names import FINGERS
@@ -72,6 +73,7 @@ from mjhand.placement.text import provenance_lines
 from mjhand.placement.verify import verify_task
 from mjhand.spec import (
     ActuatorSpec,
+    FingerSpec,
     HandSpec,
     ThumbLinks,
     ThumbSpec,
@@ -124,6 +126,51 @@ def place_fingers(
         The placed hand and its figures; the spec compiles with
         :func:`mjhand.model.build_model` and is checked again on that model.
     """
+    s = _checked(
+        length_mm,
+        breadth_mm,
+        spread_deg,
+        inclination_step_deg,
+        flexion_step_deg,
+        clearance_mm,
+        max_inclination_deg,
+        thumb,
+        name,
+    )
+    child = default_spec()
+    base = child if base is None else base
+    derived = finger_links(s.length, s.breadth, links, child=child)
+    fingers, gap, z, plane = _laid_out(base, derived, s)
+    placed, scans = _inclined(base, fingers, thumb, s)
+    figures = _figures(placed, derived, z, scans, s, child, gap, plane)
+    return _written(figures, base, thumb, scans, s)
+
+
+class _Settings(NamedTuple):
+    """The checked sizes and scan settings of one placement, and the spec's name."""
+
+    length: float
+    breadth: float
+    spread: float
+    step: float
+    flexion_step: float
+    clearance: float
+    max_incl: float
+    name: str
+
+
+def _checked(
+    length_mm: float,
+    breadth_mm: float,
+    spread_deg: float,
+    inclination_step_deg: float,
+    flexion_step_deg: float,
+    clearance_mm: float,
+    max_inclination_deg: float,
+    thumb: str,
+    name: str | None,
+) -> _Settings:
+    """:func:`place_fingers`'s arguments checked, the name defaulted; PlacementError if not."""
     length, breadth = check_sizes(length_mm, breadth_mm)
     spread = check_number("spread_deg", spread_deg, 0.0, 60.0, "deg")
     step = check_number("inclination_step_deg", inclination_step_deg, 1e-3, 5.0, "deg")
@@ -132,29 +179,29 @@ def place_fingers(
     max_incl = check_number("max_inclination_deg", max_inclination_deg, step, 90.0, "deg")
     if thumb not in ("scaled", "base"):
         raise PlacementError(f"place: thumb = {thumb!r}: accepted: scaled, base")
-    child = default_spec()
-    base = child if base is None else base
     if name is None:
         name = f"hand_{length:g}x{breadth:g}mm".replace(".", "p")
     if not (isinstance(name, str) and re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", name)):
         raise PlacementError(
             f"place: name = {name!r}: accepted: a letter, then letters, digits or _"
         )
-    is_child = (
-        abs(length - hand_length_mm(child)) <= SAME_MM
-        and abs(breadth - hand_breadth_mm(child)) <= SAME_MM
-    )
+    return _Settings(length, breadth, spread, step, flexion_step, clearance, max_incl, name)
 
-    derived = finger_links(length, breadth, links, child=child)
+
+def _laid_out(
+    base: HandSpec, derived: dict, s: _Settings
+) -> tuple[dict[str, FingerSpec], float, dict[str, float], float]:
+    """Steps 1 to 3: the fingers of ``base`` with the derived links, on the base arch and at
+    the z rule's heights, not yet inclined; and the arch's gap, the heights and tip plane."""
     middle_length = sum(derived[REFERENCE_FINGER][0])
-    middle_x = length - middle_length
+    middle_x = s.length - middle_length
     if middle_x <= 0.0:
         raise PlacementError(
-            f"place: length_mm = {length:g}: shorter than the middle finger "
+            f"place: length_mm = {s.length:g}: shorter than the middle finger "
             f"({middle_length:g} mm); accepted: > {middle_length:g} mm with these links"
         )
     widths = {n: derived[n][1].proximal for n in FINGERS}
-    xy, gap = base_layout(middle_x, widths, breadth, spread)
+    xy, gap = base_layout(middle_x, widths, s.breadth, s.spread)
 
     fingers = {}
     for finger_name in FINGERS:
@@ -172,21 +219,28 @@ def place_fingers(
         n: dataclasses.replace(f, base_mm=(f.base_mm[0], f.base_mm[1], z[n]))
         for n, f in fingers.items()
     }
+    return fingers, gap, z, plane
+
+
+def _inclined(
+    base: HandSpec, fingers: dict[str, FingerSpec], thumb: str, s: _Settings
+) -> tuple[HandSpec, dict]:
+    """Step 4: the hand with these fingers, each inclined as its scan found; and the scans."""
     unscanned = dataclasses.replace(
         base,
-        name=name,
-        thumb=_scaled_thumb(base, length, breadth) if thumb == "scaled" else base.thumb,
+        name=s.name,
+        thumb=_scaled_thumb(base, s.length, s.breadth) if thumb == "scaled" else base.thumb,
         fingers=tuple(fingers[n] for n in FINGERS),
-        actuators=scaled_actuators(base, length),
+        actuators=scaled_actuators(base, s.length),
         source="<placement>",
         builtin=None,
     )
     scans = scan_inclinations(
         unscanned,
-        inclination_step_deg=step,
-        flexion_step_deg=flexion_step,
-        clearance_mm=clearance,
-        max_inclination_deg=max_incl,
+        inclination_step_deg=s.step,
+        flexion_step_deg=s.flexion_step,
+        clearance_mm=s.clearance,
+        max_inclination_deg=s.max_incl,
     )
     placed = dataclasses.replace(
         unscanned,
@@ -195,7 +249,24 @@ def place_fingers(
             for n, f in fingers.items()
         ),
     )
+    return placed, scans
 
+
+def _figures(
+    placed: HandSpec,
+    derived: dict,
+    z: dict[str, float],
+    scans: dict,
+    s: _Settings,
+    child: HandSpec,
+    gap: float,
+    plane: float,
+) -> Placement:
+    """The figures found, with the placed spec not yet written (its comments record them)."""
+    is_child = (
+        abs(s.length - hand_length_mm(child)) <= SAME_MM
+        and abs(s.breadth - hand_breadth_mm(child)) <= SAME_MM
+    )
     finger_results = tuple(
         FingerPlacement(
             name=n,
@@ -209,32 +280,37 @@ def place_fingers(
         )
         for n in FINGERS
     )
-    description = (
-        f"Fingers placed by mjhand.placement for a hand {length:g} mm long and {breadth:g} mm "
-        f"broad; thumb ({thumb}), palm and materials from {base.name}"
-    )
-    # The figures first (with the spec not yet written): the spec's comments record them.
-    figures = Placement(
+    return Placement(
         spec=placed,
         text="",
-        length_mm=length,
-        breadth_mm=breadth,
+        length_mm=s.length,
+        breadth_mm=s.breadth,
         child=is_child,
-        spread_deg=spread,
+        spread_deg=s.spread,
         gap_mm=gap,
         tip_plane_mm=plane,
-        inclination_step_deg=step,
-        flexion_step_deg=flexion_step,
-        clearance_mm=clearance,
+        inclination_step_deg=s.step,
+        flexion_step_deg=s.flexion_step,
+        clearance_mm=s.clearance,
         fingers=finger_results,
     )
+
+
+def _written(
+    figures: Placement, base: HandSpec, thumb: str, scans: dict, s: _Settings
+) -> Placement:
+    """The placement with its spec written as TOML, read back and checked on its model."""
+    description = (
+        f"Fingers placed by mjhand.placement for a hand {s.length:g} mm long and "
+        f"{s.breadth:g} mm broad; thumb ({thumb}), palm and materials from {base.name}"
+    )
     text = spec_toml(
-        dataclasses.replace(placed, description=description),
+        dataclasses.replace(figures.spec, description=description),
         provenance_lines(figures, base, thumb),
     )
-    source = f"<placement {length:g} x {breadth:g} mm>"
+    source = f"<placement {s.length:g} x {s.breadth:g} mm>"
     spec = parse_spec(text, source=source)
-    verify_task(spec, scans, flexion_step, clearance)
+    verify_task(spec, scans, s.flexion_step, s.clearance)
     return dataclasses.replace(figures, spec=spec, text=text)
 
 
