@@ -69,63 +69,65 @@ def run_optimiser(
             f"generations {generations}, population {population}: accepted: >= 1 and >= 2"
         )
     geometry = hand_geometry(spec)
-    screen = ReachScreen.of(geometry)
-    measure = opposability or Opposability(geometry)
-    runner = runner or Runner(1)
-    threshold = space.rsd_threshold_percent
-    columns = [TARGETS.index(t) for t in targets]
+    evaluate = _Evaluation(
+        spec,
+        space,
+        tol_mm,
+        eps_mm,
+        seed,
+        targets,
+        ReachScreen.of(geometry),
+        opposability or Opposability(geometry),
+        runner or Runner(1),
+    )
     bounds = [(getattr(space, a).min, getattr(space, a).max) for a in AXES]
-    rows: list[Row] = []
-    penalty: dict[tuple, float] = {}
     total = generations * population * len(AXES) + population * len(AXES)
-
-    def evaluate(xs: np.ndarray, bar) -> np.ndarray:
-        bases = [tuple(round(float(v), 6) for v in x) for x in xs.T]
-        fresh = list(dict.fromkeys(b for b in bases if b not in penalty))
-        if fresh:
-            bound = screen.bounds(np.array(fresh))[:, columns]
-            new, hardest = [], {}
-            for b, lb in zip(fresh, bound, strict=True):
-                row = Row(*b, screen_mm=round(float(lb.max()), 4))
-                rows.append(row)
-                new.append(row)
-                hardest[b] = hardest_first(targets, lb)
-                if row.screen_mm > tol_mm:
-                    row.status, row.passed = "rejected", False
-                    penalty[b] = 3.0 + (row.screen_mm - tol_mm) / 100.0
-                    continue
-                o = measure.measure(*b)
-                row.toi, row.rsd_percent, row.volumes_mm3 = o.toi, o.rsd_percent, o.volumes_mm3
-                if row.rsd_percent >= threshold:
-                    penalty[b] = 2.0 + min(row.rsd_percent - threshold, 1e3) / 100.0
-            checks = [
-                VerifyTask(
-                    k,
-                    spec,
-                    row.base,
-                    tol_mm,
-                    eps_mm,
-                    seed,
-                    tuple(targets),
-                    hardest[row.base],
-                )
-                for k, row in enumerate(new)
-                if row.base not in penalty
-            ]
-            for k, result in runner.imap(verify_task, checks):
-                row = new[k]
-                row.record(result)
-                row.kept = row.passed
-                missed = row.checked - row.reached
-                penalty[row.base] = -row.toi if row.passed else 1.0 + missed / (row.checked + 1)
-            bar.advance(len(fresh))
-        return np.array([penalty[b] for b in bases])
-
     with (progress or Silent)("optimiser (DE)", total) as bar:
+        evaluate.evolve(bounds, generations, population, stop_at_toi, bar)
+    return SearchResult.of(
+        spec,
+        space,
+        evaluate.rows,
+        began,
+        exact=False,
+        tol_mm=tol_mm,
+        eps_mm=eps_mm,
+        seed=seed,
+        top=top,
+        method="de",
+    )
+
+
+class _Evaluation:
+    """The objective: each base's ranked penalty, every base evaluated once, as a row."""
+
+    def __init__(
+        self,
+        spec: HandSpec,
+        space: SearchSpace,
+        tol_mm: float,
+        eps_mm: float,
+        seed: int,
+        targets: tuple[str, ...],
+        screen: ReachScreen,
+        measure: Opposability,
+        runner: Runner,
+    ):
+        self.spec, self.tol_mm, self.eps_mm, self.seed = spec, tol_mm, eps_mm, seed
+        self.targets, self.screen, self.measure, self.runner = targets, screen, measure, runner
+        self.threshold = space.rsd_threshold_percent
+        self.columns = [TARGETS.index(t) for t in targets]
+        self.rows: list[Row] = []
+        self.penalty: dict[tuple, float] = {}
+
+    def evolve(
+        self, bounds: list, generations: int, population: int, stop_at_toi: float | None, bar
+    ) -> None:
+        """Differential evolution over ``bounds``, one generation evaluated at a time."""
         differential_evolution(
-            lambda xs: evaluate(xs, bar),
+            lambda xs: self(xs, bar),
             bounds,
-            seed=seed,
+            seed=self.seed,
             maxiter=generations,
             popsize=population,
             tol=0.0,
@@ -135,21 +137,62 @@ def run_optimiser(
             updating="deferred",
             vectorized=True,
             callback=lambda *_: (
-                stop_at_toi is not None and any(r.kept and r.toi >= stop_at_toi for r in rows)
+                stop_at_toi is not None and any(r.kept and r.toi >= stop_at_toi for r in self.rows)
             ),
         )
-    return SearchResult.of(
-        spec,
-        space,
-        rows,
-        began,
-        exact=False,
-        tol_mm=tol_mm,
-        eps_mm=eps_mm,
-        seed=seed,
-        top=top,
-        method="de",
-    )
+
+    def __call__(self, xs: np.ndarray, bar) -> np.ndarray:
+        """The penalties of the population ``xs`` (one column per base)."""
+        bases = [tuple(round(float(v), 6) for v in x) for x in xs.T]
+        fresh = list(dict.fromkeys(b for b in bases if b not in self.penalty))
+        if fresh:
+            new, hardest = self.screened(fresh)
+            self.verify(new, hardest)
+            bar.advance(len(fresh))
+        return np.array([self.penalty[b] for b in bases])
+
+    def screened(self, fresh: list[tuple]) -> tuple[list[Row], dict[tuple, tuple]]:
+        """Rows for bases not seen before, screened and measured; penalised when rejected
+        or unbalanced. Returns the rows and each base's targets, hardest first."""
+        bound = self.screen.bounds(np.array(fresh))[:, self.columns]
+        new, hardest = [], {}
+        for b, lb in zip(fresh, bound, strict=True):
+            row = Row(*b, screen_mm=round(float(lb.max()), 4))
+            self.rows.append(row)
+            new.append(row)
+            hardest[b] = hardest_first(self.targets, lb)
+            if row.screen_mm > self.tol_mm:
+                row.status, row.passed = "rejected", False
+                self.penalty[b] = 3.0 + (row.screen_mm - self.tol_mm) / 100.0
+                continue
+            o = self.measure.measure(*b)
+            row.toi, row.rsd_percent, row.volumes_mm3 = o.toi, o.rsd_percent, o.volumes_mm3
+            if row.rsd_percent >= self.threshold:
+                self.penalty[b] = 2.0 + min(row.rsd_percent - self.threshold, 1e3) / 100.0
+        return new, hardest
+
+    def verify(self, new: list[Row], hardest: dict[tuple, tuple]) -> None:
+        """The Kapandji test on the new rows not yet penalised: -TOI when passed."""
+        checks = [
+            VerifyTask(
+                k,
+                self.spec,
+                row.base,
+                self.tol_mm,
+                self.eps_mm,
+                self.seed,
+                tuple(self.targets),
+                hardest[row.base],
+            )
+            for k, row in enumerate(new)
+            if row.base not in self.penalty
+        ]
+        for k, result in self.runner.imap(verify_task, checks):
+            row = new[k]
+            row.record(result)
+            row.kept = row.passed
+            missed = row.checked - row.reached
+            self.penalty[row.base] = -row.toi if row.passed else 1.0 + missed / (row.checked + 1)
 
 
 def evaluations_to_reach(result: SearchResult, toi: float, within: float = 0.01) -> int | None:
