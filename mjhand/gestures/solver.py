@@ -17,7 +17,8 @@ import numpy as np
 from mjhand.errors import GestureError
 from mjhand.gestures.library import THUMB_DOFS, Gesture
 from mjhand.gestures.meaning import FINGER_MEANINGS, MeaningProbe, finger_verdict, thumb_verdict
-from mjhand.metrics.ik import ContactIK, IKSettings, palm_bodies
+from mjhand.metrics.ik import ContactIK, IKSettings
+from mjhand.model.compiled import palm_bodies
 from mjhand.model.contacts import DistanceProbe, pair_distances
 from mjhand.model.stability import unstable_reason
 from mjhand.names import FINGERS

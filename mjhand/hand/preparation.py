@@ -24,8 +24,8 @@ from mjhand.hand.description import HandDescription, resolve
 from mjhand.hand.renaming import check_names, name_map, own_palm_frame, rename
 from mjhand.hand.sites import add_palm_crease, add_targets, hand_frame
 from mjhand.hand.source import compile_spec, load_mjspec
-from mjhand.metrics.ik import joint_couplings
 from mjhand.metrics.targets import link_radius
+from mjhand.model.compiled import joint_couplings
 from mjhand.names import CHAIN_JOINTS, FINGER_JOINTS, FINGERS
 from mjhand.units import deg_from_rad, m_from_mm, mm_from_m, rad_from_deg
 
@@ -206,7 +206,7 @@ def _has_palm(model: mujoco.MjModel, d: HandDescription) -> bool:
 def _hold_tendon(spec, model, d: HandDescription, name: str, where: str) -> None:
     """A coupling tendon of the model (a fixed tendon over two joints of one chain, limited
     to a narrow range about zero length) held at zero length by a tendon equality, so that
-    its follower joint follows its leader as :func:`mjhand.metrics.ik.joint_couplings`
+    its follower joint follows its leader as :func:`mjhand.model.compiled.joint_couplings`
     reads it; the model's own range holds it only loosely."""
     t = mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_TENDON, name)
     path = f"{where}: couplings.tendons: {name!r}"

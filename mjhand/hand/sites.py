@@ -25,8 +25,8 @@ import numpy as np
 
 from mjhand.errors import HandError
 from mjhand.hand.description import Chain, HandDescription
-from mjhand.metrics.ik import palm_bodies
 from mjhand.metrics.targets import link_radius, numeric_field
+from mjhand.model.compiled import palm_bodies
 from mjhand.names import FINGER_JOINTS, FINGER_LINKS, FINGERS
 from mjhand.units import m_from_mm, mm_from_m
 

@@ -40,7 +40,7 @@ class CouplingTask(mink.Task):
     """The model's couplings as hard rows: q_follower - ratio * q_leader = 0.
 
     The rows come from the model's own joint equalities and fixed-tendon equalities
-    (:func:`mjhand.metrics.ik.joint_couplings`); they are linear, so the Jacobian is
+    (:func:`mjhand.model.compiled.joint_couplings`); they are linear, so the Jacobian is
     constant. A test holds them equal, row for row up to sign, to the equality rows
     ``mj_forward`` puts in ``efc_J``.
     mink's ``EqualityConstraintTask`` would build the same rows from ``efc_J`` at every

@@ -325,7 +325,7 @@ class _ModelSweep:
     def __init__(self, model, cell_mm: float):
         import mujoco
 
-        from mjhand.metrics.ik import joint_couplings
+        from mjhand.model.compiled import joint_couplings
 
         self.model = model
         self.cell = m_from_mm(cell_mm)

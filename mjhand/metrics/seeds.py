@@ -135,7 +135,7 @@ class SeedTable:
     Args:
         model: the compiled hand.
         thumb: the thumb's joint ids, root first.
-        couplings: as :func:`mjhand.metrics.ik.joint_couplings`.
+        couplings: as :func:`mjhand.model.compiled.joint_couplings`.
     """
 
     def __init__(self, model: mujoco.MjModel, thumb: list[int], couplings):

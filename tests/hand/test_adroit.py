@@ -8,7 +8,7 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjhand.metrics.ik import joint_couplings
+from mjhand.model.compiled import joint_couplings
 from mjhand.model.contacts import collision_pairs, pair_distances
 from mjhand.names import TARGETS
 

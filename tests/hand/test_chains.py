@@ -10,8 +10,8 @@ import pytest
 from mjhand.errors import HandError
 from mjhand.hand.description import parse_description
 from mjhand.hand.preparation import prepare
-from mjhand.metrics.ik import joint_couplings
 from mjhand.metrics.targets import target_point
+from mjhand.model.compiled import joint_couplings
 from mjhand.names import FINGERS
 
 FINGER_Y = (0.027, 0.009, -0.009, -0.027)

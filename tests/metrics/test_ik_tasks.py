@@ -4,8 +4,8 @@ import mink
 import mujoco
 import numpy as np
 
-from mjhand.metrics.ik import joint_couplings
 from mjhand.metrics.ik_tasks import CouplingTask
+from mjhand.model.compiled import joint_couplings
 
 from conftest import assert_jacobian_matches_finite_differences
 

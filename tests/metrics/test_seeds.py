@@ -5,9 +5,10 @@ import mujoco
 import numpy as np
 import pytest
 
-from mjhand.metrics.ik import ContactIK, joint_couplings, verify_contact
+from mjhand.metrics.ik import ContactIK, verify_contact
 from mjhand.metrics.kapandji import run_kapandji
 from mjhand.metrics.seeds import ChainGrid, SeedTable
+from mjhand.model.compiled import joint_couplings
 from mjhand.model.mjcf import build_model
 from mjhand.names import CHAIN_JOINTS
 

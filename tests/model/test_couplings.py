@@ -12,9 +12,10 @@ import numpy as np
 import pytest
 
 from mjhand.build import step_check
-from mjhand.metrics.ik import ContactIK, joint_couplings
+from mjhand.metrics.ik import ContactIK
 from mjhand.metrics.ik_tasks import CouplingTask
 from mjhand.metrics.kapandji import run_kapandji
+from mjhand.model.compiled import joint_couplings
 from mjhand.model.kinematics import sample_configurations, site_positions
 from mjhand.model.mjcf import build_model
 from mjhand.names import FINGERS
