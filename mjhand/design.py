@@ -44,7 +44,6 @@ from mjhand.build import build_model_dir, step_check
 from mjhand.errors import MjhandError
 from mjhand.io import atomic_path
 from mjhand.model import CAMERAS, build_model
-from mjhand.model.geometry import hand_geometry
 from mjhand.paper import PAPER
 from mjhand.progress import Progress, Ticker
 from mjhand.search import SearchSpace, default_space, run_search, write_search
@@ -149,46 +148,9 @@ def run_design(
 
 
 def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
-    from mjhand.report import write_report
-
+    """Stages 2 to 9 on the placed or given ``spec``; the summary, the report written."""
     with stage("search", f"{space.size} bases"):
-        from mjhand.search.journal import FILE as JOURNAL
-
-        began = time.perf_counter()
-        found = run_search(
-            spec,
-            space,
-            tol_mm=options.tol_mm,
-            eps_mm=options.eps_mm,
-            seed=options.seed,
-            budget=options.budget,
-            patience=options.patience,
-            runner=runner,
-            journal=out / "search" / JOURNAL,
-            progress=options.progress,
-        )
-        write_search(found, out / "search")
-        search = found.as_dict()
-        search["seconds"] = round(time.perf_counter() - began, 1)
-        summary["search"] = search
-        summary["images"]["search"] = {
-            name: f"search/{name}.png" for name in ("toi_xy", "status", "rsd_vs_toi")
-        }
-        if found.best is not None:
-            spec = spec.with_thumb_base(*found.best.base)
-            chosen = "the search's best base"
-        else:
-            chosen = "the spec's base (the search established none)"
-        options.log(
-            f"  {sum(found.counts()[s] for s in ('pass', 'fail'))} verified, "
-            f"best: {'none' if found.best is None else found.best.base}; using {chosen}"
-        )
-        if found.stopped:
-            options.log(f"  stopped: {found.stopped}")
-        for line in failure_lines(found) if found.best is None else []:
-            options.log(line)
-        if found.best is not None and not found.complete:
-            options.log(f"  to change: {found.advice()[-1]}")
+        spec, chosen = _search_stage(out, spec, space, summary, options, runner)
     with stage("thumb_axes", _axes_detail(options)):
         if options.axes_candidates:
             summary["thumb_axes"] = _thumb_axes(spec, out / "thumb_axes", options, runner)
@@ -208,77 +170,21 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
         "thumb_base_from": chosen,
         "source": source,
     }
-
     with stage("model", ticks=True):
-        hand = build_model(spec)
-        _, figures = build_model_dir(spec, out / "model", hand)
-        model = hand.compile(scene=True)
-        geometry = hand_geometry(spec)
-        summary["hand"] = {
-            "name": figures.name,
-            "dofs": figures.dofs,
-            "joints": figures.joints,
-            "actuators": figures.actuators,
-            "mass_g": round(g_from_kg(figures.mass_kg), 1),
-            "length_mm": round(figures.length_mm, 1),
-            "breadth_mm": round(figures.breadth_mm, 1),
-            "flexed_tip_z_mm": {
-                name: round(float(mm_from_m(z)), 2) for name, z in geometry.flexed_tops.items()
-            },
-        }
-        steps = step_check(hand, model)
-        summary["model_check"] = steps.as_dict()
-        summary["images"]["cameras"] = _camera_renders(model, out / "model" / "cameras")
-
+        hand, model, steps = _model_stage(out, spec, summary)
     with stage("kapandji", ticks=True):
-        from mjhand.metrics.kapandji import render_kapandji, run_kapandji, thumb_base_of
-
-        kapandji = run_kapandji(
-            model,
-            tol_mm=options.tol_mm,
-            eps_mm=options.eps_mm,
-            seed=options.seed,
-            thumb_base=thumb_base_of(model),
-        )
-        render_kapandji(model, kapandji, out / "kapandji")
-        summary["kapandji"] = kapandji.as_dict()
-        summary["images"]["kapandji_sheet"] = "kapandji/contact_sheet.png"
-        options.log(f"  reached {kapandji.reached}/16, clinical score {kapandji.kapandji_score}")
-
+        kapandji = _kapandji_stage(out, model, summary, options)
     with stage("opposability"):
         from mjhand.metrics.opposability import thumb_opposability
 
-        toi = thumb_opposability(geometry)
+        toi = thumb_opposability(hand.geometry)
         summary["toi"] = toi.as_dict()
         options.log(f"  TOI {toi.toi:.4f}, sigma_r {toi.rsd_percent:.1f} %")
-
     with stage("gestures", ticks=True):
-        from mjhand.gestures import GestureSolver, load_library, write_gesture_renders
-
-        # The scene (floor, light, skybox) as `mjhand gesture` uses: the renders show it.
-        solver = GestureSolver(hand.compile(scene=True))
-        gestures, sequences = load_library(solver.model)
-        checks = []
-        with options.progress("  checks", len(gestures)) as bar:
-            for g in gestures.values():
-                checks.append(solver.check(g))
-                bar.advance()
-        write_gesture_renders(
-            solver, gestures, sequences if options.videos else {}, out / "gestures"
-        )
-        summary["gestures"] = [c.as_dict() for c in checks]
-        summary["images"]["gesture_gallery"] = "gestures/gallery.png"
-        options.log(f"  {sum(c.reachable for c in checks)}/{len(checks)} reachable")
-
+        checks = _gestures_stage(out, hand, summary, options)
     with stage("grasps", ticks=True):
         finished = [task.result() for task in pending_grasps]
-        grasps = [g for g, _ in finished]
-        summary["grasps"] = [g.as_dict() for g in grasps]
-        summary["images"]["grasps"] = {
-            g.object: f"grasps/{g.object}.png" for g in grasps if g.duration_s > 0
-        }
-        for line in grasp_lines(grasps):
-            options.log(line)
+        grasps = _grasps_summary([g for g, _ in finished], summary, options)
     # The grasps ran on the workers from the end of the search on: their time is from then
     # to the last one's end, beside the stages this process ran meanwhile.
     if runner.workers > 1:
@@ -287,26 +193,146 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
         options.beside["grasps"] = [
             n for n in ("model", "kapandji", "opposability", "gestures") if n in options.seconds
         ]
-
-    threshold = space.rsd_threshold_percent
     summary["checks"] = {
         "model": steps.passed,
         "kapandji": kapandji.passed,
-        "balance": toi.rsd_percent < threshold,
+        "balance": toi.rsd_percent < space.rsd_threshold_percent,
         "gestures": all(c.reachable for c in checks),
         "grasps": all(g.passed for g in grasps if g.design_goal),
     }
     with stage("report"):
-        with atomic_path(out / "spec.toml") as tmp:
-            tmp.write_text(spec_text(spec), encoding="utf-8")
-        summary["seconds"] = dict(options.seconds)
-        summary["beside"] = dict(options.beside)
-        summary["wall_seconds"] = round(time.perf_counter() - options.began, 1)
-        index = write_report(json.loads(json.dumps(summary)), out)
+        index = _write_report(out, spec, summary, options)
     summary["seconds"] = dict(options.seconds)
     summary["wall_seconds"] = round(time.perf_counter() - options.began, 1)
     summary["report"] = str(index)
     return summary
+
+
+def _search_stage(out, spec, space, summary, options, runner) -> tuple[HandSpec, str]:
+    """The thumb-base search, resumable from its journal: the spec with the chosen base,
+    and where that base came from."""
+    from mjhand.search.journal import FILE as JOURNAL
+
+    began = time.perf_counter()
+    found = run_search(
+        spec,
+        space,
+        tol_mm=options.tol_mm,
+        eps_mm=options.eps_mm,
+        seed=options.seed,
+        budget=options.budget,
+        patience=options.patience,
+        runner=runner,
+        journal=out / "search" / JOURNAL,
+        progress=options.progress,
+    )
+    write_search(found, out / "search")
+    search = found.as_dict()
+    search["seconds"] = round(time.perf_counter() - began, 1)
+    summary["search"] = search
+    summary["images"]["search"] = {
+        name: f"search/{name}.png" for name in ("toi_xy", "status", "rsd_vs_toi")
+    }
+    if found.best is not None:
+        spec = spec.with_thumb_base(*found.best.base)
+        chosen = "the search's best base"
+    else:
+        chosen = "the spec's base (the search established none)"
+    options.log(
+        f"  {sum(found.counts()[s] for s in ('pass', 'fail'))} verified, "
+        f"best: {'none' if found.best is None else found.best.base}; using {chosen}"
+    )
+    if found.stopped:
+        options.log(f"  stopped: {found.stopped}")
+    for line in failure_lines(found) if found.best is None else []:
+        options.log(line)
+    if found.best is not None and not found.complete:
+        options.log(f"  to change: {found.advice()[-1]}")
+    return spec, chosen
+
+
+def _model_stage(out, spec, summary):
+    """The model folder, its figures, the Menagerie step test and a render per camera:
+    the hand, its compiled scene and the step test."""
+    hand = build_model(spec)
+    _, figures = build_model_dir(spec, out / "model", hand)
+    model = hand.compile(scene=True)
+    summary["hand"] = {
+        "name": figures.name,
+        "dofs": figures.dofs,
+        "joints": figures.joints,
+        "actuators": figures.actuators,
+        "mass_g": round(g_from_kg(figures.mass_kg), 1),
+        "length_mm": round(figures.length_mm, 1),
+        "breadth_mm": round(figures.breadth_mm, 1),
+        "flexed_tip_z_mm": {
+            name: round(float(mm_from_m(z)), 2) for name, z in hand.geometry.flexed_tops.items()
+        },
+    }
+    steps = step_check(hand, model)
+    summary["model_check"] = steps.as_dict()
+    summary["images"]["cameras"] = _camera_renders(model, out / "model" / "cameras")
+    return hand, model, steps
+
+
+def _kapandji_stage(out, model, summary, options):
+    """The 16-target test on the compiled model and its renders."""
+    from mjhand.metrics.kapandji import render_kapandji, run_kapandji, thumb_base_of
+
+    kapandji = run_kapandji(
+        model,
+        tol_mm=options.tol_mm,
+        eps_mm=options.eps_mm,
+        seed=options.seed,
+        thumb_base=thumb_base_of(model),
+    )
+    render_kapandji(model, kapandji, out / "kapandji")
+    summary["kapandji"] = kapandji.as_dict()
+    summary["images"]["kapandji_sheet"] = "kapandji/contact_sheet.png"
+    options.log(f"  reached {kapandji.reached}/16, clinical score {kapandji.kapandji_score}")
+    return kapandji
+
+
+def _gestures_stage(out, hand, summary, options) -> list:
+    """Every gesture checked and rendered, the sequences played: the checks."""
+    from mjhand.gestures import GestureSolver, load_library, write_gesture_renders
+
+    # The scene (floor, light, skybox) as `mjhand gesture` uses: the renders show it.
+    solver = GestureSolver(hand.compile(scene=True))
+    gestures, sequences = load_library(solver.model)
+    checks = []
+    with options.progress("  checks", len(gestures)) as bar:
+        for g in gestures.values():
+            checks.append(solver.check(g))
+            bar.advance()
+    write_gesture_renders(solver, gestures, sequences if options.videos else {}, out / "gestures")
+    summary["gestures"] = [c.as_dict() for c in checks]
+    summary["images"]["gesture_gallery"] = "gestures/gallery.png"
+    options.log(f"  {sum(c.reachable for c in checks)}/{len(checks)} reachable")
+    return checks
+
+
+def _grasps_summary(grasps: list, summary: dict, options: DesignOptions) -> list:
+    """The finished grasp checks into the summary and the log."""
+    summary["grasps"] = [g.as_dict() for g in grasps]
+    summary["images"]["grasps"] = {
+        g.object: f"grasps/{g.object}.png" for g in grasps if g.duration_s > 0
+    }
+    for line in grasp_lines(grasps):
+        options.log(line)
+    return grasps
+
+
+def _write_report(out: Path, spec: HandSpec, summary: dict, options: DesignOptions) -> Path:
+    """``spec.toml`` and the report, each written atomically; the report's index."""
+    from mjhand.report import write_report
+
+    with atomic_path(out / "spec.toml") as tmp:
+        tmp.write_text(spec_text(spec), encoding="utf-8")
+    summary["seconds"] = dict(options.seconds)
+    summary["beside"] = dict(options.beside)
+    summary["wall_seconds"] = round(time.perf_counter() - options.began, 1)
+    return write_report(json.loads(json.dumps(summary)), out)
 
 
 def _axes_detail(options: DesignOptions) -> str:
