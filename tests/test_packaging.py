@@ -95,6 +95,50 @@ def test_the_layout_rules_hold():
     assert not xml, xml
 
 
+LONGEST_FUNCTION = 80
+"""Lines (``def`` to its last line) a function or method of mjhand may take."""
+
+
+def test_no_function_is_over_80_lines():
+    """No function or method in mjhand/ is over :data:`LONGEST_FUNCTION` lines: a longer one
+    is split into phases whose names say what each does. The allowlist holds the functions of
+    modules other branches are splitting; an entry no longer over the limit fails too, so
+    the list shrinks as they merge.
+
+    Mutation checked: 30 lines of ``pass`` added to mjhand/search/grid.py's ``run_search``
+    (55 lines) fail here, naming it."""
+    import ast
+
+    allowed = {
+        "mjhand/build.py: model_card",  # split on its own branch
+        "mjhand/grasp/power.py: plan_grasp",  # split on its own branch
+        "mjhand/grasp/protocol.py: simulate",  # split on its own branch
+        "mjhand/grasp/scenario.py: ScenarioReader.scenario",  # split on its own branch
+        "mjhand/grasp/tripod.py: solve_tripod",  # split on its own branch
+        "mjhand/report/search.py: search_section",  # split on its own branch
+        "mjhand/search/axes.py: run_axes",  # split on its own branch
+    }
+
+    def functions(node, prefix=""):
+        for child in ast.iter_child_nodes(node):
+            if isinstance(child, ast.ClassDef):
+                yield from functions(child, f"{prefix}{child.name}.")
+            elif isinstance(child, ast.FunctionDef | ast.AsyncFunctionDef):
+                yield f"{prefix}{child.name}", child.end_lineno - child.lineno + 1
+                yield from functions(child, f"{prefix}{child.name}.")
+            else:
+                yield from functions(child, prefix)
+
+    long = {
+        f"{rel.as_posix()}: {name}": lines
+        for rel, _, tree in _modules()
+        for name, lines in functions(tree)
+        if lines > LONGEST_FUNCTION
+    }
+    assert not set(long) - allowed, {k: v for k, v in long.items() if k not in allowed}
+    assert not allowed - set(long), ("no longer over the limit", sorted(allowed - set(long)))
+
+
 def test_every_error_class_is_in_the_errors_module():
     """Every :class:`mjhand.errors.MjhandError` subclass is defined in mjhand/errors.py, so
     that the errors a user can meet are read in one place (docs/errors.md lists them).
