@@ -160,20 +160,19 @@ def _stages(out, spec, source, space, summary, stage, options, runner) -> dict:
     grasp_tasks = _grasp_tasks(spec, out / "grasps", options)
     grasps_began = time.time()
     pending_grasps = runner.start(_grasp, grasp_tasks)
-    thumb = spec.thumb
     summary["placement"] = {
         "fingers": {
             f.name: {"base_mm": list(f.base_mm), "orientation_deg": f.orientation_deg}
             for f in spec.fingers
         },
-        "thumb_base": _base(thumb.base_mm, thumb.theta_z_deg),
+        "thumb_base": spec.thumb.base.as_dict(),
         "thumb_base_from": chosen,
         "source": source,
     }
     with stage("model", ticks=True):
         hand, model, steps = _model_stage(out, spec, summary)
     with stage("kapandji", ticks=True):
-        kapandji = _kapandji_stage(out, model, summary, options)
+        kapandji = _kapandji_stage(out, model, spec.thumb.base, summary, options)
     with stage("opposability"):
         from mjhand.metrics.opposability import thumb_opposability
 
@@ -275,16 +274,16 @@ def _model_stage(out, spec, summary):
     return hand, model, steps
 
 
-def _kapandji_stage(out, model, summary, options):
-    """The 16-target test on the compiled model and its renders."""
-    from mjhand.metrics.kapandji import render_kapandji, run_kapandji, thumb_base_of
+def _kapandji_stage(out, model, base, summary, options):
+    """The 16-target test on the compiled model (built on ``base``) and its renders."""
+    from mjhand.metrics.kapandji import render_kapandji, run_kapandji
 
     kapandji = run_kapandji(
         model,
         tol_mm=options.tol_mm,
         eps_mm=options.eps_mm,
         seed=options.seed,
-        thumb_base=thumb_base_of(model),
+        thumb_base=base,
     )
     render_kapandji(model, kapandji, out / "kapandji")
     summary["kapandji"] = kapandji.as_dict()
@@ -435,11 +434,6 @@ def summary_lines(summary: dict) -> list[str]:
     total = summary.get("wall_seconds", sum(summary["seconds"].values()))
     lines.append(f"report: {summary['report']} ({total:.0f} s in all)")
     return lines
-
-
-def _base(base_mm, theta_deg) -> dict:
-    x, y, z = (float(v) for v in base_mm)
-    return {"x_mm": x, "y_mm": y, "z_mm": z, "theta_deg": float(theta_deg)}
 
 
 def _camera_renders(model: mujoco.MjModel, out_dir: Path) -> dict[str, str]:

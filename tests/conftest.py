@@ -118,12 +118,12 @@ def pads_search(spec: HandSpec):
 
 
 @pytest.fixture(scope="session")
-def default_kapandji(scene_model):
+def default_kapandji(spec, scene_model):
     """The 16-target Kapandji test of the default hand at the paper's base, seed 0 (about
     7 s): shared by test_kapandji and the README's figures."""
-    from mjhand.metrics.kapandji import run_kapandji, thumb_base_of
+    from mjhand.metrics.kapandji import run_kapandji
 
-    return run_kapandji(scene_model, thumb_base=thumb_base_of(scene_model))
+    return run_kapandji(scene_model, thumb_base=spec.thumb.base)
 
 
 @pytest.fixture(scope="session")

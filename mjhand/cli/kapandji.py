@@ -59,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
         tol_mm=args.tol,
         eps_mm=args.eps,
         seed=args.seed,
-        thumb_base=thumb_base_of(model),
+        thumb_base=thumb_base_of(model) if args.model is not None else args.spec_obj.thumb.base,
         targets=args.target,
     )
     if args.json:

@@ -29,9 +29,10 @@ import numpy as np
 
 from mjhand.errors import MjhandError, check_name
 from mjhand.metrics.ik import ContactIK, IKSettings
-from mjhand.metrics.kapandji_results import KapandjiResult, PaperCriterion, TargetResult, ThumbBase
+from mjhand.metrics.kapandji_results import KapandjiResult, PaperCriterion, TargetResult
 from mjhand.metrics.targets import target_point
 from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, FINGERS, POSITIONS
+from mjhand.spec import ThumbBase
 from mjhand.units import deg_from_rad, m_from_mm, mm_from_m, rad_from_deg
 
 CLINICAL_POSITIONS = (
@@ -73,7 +74,8 @@ def run_kapandji(
         tol_mm: largest accepted pulp-to-target distance [mm].
         eps_mm: largest accepted penetration of a thumb geom into the hand [mm].
         seed: seeds the random IK starts; the same seed gives the same result.
-        thumb_base: reported with the result.
+        thumb_base: the base the model was built on (e.g. ``spec.thumb.base``), reported
+            with the result; None when unknown.
         targets: only these, as ``<finger>_<position>`` (default: all 16); a subset skips
             the clinical score.
         clinical: also run positions 1, 2 and 10 of the clinical score.
@@ -123,7 +125,9 @@ def run_kapandji(
 
 
 def thumb_base_of(model: mujoco.MjModel) -> ThumbBase:
-    """The thumb base as the model has it: the metacarpal body in the palm frame."""
+    """The thumb base as a model file has it, the metacarpal body in the palm frame: for a
+    model without its spec (``mjhand kapandji --model`` or ``--hand``); a model built from a
+    spec has ``spec.thumb.base``."""
     body = model.body("thumb_metacarpal")
     rot = np.zeros(9)
     mujoco.mju_quat2Mat(rot, body.quat)

@@ -11,14 +11,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from mjhand.spec import ThumbBase
 from mjhand.units import mm_from_m, rad_from_deg
-
-
-class ThumbBase(NamedTuple):
-    x_mm: float
-    y_mm: float
-    z_mm: float
-    theta_deg: float
 
 
 @dataclass(frozen=True)
@@ -126,14 +120,7 @@ class KapandjiResult:
     def as_dict(self) -> dict:
         base = self.thumb_base
         return {
-            "thumb_base": None
-            if base is None
-            else {
-                "x_mm": base.x_mm,
-                "y_mm": base.y_mm,
-                "z_mm": base.z_mm,
-                "theta_deg": base.theta_deg,
-            },
+            "thumb_base": None if base is None else base.as_dict(),
             "tol_mm": self.tol_mm,
             "eps_mm": self.eps_mm,
             "seed": self.seed,

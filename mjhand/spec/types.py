@@ -17,6 +17,32 @@ MAX_LENGTH_MM = 1000.0
 """The largest length or coordinate a spec accepts [mm]."""
 
 
+@dataclass(frozen=True)
+class ThumbBase:
+    """Where the thumb stands on the palm: its CMC joint in the hand frame [mm] and its
+    rotation about the hand z axis [deg]. A spec keeps it as ``thumb.base_mm`` and
+    ``thumb.theta_z_deg`` (:attr:`ThumbSpec.base`); a search candidate, the Kapandji result
+    and the design summary carry it as this, written as :meth:`as_dict`."""
+
+    x_mm: float
+    y_mm: float
+    z_mm: float
+    theta_deg: float
+
+    def __iter__(self):
+        """x, y, z, theta: ``spec.with_thumb_base(*base)``."""
+        return iter((self.x_mm, self.y_mm, self.z_mm, self.theta_deg))
+
+    def as_dict(self) -> dict[str, float]:
+        """``x_mm``, ``y_mm``, ``z_mm``, ``theta_deg``, as floats (the JSON's keys)."""
+        return {
+            "x_mm": float(self.x_mm),
+            "y_mm": float(self.y_mm),
+            "z_mm": float(self.z_mm),
+            "theta_deg": float(self.theta_deg),
+        }
+
+
 class Range(NamedTuple):
     """A closed joint range in [deg]."""
 
@@ -117,6 +143,12 @@ class ThumbSpec:
     axis: ThumbAxes
     pulp_deg: float
     cmc_order: str = "abd_flex"
+
+    @property
+    def base(self) -> ThumbBase:
+        """``base_mm`` and ``theta_z_deg`` as one value."""
+        x, y, z = (float(v) for v in self.base_mm)
+        return ThumbBase(x, y, z, float(self.theta_z_deg))
 
 
 @dataclass(frozen=True)

@@ -20,7 +20,7 @@ from mjhand.build import summarize
 from mjhand.gestures import GestureSolver, load_library
 from mjhand.grasp import GraspResult
 from mjhand.grasp.quality import GraspQuality
-from mjhand.metrics.kapandji import run_kapandji, thumb_base_of
+from mjhand.metrics.kapandji import run_kapandji
 from mjhand.metrics.opposability import thumb_opposability
 from mjhand.names import ACTUATOR_NAMES
 from mjhand.paper import PAPER
@@ -128,7 +128,7 @@ def base_summary(hand, scene_model) -> dict:
     solver = GestureSolver(scene_model)
     gestures, _ = load_library(scene_model)
     kapandji = run_kapandji(
-        scene_model, targets=["index_tip", "middle_tip"], thumb_base=thumb_base_of(scene_model)
+        scene_model, targets=["index_tip", "middle_tip"], thumb_base=spec.thumb.base
     )
     toi = thumb_opposability(geometry)
     row = {
