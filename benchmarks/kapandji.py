@@ -26,6 +26,7 @@ import mjhand  # noqa: F401  (GL back end before mujoco)
 from mjhand.errors import ModelError
 from mjhand.metrics.ik import ContactIK, verify_contact
 from mjhand.metrics.kapandji import run_kapandji
+from mjhand.metrics.kapandji_results import KapandjiSettings
 from mjhand.model import build_model
 from mjhand.search import default_space
 from mjhand.spec import default_spec
@@ -40,7 +41,9 @@ def speed(repeats: int) -> None:
         tests, targets, iterations, reached = [], [], [], []
         for seed in range(repeats):
             began = time.perf_counter()
-            result = run_kapandji(model, seed=seed, clinical=False, seeded=seeded)
+            result = run_kapandji(
+                model, settings=KapandjiSettings(seed=seed), clinical=False, seeded=seeded
+            )
             tests.append(time.perf_counter() - began)
             targets += [t.seconds for t in result.targets]
             iterations += [t.iterations for t in result.targets]

@@ -28,6 +28,7 @@ import time
 from typing import ClassVar
 
 import mjhand  # noqa: F401  (GL back end before mujoco)
+from mjhand.metrics.kapandji_results import KapandjiSettings
 from mjhand.runner import Runner
 from mjhand.search import default_space, parse_space, run_search
 from mjhand.search.optimiser import evaluations_to_reach, run_optimiser
@@ -51,7 +52,7 @@ y_mm = { min = -6.0, max = 14.0, step = 4.0 }
 z_mm = { min = -12.0, max = 0.0, step = 4.0 }
 theta_deg = { min = 30.0, max = 60.0, step = 10.0 }
 """
-PADS = {"targets": ("index_tip", "middle_tip"), "tol_mm": 2.0, "eps_mm": 2.0}
+PADS = {"targets": ("index_tip", "middle_tip"), "settings": KapandjiSettings(2.0, 2.0)}
 
 
 def _timed(fn):
@@ -195,7 +196,12 @@ def optimiser(spec, seeds: int = 5) -> None:
     for seed in range(seeds):
         began = time.perf_counter()
         result = run_optimiser(
-            spec, space, seed=seed, generations=40, stop_at_toi=0.99 * target, **PADS
+            spec,
+            space,
+            settings=KapandjiSettings(2.0, 2.0, seed),
+            targets=PADS["targets"],
+            generations=40,
+            stop_at_toi=0.99 * target,
         )
         seconds = time.perf_counter() - began
         needed.append(evaluations_to_reach(result, target))

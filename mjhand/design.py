@@ -43,6 +43,7 @@ import mjhand
 from mjhand.build import build_model_dir, step_check
 from mjhand.errors import MjhandError
 from mjhand.io import atomic_path
+from mjhand.metrics.kapandji_results import KapandjiSettings
 from mjhand.model import CAMERAS, build_model
 from mjhand.paper import PAPER
 from mjhand.progress import Progress, Ticker
@@ -79,9 +80,8 @@ class DesignOptions:
     budget: int | None = DEFAULT_BUDGET
     patience: int | None = DEFAULT_PATIENCE
     workers: int | None = None
-    tol_mm: float = 1.0
-    eps_mm: float = 0.5
-    seed: int = 0
+    kapandji: KapandjiSettings = field(default_factory=KapandjiSettings)
+    """The Kapandji test's tolerance, overlap and seed, for every stage that runs it."""
     videos: bool = True
     """Render the videos of the grasps the hand is designed for (``design_goal``) and the
     gesture sequences' MP4 and GIF (frames render on the CPU: a grasp's video costs about as
@@ -216,9 +216,7 @@ def _search_stage(out, spec, space, summary, options, runner) -> tuple[HandSpec,
     found = run_search(
         spec,
         space,
-        tol_mm=options.tol_mm,
-        eps_mm=options.eps_mm,
-        seed=options.seed,
+        settings=options.kapandji,
         budget=options.budget,
         patience=options.patience,
         runner=runner,
@@ -280,9 +278,7 @@ def _kapandji_stage(out, model, base, summary, options):
 
     kapandji = run_kapandji(
         model,
-        tol_mm=options.tol_mm,
-        eps_mm=options.eps_mm,
-        seed=options.seed,
+        settings=options.kapandji,
         thumb_base=base,
     )
     render_kapandji(model, kapandji, out / "kapandji")
@@ -349,9 +345,9 @@ def _thumb_axes(spec: HandSpec, out_dir: Path, options: DesignOptions, runner) -
     result = run_axes(
         spec,
         options.axes_candidates,
-        seed=options.seed,
-        tol_mm=options.tol_mm,
-        eps_mm=options.eps_mm,
+        seed=options.kapandji.seed,
+        tol_mm=options.kapandji.tol_mm,
+        eps_mm=options.kapandji.eps_mm,
         runner=runner,
         journal=out_dir / JOURNAL,
         progress=options.progress,

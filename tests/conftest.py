@@ -14,6 +14,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from mjhand.metrics.kapandji_results import KapandjiSettings
 from mjhand.model import HandModel, build_model
 from mjhand.spec import HandSpec, default_spec
 
@@ -29,7 +30,7 @@ theta_deg = { min = 45.0, max = 60.0, step = 15.0 }
 """
 # The fingertip pads at 2 mm: a cheap test many of these bases pass, so that searches have
 # a ranking to compare in seconds (a full 16-target verification costs several seconds).
-PADS = {"targets": ("index_tip", "middle_tip"), "tol_mm": 2.0, "eps_mm": 2.0}
+PADS = {"targets": ("index_tip", "middle_tip"), "settings": KapandjiSettings(2.0, 2.0)}
 
 
 @pytest.fixture(scope="session")

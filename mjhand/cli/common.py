@@ -31,6 +31,13 @@ def hand_spec_from_flags(path: Path | None, thumb_base: list[float] | None = Non
         raise MjhandError(f"--thumb-base {values}: {exc}") from None
 
 
+def kapandji_settings(args: argparse.Namespace):
+    """The Kapandji test's settings from ``--tol``, ``--eps`` and ``--seed``."""
+    from mjhand.metrics.kapandji_results import KapandjiSettings
+
+    return KapandjiSettings(tol_mm=args.tol, eps_mm=args.eps, seed=args.seed)
+
+
 def compile_model(args: argparse.Namespace):
     """The MuJoCo model of ``--model`` (an MJCF file), or else of ``--spec``."""
     import mujoco

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from mjhand.cli.common import EXIT_OK
+from mjhand.cli.common import EXIT_OK, kapandji_settings
 from mjhand.cli.parsers import hands_option, ik_options, json_option, out_option
 
 
@@ -31,7 +31,7 @@ def run(args: argparse.Namespace) -> int:
     """Compare the hands; print the table (or compare.json)."""
     from mjhand.hand.compare import compare_hands, markdown
 
-    figures = compare_hands(args.hand, args.out, tol_mm=args.tol, eps_mm=args.eps, seed=args.seed)
+    figures = compare_hands(args.hand, args.out, settings=kapandji_settings(args))
     if args.json:
         print((args.out / "compare.json").read_text(encoding="utf-8"), end="")
     else:

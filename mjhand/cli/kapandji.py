@@ -5,7 +5,13 @@ from __future__ import annotations
 import argparse
 import json
 
-from mjhand.cli.common import EXIT_FAILED, EXIT_OK, compile_model, hand_spec_from_flags
+from mjhand.cli.common import (
+    EXIT_FAILED,
+    EXIT_OK,
+    compile_model,
+    hand_spec_from_flags,
+    kapandji_settings,
+)
 from mjhand.cli.parsers import (
     ik_options,
     json_option,
@@ -56,9 +62,7 @@ def run(args: argparse.Namespace) -> int:
     model = _compile_kapandji(args)
     result = run_kapandji(
         model,
-        tol_mm=args.tol,
-        eps_mm=args.eps,
-        seed=args.seed,
+        settings=kapandji_settings(args),
         thumb_base=thumb_base_of(model) if args.model is not None else args.spec_obj.thumb.base,
         targets=args.target,
     )
@@ -84,9 +88,7 @@ def _run_hand(args: argparse.Namespace) -> int:
     own_base = model.body_parentid[metacarpal] == model.body("palm").id
     result = run_kapandji(
         model,
-        tol_mm=args.tol,
-        eps_mm=args.eps,
-        seed=args.seed,
+        settings=kapandji_settings(args),
         thumb_base=thumb_base_of(model) if own_base else None,
         targets=args.target,
     )

@@ -6,7 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
-from mjhand.cli.common import EXIT_FAILED, EXIT_OK, hand_spec_from_flags
+from mjhand.cli.common import EXIT_FAILED, EXIT_OK, hand_spec_from_flags, kapandji_settings
 from mjhand.cli.parsers import (
     fresh_option,
     ik_options,
@@ -92,7 +92,7 @@ def run(args: argparse.Namespace) -> int:
 
         targets = tuple(args.target or TARGETS)
         space = load_space(args.space) if args.space is not None else default_space(spec)
-        settings = {"tol_mm": args.tol, "eps_mm": args.eps, "seed": args.seed, "targets": targets}
+        settings = {"settings": kapandji_settings(args), "targets": targets}
         result = _search_in(args, spec, space, out, settings)
     if args.json:
         print(json.dumps(result.as_dict(), indent=2))

@@ -18,6 +18,7 @@ from pathlib import Path
 from mjhand.escape import markdown_text
 from mjhand.hand.preparation import PreparedHand, prepared
 from mjhand.io import atomic_path, output_errors
+from mjhand.metrics.kapandji_results import KapandjiSettings
 from mjhand.names import FINGERS, POSITIONS
 
 
@@ -56,9 +57,7 @@ class HandFigures:
 def measure_hand(
     hand: PreparedHand,
     *,
-    tol_mm: float = 1.0,
-    eps_mm: float = 0.5,
-    seed: int = 0,
+    settings: KapandjiSettings | None = None,
     cell_mm: float = 2.0,
     render_dir: Path | None = None,
 ):
@@ -67,7 +66,7 @@ def measure_hand(
     from mjhand.metrics.opposability import model_opposability
 
     began = time.perf_counter()
-    result = run_kapandji(hand.model, tol_mm=tol_mm, eps_mm=eps_mm, seed=seed)
+    result = run_kapandji(hand.model, settings=settings)
     kapandji_s = time.perf_counter() - began
     began = time.perf_counter()
     toi = model_opposability(hand.model, cell_mm=cell_mm)
@@ -88,12 +87,11 @@ def compare_hands(
     names: list[str],
     out: str | Path | None = None,
     *,
-    tol_mm: float = 1.0,
-    eps_mm: float = 0.5,
-    seed: int = 0,
+    settings: KapandjiSettings | None = None,
 ) -> list[HandFigures]:
     """Measure each hand; with ``out``, write the table, the JSON and the contact sheets."""
     out = Path(out) if out is not None else None
+    settings = settings or KapandjiSettings()
     hands = [prepared(n) for n in names]
     seen = set()
     for hand in hands:
@@ -105,13 +103,17 @@ def compare_hands(
     figures = []
     for hand in hands:
         where = None if out is None else out / hand.name
-        fig, _ = measure_hand(hand, tol_mm=tol_mm, eps_mm=eps_mm, seed=seed, render_dir=where)
+        fig, _ = measure_hand(hand, settings=settings, render_dir=where)
         figures.append(fig)
         if where is not None:
             _write(where / "kapandji.json", json.dumps(fig.kapandji, indent=2) + "\n")
             _write(where / "toi.json", json.dumps(fig.toi, indent=2) + "\n")
     if out is not None:
-        table = {"hands": [f.as_dict() for f in figures], "tol_mm": tol_mm, "eps_mm": eps_mm}
+        table = {
+            "hands": [f.as_dict() for f in figures],
+            "tol_mm": settings.tol_mm,
+            "eps_mm": settings.eps_mm,
+        }
         _write(out / "compare.json", json.dumps(table, indent=2) + "\n")
         _write(out / "compare.md", markdown(figures))
     return figures

@@ -29,7 +29,12 @@ import numpy as np
 
 from mjhand.errors import MjhandError, check_name
 from mjhand.metrics.ik import ContactIK, IKSettings
-from mjhand.metrics.kapandji_results import KapandjiResult, PaperCriterion, TargetResult
+from mjhand.metrics.kapandji_results import (
+    KapandjiResult,
+    KapandjiSettings,
+    PaperCriterion,
+    TargetResult,
+)
 from mjhand.metrics.targets import target_point
 from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, FINGERS, POSITIONS
 from mjhand.spec import ThumbBase
@@ -56,9 +61,7 @@ START_FINGER_DEG = 45.0
 def run_kapandji(
     model: mujoco.MjModel,
     *,
-    tol_mm: float = 1.0,
-    eps_mm: float = 0.5,
-    seed: int = 0,
+    settings: KapandjiSettings | None = None,
     thumb_base: ThumbBase | None = None,
     targets: list[str] | None = None,
     clinical: bool = True,
@@ -71,9 +74,8 @@ def run_kapandji(
 
     Args:
         model: a model following mjhand's naming scheme (a built hand or its scene).
-        tol_mm: largest accepted pulp-to-target distance [mm].
-        eps_mm: largest accepted penetration of a thumb geom into the hand [mm].
-        seed: seeds the random IK starts; the same seed gives the same result.
+        settings: the tolerance, the accepted overlap and the seed (default:
+            :class:`~mjhand.metrics.kapandji_results.KapandjiSettings`' own).
         thumb_base: the base the model was built on (e.g. ``spec.thumb.base``), reported
             with the result; None when unknown.
         targets: only these, as ``<finger>_<position>`` (default: all 16); a subset skips
@@ -93,16 +95,19 @@ def run_kapandji(
         check_name("target", name, all_targets)
     wanted = set(targets or all_targets)
     clinical = clinical and targets is None
-    settings = IKSettings(tol=m_from_mm(tol_mm), eps=m_from_mm(eps_mm), seeded=seeded)
+    settings = settings or KapandjiSettings()
+    solver = IKSettings(
+        tol=m_from_mm(settings.tol_mm), eps=m_from_mm(settings.eps_mm), seeded=seeded
+    )
     if ik is None:
-        ik = ContactIK(model, settings)
-    elif ik.model is not model or ik.settings != settings:
+        ik = ContactIK(model, solver)
+    elif ik.model is not model or ik.settings != solver:
         raise MjhandError("ik: accepted only a ContactIK of this model with these settings")
 
     # Each target draws its random starts from its own stream (seed, target number), so a
     # target's result does not depend on which other targets run.
     def rng(number: int) -> np.random.Generator:
-        return np.random.default_rng([seed, number])
+        return np.random.default_rng([settings.seed, number])
 
     home = _home(model)
     results = {}
@@ -121,7 +126,7 @@ def run_kapandji(
                 results[site] = _solve(ik, model, home, finger, site, rng(100 + number))
             clinical_results.append((number, results[site]))
     done = tuple(results[f"{n}_target"] for n in all_targets if f"{n}_target" in results)
-    return KapandjiResult(thumb_base, done, tuple(clinical_results), tol_mm, eps_mm, seed)
+    return KapandjiResult(thumb_base, done, tuple(clinical_results), settings)
 
 
 def thumb_base_of(model: mujoco.MjModel) -> ThumbBase:

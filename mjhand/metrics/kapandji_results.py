@@ -86,14 +86,27 @@ class PaperCriterion(NamedTuple):
 
 
 @dataclass(frozen=True)
+class KapandjiSettings:
+    """What a Kapandji verdict depends on besides the hand.
+
+    Attributes:
+        tol_mm: largest accepted pulp-to-target distance [mm].
+        eps_mm: largest accepted penetration of a thumb geom into the hand [mm].
+        seed: seeds the random IK starts; the same seed gives the same result.
+    """
+
+    tol_mm: float = 1.0
+    eps_mm: float = 0.5
+    seed: int = 0
+
+
+@dataclass(frozen=True)
 class KapandjiResult:
     thumb_base: ThumbBase | None
     targets: tuple[TargetResult, ...]
     clinical: tuple[tuple[int, TargetResult], ...]
     """(Kapandji position, its result) for positions 1..10."""
-    tol_mm: float
-    eps_mm: float
-    seed: int
+    settings: KapandjiSettings
 
     @property
     def reached(self) -> int:
@@ -121,9 +134,9 @@ class KapandjiResult:
         base = self.thumb_base
         return {
             "thumb_base": None if base is None else base.as_dict(),
-            "tol_mm": self.tol_mm,
-            "eps_mm": self.eps_mm,
-            "seed": self.seed,
+            "tol_mm": self.settings.tol_mm,
+            "eps_mm": self.settings.eps_mm,
+            "seed": self.settings.seed,
             "targets": [t.as_dict() for t in self.targets],
             "reached": self.reached,
             "passed": self.passed,
@@ -155,9 +168,10 @@ class KapandjiResult:
                 f"{t.error_mm:9.2f} {t.min_distance_mm:11.2f} {paper:>5s} {thumb:>23s} "
                 f"{t.q_finger_deg:10.1f} {t.iterations:5d}"
             )
+        tol, eps = self.settings.tol_mm, self.settings.eps_mm
         lines.append(
-            f"reached {self.reached}/{len(self.targets)} (error <= {self.tol_mm:g} mm, "
-            f"min distance >= -{self.eps_mm:g} mm): {'PASSED' if self.passed else 'FAILED'}; "
+            f"reached {self.reached}/{len(self.targets)} (error <= {tol:g} mm, "
+            f"min distance >= -{eps:g} mm): {'PASSED' if self.passed else 'FAILED'}; "
             f"paper criterion {self.paper_reached}/{len(self.targets)}"
         )
         unreached = [f"{t.site} ({t.error_mm:.2f} mm)" for t in self.targets if not t.reached]

@@ -49,6 +49,7 @@ from pathlib import Path
 from typing import Any
 
 from mjhand.errors import check_name
+from mjhand.metrics.kapandji_results import KapandjiSettings
 from mjhand.metrics.opposability import Opposability
 from mjhand.model.geometry import hand_geometry
 from mjhand.names import TARGETS
@@ -67,9 +68,7 @@ def run_search(
     space: SearchSpace,
     *,
     exact: bool = False,
-    tol_mm: float = 1.0,
-    eps_mm: float = 0.5,
-    seed: int = 0,
+    settings: KapandjiSettings | None = None,
     top: int = 10,
     targets: tuple[str, ...] = TARGETS,
     opposability: Opposability | None = None,
@@ -85,7 +84,7 @@ def run_search(
         spec: the hand; its own thumb base is ignored.
         space: the candidate bases and the sigma_r threshold.
         exact: run the whole Kapandji test on every candidate (the reference).
-        tol_mm, eps_mm, seed: the Kapandji test's settings.
+        settings: the Kapandji test's tolerance, overlap and seed (default: its own).
         top: how many of the best kept candidates to rank (the fast path verifies until it
             has them).
         targets: the Kapandji targets a base must reach (default: all 16).
@@ -105,7 +104,8 @@ def run_search(
     began = time.perf_counter()
     for name in targets:
         check_name("target", name, TARGETS)
-    search = _Search(spec, space, exact, tol_mm, eps_mm, seed, top, targets, budget, patience)
+    settings = settings or KapandjiSettings()
+    search = _Search(spec, space, exact, settings, top, targets, budget, patience)
     store = Journal(journal, search.identity()) if journal is not None else None
     search.prepare(opposability, progress or Silent, runner or Runner(1), store)
     try:
@@ -126,9 +126,7 @@ class _Search:
     spec: HandSpec
     space: SearchSpace
     exact: bool
-    tol_mm: float
-    eps_mm: float
-    seed: int
+    settings: KapandjiSettings
     top: int
     targets: tuple[str, ...]
     budget: int | None
@@ -140,9 +138,9 @@ class _Search:
             "spec": hashlib.sha256(repr(self.spec).encode()).hexdigest(),
             "space": self.space.as_dict(),
             "exact": self.exact,
-            "tol_mm": self.tol_mm,
-            "eps_mm": self.eps_mm,
-            "seed": self.seed,
+            "tol_mm": self.settings.tol_mm,
+            "eps_mm": self.settings.eps_mm,
+            "seed": self.settings.seed,
             "top": self.top,
             "targets": list(self.targets),
             "budget": self.budget,
@@ -190,9 +188,7 @@ class _Search:
                 k,
                 self.spec,
                 self.rows[k].base,
-                self.tol_mm,
-                self.eps_mm,
-                self.seed,
+                self.settings,
                 tuple(self.targets),
                 hardest_first(self.targets, self.bounds[k], self.failures) if stop else None,
             )
@@ -232,9 +228,9 @@ class _Search:
     def run_fast(self) -> None:
         """Screen, measure TOI, verify in TOI order until ``top`` pass or a limit stops it."""
         rows = self.rows
-        screened = [k for k, row in enumerate(rows) if row.screen_mm <= self.tol_mm]
+        screened = [k for k, row in enumerate(rows) if row.screen_mm <= self.settings.tol_mm]
         for row in rows:
-            if row.screen_mm > self.tol_mm:
+            if row.screen_mm > self.settings.tol_mm:
                 row.status, row.passed = "rejected", False
         self.measure_and_probe(screened)
         measured = [k for k in screened if rows[k].toi is not None]
@@ -346,9 +342,7 @@ class _Search:
             self.rows,
             began,
             exact=self.exact,
-            tol_mm=self.tol_mm,
-            eps_mm=self.eps_mm,
-            seed=self.seed,
+            settings=self.settings,
             top=self.top,
             stopped=self.stopped,
             failures=_failures(self.failures, self.misses),

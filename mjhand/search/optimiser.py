@@ -27,6 +27,7 @@ import numpy as np
 from scipy.optimize import differential_evolution
 
 from mjhand.errors import MjhandError, check_name
+from mjhand.metrics.kapandji_results import KapandjiSettings
 from mjhand.metrics.opposability import Opposability
 from mjhand.model.geometry import hand_geometry
 from mjhand.names import TARGETS
@@ -43,9 +44,7 @@ def run_optimiser(
     spec: HandSpec,
     space: SearchSpace,
     *,
-    tol_mm: float = 1.0,
-    eps_mm: float = 0.5,
-    seed: int = 0,
+    settings: KapandjiSettings | None = None,
     top: int = 10,
     targets: tuple[str, ...] = TARGETS,
     generations: int = 30,
@@ -68,13 +67,12 @@ def run_optimiser(
         raise MjhandError(
             f"generations {generations}, population {population}: accepted: >= 1 and >= 2"
         )
+    settings = settings or KapandjiSettings()
     geometry = hand_geometry(spec)
     evaluate = _Evaluation(
         spec,
         space,
-        tol_mm,
-        eps_mm,
-        seed,
+        settings,
         targets,
         ReachScreen.of(geometry),
         opposability or Opposability(geometry),
@@ -90,9 +88,7 @@ def run_optimiser(
         evaluate.rows,
         began,
         exact=False,
-        tol_mm=tol_mm,
-        eps_mm=eps_mm,
-        seed=seed,
+        settings=settings,
         top=top,
         method="de",
     )
@@ -105,15 +101,13 @@ class _Evaluation:
         self,
         spec: HandSpec,
         space: SearchSpace,
-        tol_mm: float,
-        eps_mm: float,
-        seed: int,
+        settings: KapandjiSettings,
         targets: tuple[str, ...],
         screen: ReachScreen,
         measure: Opposability,
         runner: Runner,
     ):
-        self.spec, self.tol_mm, self.eps_mm, self.seed = spec, tol_mm, eps_mm, seed
+        self.spec, self.settings = spec, settings
         self.targets, self.screen, self.measure, self.runner = targets, screen, measure, runner
         self.threshold = space.rsd_threshold_percent
         self.columns = [TARGETS.index(t) for t in targets]
@@ -127,7 +121,7 @@ class _Evaluation:
         differential_evolution(
             lambda xs: self(xs, bar),
             bounds,
-            seed=self.seed,
+            seed=self.settings.seed,
             maxiter=generations,
             popsize=population,
             tol=0.0,
@@ -161,9 +155,9 @@ class _Evaluation:
             self.rows.append(row)
             new.append(row)
             hardest[b] = hardest_first(self.targets, lb)
-            if row.screen_mm > self.tol_mm:
+            if row.screen_mm > self.settings.tol_mm:
                 row.status, row.passed = "rejected", False
-                self.penalty[b] = 3.0 + (row.screen_mm - self.tol_mm) / 100.0
+                self.penalty[b] = 3.0 + (row.screen_mm - self.settings.tol_mm) / 100.0
                 continue
             o = self.measure.measure(*b)
             row.toi, row.rsd_percent, row.volumes_mm3 = o.toi, o.rsd_percent, o.volumes_mm3
@@ -178,9 +172,7 @@ class _Evaluation:
                 k,
                 self.spec,
                 row.base,
-                self.tol_mm,
-                self.eps_mm,
-                self.seed,
+                self.settings,
                 tuple(self.targets),
                 hardest[row.base],
             )

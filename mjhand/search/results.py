@@ -11,6 +11,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 
+from mjhand.metrics.kapandji_results import KapandjiSettings
 from mjhand.search.space import SearchSpace
 from mjhand.spec import HandSpec
 
@@ -69,9 +70,7 @@ class SearchResult:
     spec_name: str
     space: SearchSpace
     exact: bool
-    tol_mm: float
-    eps_mm: float
-    seed: int
+    settings: KapandjiSettings
     top_count: int
     rows: list[Row]
     seconds: float
@@ -92,9 +91,7 @@ class SearchResult:
         began: float,
         *,
         exact: bool,
-        tol_mm: float,
-        eps_mm: float,
-        seed: int,
+        settings: KapandjiSettings,
         top: int,
         method: str = "grid",
         stopped: str = "",
@@ -106,9 +103,7 @@ class SearchResult:
             spec_name=spec.name,
             space=space,
             exact=exact,
-            tol_mm=tol_mm,
-            eps_mm=eps_mm,
-            seed=seed,
+            settings=settings,
             top_count=top,
             rows=rows,
             seconds=time.perf_counter() - began,
@@ -143,9 +138,9 @@ class SearchResult:
             "method": self.method,
             "space": self.space.as_dict(),
             "exact": self.exact,
-            "tol_mm": self.tol_mm,
-            "eps_mm": self.eps_mm,
-            "seed": self.seed,
+            "tol_mm": self.settings.tol_mm,
+            "eps_mm": self.settings.eps_mm,
+            "seed": self.settings.seed,
             "rsd_threshold_percent": self.space.rsd_threshold_percent,
             "candidates": len(self.rows),
             "complete": self.complete,

@@ -14,6 +14,7 @@ import numpy as np
 
 from mjhand.errors import HomePoseError
 from mjhand.metrics.kapandji import run_kapandji
+from mjhand.metrics.kapandji_results import KapandjiSettings
 from mjhand.model import build_model
 from mjhand.spec import HandSpec
 
@@ -25,9 +26,7 @@ class VerifyTask:
     k: int
     spec: HandSpec
     base: tuple[float, float, float, float]
-    tol_mm: float
-    eps_mm: float
-    seed: int
+    settings: KapandjiSettings
     targets: tuple[str, ...]
     order: tuple[str, ...] | None
     """Hardest first, stopping at the first failure; None: all targets, in their order."""
@@ -49,9 +48,7 @@ def verify_task(check: VerifyTask) -> tuple[int, dict]:
         return check.k, {"checked": 0, "reached": 0, "passed": False, "note": "no home pose"}
     result = run_kapandji(
         model,
-        tol_mm=check.tol_mm,
-        eps_mm=check.eps_mm,
-        seed=check.seed,
+        settings=check.settings,
         targets=list(check.targets),
         clinical=False,
         order=None if check.order is None else list(check.order),

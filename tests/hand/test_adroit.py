@@ -51,7 +51,8 @@ def test_every_answer_passes_an_independent_replay(adroit, adroit_kapandji):
     pairs = collision_pairs(model)
     couplings = joint_couplings(model)
     for row in json.loads(json.dumps(adroit_kapandji.as_dict()))["targets"]:
-        q = assert_replays(adroit, row, adroit_kapandji.tol_mm, adroit_kapandji.eps_mm, pairs)
+        settings = adroit_kapandji.settings
+        q = assert_replays(adroit, row, settings.tol_mm, settings.eps_mm, pairs)
         for follower, leader, ratio in couplings:
             assert q[follower] == pytest.approx(ratio * q[leader], abs=np.radians(2e-4))
 

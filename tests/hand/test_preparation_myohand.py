@@ -70,7 +70,7 @@ def test_every_answer_passes_an_independent_replay(myohand, result):
     rows = json.loads(json.dumps(result.as_dict()))["targets"]
     assert [f"{r['finger']}_{r['position']}" for r in rows] == TARGETS
     for row in rows:
-        assert_replays(myohand, row, result.tol_mm, result.eps_mm, pairs)
+        assert_replays(myohand, row, result.settings.tol_mm, result.settings.eps_mm, pairs)
 
 
 def test_the_index_pad_and_dip_crease_are_reached(result):

@@ -9,6 +9,7 @@ import pytest
 from mjhand.cli import main
 from mjhand.metrics.ik import ContactIK
 from mjhand.metrics.kapandji import run_kapandji, thumb_base_of
+from mjhand.metrics.kapandji_results import KapandjiSettings
 from mjhand.model.mjcf import build_model
 from mjhand.names import FINGERS, POSITIONS
 
@@ -87,8 +88,9 @@ def test_clinical_score_is_reported(default_result):
 
 
 def test_same_seed_same_json(scene_model):
-    a = run_kapandji(scene_model, seed=3, targets=["ring_tip", "little_mcp"])
-    b = run_kapandji(scene_model, seed=3, targets=["ring_tip", "little_mcp"])
+    seed3 = KapandjiSettings(seed=3)
+    a = run_kapandji(scene_model, settings=seed3, targets=["ring_tip", "little_mcp"])
+    b = run_kapandji(scene_model, settings=seed3, targets=["ring_tip", "little_mcp"])
     assert json.dumps(a.as_dict()) == json.dumps(b.as_dict())
 
 

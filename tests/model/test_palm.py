@@ -134,5 +134,5 @@ def test_every_mcp_target_stands_out_of_the_palm_of_a_placed_adult_hand():
     assert face == pytest.approx(min(surfaces) + spec.palm.clearance_mm, abs=1e-6)
     assert face > geometry.fingertip_plane * 1e3 + spec.palm.clearance_mm
     model = build_model(spec).compile(scene=True)
-    (result,) = run_kapandji(model, seed=0, targets=["little_mcp"], clinical=False).targets
+    (result,) = run_kapandji(model, targets=["little_mcp"], clinical=False).targets
     assert result.reached, (result.error_mm, result.closest_pair)

@@ -35,7 +35,7 @@ def test_the_optimisers_best_is_within_1_percent_of_the_grids(spec, pads_search)
     grid = pads_search.best
     population = 5
     result = run_optimiser(
-        spec, parse_space(SMALL_SPACE), seed=0, generations=6, population=population, **PADS
+        spec, parse_space(SMALL_SPACE), generations=6, population=population, **PADS
     )
     assert result.best is not None and result.best.passed
     assert result.best.toi >= 0.99 * grid.toi, (result.best.base, result.best.toi, grid.toi)
