@@ -237,7 +237,7 @@ def _search_stage(out, spec, space, summary, options, runner) -> tuple[HandSpec,
         chosen = "the spec's base (the search established none)"
     options.log(
         f"  {sum(found.counts()[s] for s in ('pass', 'fail'))} verified, "
-        f"best: {'none' if found.best is None else found.best.base}; using {chosen}"
+        f"best: {'none' if found.best is None else tuple(found.best.base)}; using {chosen}"
     )
     if found.stopped:
         options.log(f"  stopped: {found.stopped}")

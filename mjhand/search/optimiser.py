@@ -37,7 +37,7 @@ from mjhand.search.results import Row, SearchResult
 from mjhand.search.screen import ReachScreen
 from mjhand.search.space import AXES, SearchSpace
 from mjhand.search.task import VerifyTask, hardest_first, verify_task
-from mjhand.spec import HandSpec
+from mjhand.spec import HandSpec, ThumbBase
 
 
 def run_optimiser(
@@ -112,7 +112,7 @@ class _Evaluation:
         self.threshold = space.rsd_threshold_percent
         self.columns = [TARGETS.index(t) for t in targets]
         self.rows: list[Row] = []
-        self.penalty: dict[tuple, float] = {}
+        self.penalty: dict[ThumbBase, float] = {}
 
     def evolve(
         self, bounds: list, generations: int, population: int, stop_at_toi: float | None, bar
@@ -137,7 +137,7 @@ class _Evaluation:
 
     def __call__(self, xs: np.ndarray, bar) -> np.ndarray:
         """The penalties of the population ``xs`` (one column per base)."""
-        bases = [tuple(round(float(v), 6) for v in x) for x in xs.T]
+        bases = [ThumbBase(*(round(float(v), 6) for v in x)) for x in xs.T]
         fresh = list(dict.fromkeys(b for b in bases if b not in self.penalty))
         if fresh:
             new, hardest = self.screened(fresh)
@@ -145,10 +145,10 @@ class _Evaluation:
             bar.advance(len(fresh))
         return np.array([self.penalty[b] for b in bases])
 
-    def screened(self, fresh: list[tuple]) -> tuple[list[Row], dict[tuple, tuple]]:
+    def screened(self, fresh: list[ThumbBase]) -> tuple[list[Row], dict[ThumbBase, tuple]]:
         """Rows for bases not seen before, screened and measured; penalised when rejected
         or unbalanced. Returns the rows and each base's targets, hardest first."""
-        bound = self.screen.bounds(np.array(fresh))[:, self.columns]
+        bound = self.screen.bounds(np.array([tuple(b) for b in fresh]))[:, self.columns]
         new, hardest = [], {}
         for b, lb in zip(fresh, bound, strict=True):
             row = Row(*b, screen_mm=round(float(lb.max()), 4))
@@ -165,7 +165,7 @@ class _Evaluation:
                 self.penalty[b] = 2.0 + min(row.rsd_percent - self.threshold, 1e3) / 100.0
         return new, hardest
 
-    def verify(self, new: list[Row], hardest: dict[tuple, tuple]) -> None:
+    def verify(self, new: list[Row], hardest: dict[ThumbBase, tuple]) -> None:
         """The Kapandji test on the new rows not yet penalised: -TOI when passed."""
         checks = [
             VerifyTask(

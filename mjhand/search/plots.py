@@ -20,7 +20,7 @@ _STATUS_COLOURS = {
 def write_plots(result, out_dir: str | Path) -> list[Path]:
     """``toi_xy.png``, ``status.png`` and ``rsd_vs_toi.png`` of a search result."""
     out_dir = Path(out_dir)
-    table = np.array([r.base for r in result.rows])
+    table = np.array([tuple(r.base) for r in result.rows])
     values = tuple(np.unique(table[:, k]) for k in range(4))
     return [
         _save(_toi_map(result, *values), out_dir / "toi_xy.png"),

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 from mjhand.metrics.kapandji_results import KapandjiSettings
 from mjhand.search.space import SearchSpace
-from mjhand.spec import HandSpec
+from mjhand.spec import HandSpec, ThumbBase
 
 STATUSES = ("rejected", "fail", "pass", "not_needed", "unverified")
 
@@ -40,8 +40,9 @@ class Row:
     volumes_mm3: dict = field(default_factory=dict, repr=False)
 
     @property
-    def base(self) -> tuple[float, float, float, float]:
-        return (self.x_mm, self.y_mm, self.z_mm, self.theta_deg)
+    def base(self) -> ThumbBase:
+        """The candidate's thumb base (the row's first four columns)."""
+        return ThumbBase(self.x_mm, self.y_mm, self.z_mm, self.theta_deg)
 
     def record(self, verification: dict) -> None:
         """Take a Kapandji verification's figures (see :func:`mjhand.search.task.verify_task`)."""

@@ -16,7 +16,7 @@ from mjhand.errors import HomePoseError
 from mjhand.metrics.kapandji import run_kapandji
 from mjhand.metrics.kapandji_results import KapandjiSettings
 from mjhand.model import build_model
-from mjhand.spec import HandSpec
+from mjhand.spec import HandSpec, ThumbBase
 
 
 @dataclass(frozen=True)
@@ -25,7 +25,7 @@ class VerifyTask:
 
     k: int
     spec: HandSpec
-    base: tuple[float, float, float, float]
+    base: ThumbBase
     settings: KapandjiSettings
     targets: tuple[str, ...]
     order: tuple[str, ...] | None

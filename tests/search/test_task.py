@@ -3,6 +3,7 @@
 from mjhand.metrics.kapandji_results import KapandjiSettings
 from mjhand.names import TARGETS
 from mjhand.search import Row, VerifyTask, verify_task
+from mjhand.spec import ThumbBase
 
 
 def test_a_base_with_no_home_pose_fails_with_the_note(spec):
@@ -13,7 +14,8 @@ def test_a_base_with_no_home_pose_fails_with_the_note(spec):
     Mutation checked: ``verify_task`` catching ``RuntimeError`` instead of ``ModelError`` lets
     the error through and fails this test.
     """
-    check = VerifyTask(0, spec, (20.0, 8.0, -12.0, 40.0), KapandjiSettings(), TARGETS, None)
+    base = ThumbBase(20.0, 8.0, -12.0, 40.0)
+    check = VerifyTask(0, spec, base, KapandjiSettings(), TARGETS, None)
     k, verification = verify_task(check)
     assert k == 0 and verification == {
         "checked": 0,
@@ -38,6 +40,6 @@ def test_a_model_fault_is_no_verdict_on_the_base(spec, monkeypatch):
         raise ModelError("hand.xml: does not compile")
 
     monkeypatch.setattr(task, "build_model", broken)
-    check = VerifyTask(0, spec, (12.0, 2.0, -5.0, 45.0), KapandjiSettings(), TARGETS, None)
+    check = VerifyTask(0, spec, ThumbBase(12.0, 2.0, -5.0, 45.0), KapandjiSettings(), TARGETS, None)
     with pytest.raises(ModelError, match="does not compile"):
         verify_task(check)
