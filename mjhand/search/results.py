@@ -11,8 +11,9 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass, field
 
+from mjhand.metrics.kapandji_results import KapandjiSettings
 from mjhand.search.space import SearchSpace
-from mjhand.spec import HandSpec
+from mjhand.spec import HandSpec, ThumbBase
 
 STATUSES = ("rejected", "fail", "pass", "not_needed", "unverified")
 
@@ -39,8 +40,9 @@ class Row:
     volumes_mm3: dict = field(default_factory=dict, repr=False)
 
     @property
-    def base(self) -> tuple[float, float, float, float]:
-        return (self.x_mm, self.y_mm, self.z_mm, self.theta_deg)
+    def base(self) -> ThumbBase:
+        """The candidate's thumb base (the row's first four columns)."""
+        return ThumbBase(self.x_mm, self.y_mm, self.z_mm, self.theta_deg)
 
     def record(self, verification: dict) -> None:
         """Take a Kapandji verification's figures (see :func:`mjhand.search.task.verify_task`)."""
@@ -69,9 +71,7 @@ class SearchResult:
     spec_name: str
     space: SearchSpace
     exact: bool
-    tol_mm: float
-    eps_mm: float
-    seed: int
+    settings: KapandjiSettings
     top_count: int
     rows: list[Row]
     seconds: float
@@ -92,9 +92,7 @@ class SearchResult:
         began: float,
         *,
         exact: bool,
-        tol_mm: float,
-        eps_mm: float,
-        seed: int,
+        settings: KapandjiSettings,
         top: int,
         method: str = "grid",
         stopped: str = "",
@@ -106,9 +104,7 @@ class SearchResult:
             spec_name=spec.name,
             space=space,
             exact=exact,
-            tol_mm=tol_mm,
-            eps_mm=eps_mm,
-            seed=seed,
+            settings=settings,
             top_count=top,
             rows=rows,
             seconds=time.perf_counter() - began,
@@ -143,9 +139,9 @@ class SearchResult:
             "method": self.method,
             "space": self.space.as_dict(),
             "exact": self.exact,
-            "tol_mm": self.tol_mm,
-            "eps_mm": self.eps_mm,
-            "seed": self.seed,
+            "tol_mm": self.settings.tol_mm,
+            "eps_mm": self.settings.eps_mm,
+            "seed": self.settings.seed,
             "rsd_threshold_percent": self.space.rsd_threshold_percent,
             "candidates": len(self.rows),
             "complete": self.complete,
