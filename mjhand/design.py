@@ -345,9 +345,7 @@ def _thumb_axes(spec: HandSpec, out_dir: Path, options: DesignOptions, runner) -
     result = run_axes(
         spec,
         options.axes_candidates,
-        seed=options.kapandji.seed,
-        tol_mm=options.kapandji.tol_mm,
-        eps_mm=options.kapandji.eps_mm,
+        settings=options.kapandji,
         runner=runner,
         journal=out_dir / JOURNAL,
         progress=options.progress,

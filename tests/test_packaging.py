@@ -127,13 +127,10 @@ def test_no_function_is_over_80_lines():
     import ast
 
     allowed = {
-        "mjhand/build.py: model_card",  # split on its own branch
-        "mjhand/grasp/power.py: plan_grasp",  # split on its own branch
-        "mjhand/grasp/protocol.py: simulate",  # split on its own branch
-        "mjhand/grasp/scenario.py: ScenarioReader.scenario",  # split on its own branch
-        "mjhand/grasp/tripod.py: solve_tripod",  # split on its own branch
-        "mjhand/report/search.py: search_section",  # split on its own branch
-        "mjhand/search/axes.py: run_axes",  # split on its own branch
+        "mjhand/grasp/power.py: plan_grasp",  # to split: the grasp path's last long functions
+        "mjhand/grasp/protocol.py: simulate",  # to split: the grasp path's last long functions
+        "mjhand/grasp/scenario.py: ScenarioReader.scenario",  # to split: the grasp path's last long functions
+        "mjhand/grasp/tripod.py: solve_tripod",  # to split: the grasp path's last long functions
     }
 
     def functions(node, prefix=""):

@@ -6,7 +6,7 @@ import argparse
 import json
 from pathlib import Path
 
-from mjhand.cli.common import EXIT_OK, hand_spec_from_flags
+from mjhand.cli.common import EXIT_OK, hand_spec_from_flags, kapandji_settings
 from mjhand.cli.parsers import (
     fresh_option,
     ik_options,
@@ -112,9 +112,7 @@ def run(args: argparse.Namespace) -> int:
                 args.candidates,
                 space=space,
                 rounds=args.rounds,
-                seed=args.seed,
-                tol_mm=args.tol,
-                eps_mm=args.eps,
+                settings=kapandji_settings(args),
                 runner=runner,
                 journal=out / JOURNAL,
                 progress=Progress,

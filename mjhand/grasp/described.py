@@ -7,7 +7,7 @@ object, support, mocap wrist and cameras), and the protocol
 (:func:`~mjhand.grasp.protocol.simulate`) runs on it unchanged. The hand is driven through
 its own position actuators (:func:`position_actuators`: one on each joint it moves; a hand
 without them, MyoHand's muscles, is refused in one line), its fixed joints held at their
-values, its couplings (:func:`mjhand.metrics.ik.joint_couplings`) applied to the targets.
+values, its couplings (:func:`mjhand.model.compiled.joint_couplings`) applied to the targets.
 
 Nothing is typed for one hand: the power grasps (``[power]`` in the scenario: the can, the
 phone) are solved on it from its own geometry by the planner mjhand's own hands use
@@ -33,7 +33,7 @@ from mjhand.grasp.scene import (
     compose_arena,
 )
 from mjhand.hand import PreparedHand
-from mjhand.metrics.ik import joint_couplings
+from mjhand.model.compiled import joint_couplings
 from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, PULP
 
 PREFIX = "hand/"

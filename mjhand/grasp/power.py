@@ -47,8 +47,8 @@ from mjhand.grasp.errors import PinchError
 from mjhand.grasp.goals import cylinder_goal, narrowed, plane_goal, sphere_goal
 from mjhand.grasp.objects import object_xml
 from mjhand.grasp.scenario import GRASPS, Scenario, load_scenario, scenario_names
-from mjhand.metrics.ik import joint_couplings
 from mjhand.model import HandModel
+from mjhand.model.compiled import joint_couplings
 from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, FINGER_JOINTS, FINGERS, PULP
 from mjhand.units import mm_from_m, rad_from_deg
 

@@ -51,6 +51,7 @@ from typing import Any
 import numpy as np
 
 from mjhand.errors import HomePoseError, MjhandError
+from mjhand.metrics.kapandji_results import KapandjiSettings
 from mjhand.progress import Silent
 from mjhand.runner import Done, Runner
 from mjhand.search.axis_space import AxisCandidate, AxisSpace
@@ -76,9 +77,7 @@ class AxisTask:
     k: int
     spec: HandSpec
     """The hand with the candidate's axes and pulp applied."""
-    tol_mm: float
-    eps_mm: float
-    seed: int
+    settings: KapandjiSettings
 
 
 def axis_task(task: AxisTask) -> tuple[int, dict]:
@@ -110,11 +109,11 @@ def axis_task(task: AxisTask) -> tuple[int, dict]:
             raise
         return task.k, {"note": "no home pose", "seconds": round(time.perf_counter() - began, 3)}
     model = hand.compile(scene=True)
-    result = run_kapandji(model, tol_mm=task.tol_mm, eps_mm=task.eps_mm, seed=task.seed)
+    result = run_kapandji(model, settings=task.settings)
     first = dict(result.clinical)[1]
     facing = _pinch_deg(model, spec, first.q)
     card = check_grasp(hand, "card", torque_margin=False)
-    solver = GestureSolver(model, tol_mm=task.tol_mm, eps_mm=task.eps_mm)
+    solver = GestureSolver(model, tol_mm=task.settings.tol_mm, eps_mm=task.settings.eps_mm)
     gestures, _ = load_library(solver.model)
     failed = [name for name, g in gestures.items() if not solver.check(g).reachable]
     measured = time.perf_counter()
@@ -168,9 +167,8 @@ class AxisResult:
     scores: tuple[dict, ...]
     front: tuple[int, ...]
     """Indices of the non-dominated candidates (those the test could start on)."""
-    seed: int
-    tol_mm: float
-    eps_mm: float
+    settings: KapandjiSettings
+    """The Kapandji test's; its seed drew the candidates too."""
     seconds: float
     computed: int
     """Candidates scored by this run (the others were read back from the journal)."""
@@ -228,9 +226,9 @@ class AxisResult:
             "space": self.space.as_dict(),
             "candidates": len(self.candidates),
             "rounds": self.rounds,
-            "seed": self.seed,
-            "tol_mm": self.tol_mm,
-            "eps_mm": self.eps_mm,
+            "seed": self.settings.seed,
+            "tol_mm": self.settings.tol_mm,
+            "eps_mm": self.settings.eps_mm,
             "seconds": round(self.seconds, 2),
             "computed": self.computed,
             "objectives": list(OBJECTIVES),
@@ -249,9 +247,7 @@ def run_axes(
     *,
     space: AxisSpace | None = None,
     rounds: int = 1,
-    seed: int = 0,
-    tol_mm: float = 1.0,
-    eps_mm: float = 0.5,
+    settings: KapandjiSettings | None = None,
     runner: Runner | None = None,
     journal: str | Path | None = None,
     progress: Callable[[str, int], Any] | None = None,
@@ -264,8 +260,9 @@ def run_axes(
         candidates: how many sets a round scores, the spec's own included in the first.
         space: where the first round draws (default :class:`AxisSpace`).
         rounds: 1, or more for local rounds around the front (see the module's text).
-        seed: draws the candidates and seeds the Kapandji test's random IK starts.
-        tol_mm, eps_mm: the Kapandji test's tolerance and accepted overlap [mm].
+        settings: the Kapandji test's tolerance, overlap and seed (default
+            :class:`~mjhand.metrics.kapandji_results.KapandjiSettings`); the seed also draws
+            the candidates.
         runner: where the candidates are scored (default: this process).
         journal: an SQLite file keeping each score as it is known; the same search run
             again reads them back (:mod:`mjhand.search.journal`).
@@ -275,62 +272,83 @@ def run_axes(
         raise MjhandError(f"rounds {rounds!r}: accepted: a whole number, 1 or more")
     began = time.perf_counter()
     space = space or AxisSpace()
-    identity = {
-        "search": "thumb-axes",
-        "spec": hashlib.sha256(repr(spec).encode()).hexdigest(),
-        "space": space.as_dict(),
-        "seed": seed,
-        "tol_mm": tol_mm,
-        "eps_mm": eps_mm,
-    }
-    if rounds > 1:  # a local round depends on the rounds before it and their size only
-        identity["local_rounds"] = {"candidates": candidates}
-    store = Journal(journal, identity) if journal is not None else None
-    known: dict[int, dict] = store.results if store is not None else {}
-    runner = runner or Runner(1)
-    drawn: list[AxisCandidate] = []
-    scores: list[dict] = []
-    computed = 0
+    settings = settings or KapandjiSettings()
+    store = None
+    if journal is not None:
+        store = Journal(journal, _identity(spec, space, settings, candidates, rounds))
+    scoring = _Scoring(spec, settings, runner or Runner(1), store)
     try:
         with (progress or Silent)("thumb axes", candidates * rounds) as bar:
             for r in range(rounds):
                 batch = (
-                    space.candidates(spec, candidates, seed)
+                    space.candidates(spec, candidates, settings.seed)
                     if r == 0
-                    else _local_round(space, drawn, scores, candidates, seed, r)
+                    else _local_round(
+                        space, scoring.drawn, scoring.scores, candidates, settings.seed, r
+                    )
                 )
-                first = len(drawn)
-                drawn += batch
-                scores += [{} for _ in batch]
-                tasks = (
-                    Done((k, known[k]))
-                    if k in known
-                    else AxisTask(k, spec if k == 0 else drawn[k].apply(spec), tol_mm, eps_mm, seed)
-                    for k in range(first, len(drawn))
-                )
-                for k, score in runner.imap(axis_task, tasks):
-                    if k not in known:
-                        computed += 1
-                        if store is not None:
-                            store.put(k, score)
-                    scores[k] = score
-                    bar.advance()
+                scoring.score(batch, bar)
     finally:
         if store is not None:
             store.close()
     return AxisResult(
         spec.name,
         space,
-        tuple(drawn),
-        tuple(scores),
-        _front(scores),
-        seed,
-        tol_mm,
-        eps_mm,
+        tuple(scoring.drawn),
+        tuple(scoring.scores),
+        _front(scoring.scores),
+        settings,
         time.perf_counter() - began,
-        computed,
+        scoring.computed,
         rounds,
     )
+
+
+def _identity(
+    spec: HandSpec, space: AxisSpace, settings: KapandjiSettings, candidates: int, rounds: int
+) -> dict:
+    """What the journal records the search to be: another search is never mixed in."""
+    identity = {
+        "search": "thumb-axes",
+        "spec": hashlib.sha256(repr(spec).encode()).hexdigest(),
+        "space": space.as_dict(),
+        "seed": settings.seed,
+        "tol_mm": settings.tol_mm,
+        "eps_mm": settings.eps_mm,
+    }
+    if rounds > 1:  # a local round depends on the rounds before it and their size only
+        identity["local_rounds"] = {"candidates": candidates}
+    return identity
+
+
+class _Scoring:
+    """The candidates drawn so far and their scores: each read back from the journal, or
+    scored on the runner and kept in the journal the moment it is known."""
+
+    def __init__(self, spec: HandSpec, settings: KapandjiSettings, runner: Runner, store):
+        self.spec, self.settings, self.runner, self.store = spec, settings, runner, store
+        self.known: dict[int, dict] = store.results if store is not None else {}
+        self.drawn: list[AxisCandidate] = []
+        self.scores: list[dict] = []
+        self.computed = 0
+
+    def score(self, batch: list[AxisCandidate], bar) -> None:
+        first = len(self.drawn)
+        self.drawn += batch
+        self.scores += [{} for _ in batch]
+        tasks = (
+            Done((k, self.known[k]))
+            if k in self.known
+            else AxisTask(k, self.spec if k == 0 else self.drawn[k].apply(self.spec), self.settings)
+            for k in range(first, len(self.drawn))
+        )
+        for k, score in self.runner.imap(axis_task, tasks):
+            if k not in self.known:
+                self.computed += 1
+                if self.store is not None:
+                    self.store.put(k, score)
+            self.scores[k] = score
+            bar.advance()
 
 
 def _front(scores: list[dict]) -> tuple[int, ...]:

@@ -21,6 +21,7 @@ from mjhand.gestures import GestureSolver, load_library
 from mjhand.grasp import GraspResult
 from mjhand.grasp.quality import GraspQuality
 from mjhand.metrics.kapandji import run_kapandji
+from mjhand.metrics.kapandji_results import KapandjiSettings
 from mjhand.metrics.opposability import thumb_opposability
 from mjhand.names import ACTUATOR_NAMES
 from mjhand.paper import PAPER
@@ -82,7 +83,7 @@ def _thumb_axes(spec) -> dict:
 
     scores = (score(16, 0, 0, 19, 0.201), score(9, 2, 1, 12, 0.1), score(16, 0, 0, 19, 0.23))
     return AxisResult(
-        spec.name, space, tuple(candidates), scores, (1, 2), 0, 1.0, 0.5, 9.5, 3
+        spec.name, space, tuple(candidates), scores, (1, 2), KapandjiSettings(), 9.5, 3
     ).as_dict()
 
 

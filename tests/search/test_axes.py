@@ -10,6 +10,7 @@ import pytest
 import mjhand.search.axes as axes_module
 from mjhand.cli import main
 from mjhand.errors import MjhandError
+from mjhand.metrics.kapandji_results import KapandjiSettings
 from mjhand.runner import Runner
 from mjhand.search.axes import run_axes
 from mjhand.search.axes_files import write_axes
@@ -80,7 +81,7 @@ def test_a_bad_space_names_its_field(kwargs, words):
 @pytest.fixture(scope="module")
 def real():
     """Seed 0, 3 candidates, scored in this process by the real tests."""
-    return run_axes(default_spec(), 3, space=AxisSpace(30.0), seed=0)
+    return run_axes(default_spec(), 3, space=AxisSpace(30.0))
 
 
 def test_the_real_tests_put_today_s_axes_on_a_front_the_others_are_worse_than(real):
@@ -104,7 +105,7 @@ def test_the_real_tests_put_today_s_axes_on_a_front_the_others_are_worse_than(re
 
 def test_a_dask_cluster_scores_the_same_as_this_process(real):
     with Runner(2, scheduler="local") as runner:
-        remote = run_axes(default_spec(), 2, space=AxisSpace(30.0), seed=0, runner=runner)
+        remote = run_axes(default_spec(), 2, space=AxisSpace(30.0), runner=runner)
 
     def timeless(score):
         return {k: v for k, v in score.items() if not k.endswith("seconds")}
@@ -146,16 +147,16 @@ def test_the_search_recovers_a_planted_best_set_and_resumes_from_its_journal(tmp
     drawn = space.candidates(spec, 12, seed=5)
     monkeypatch.setattr(axes_module, "axis_task", _planted(drawn[7], drawn[3]))
     journal = tmp_path / "journal.sqlite"
-    first = run_axes(spec, 12, space=space, seed=5, journal=journal)
+    first = run_axes(spec, 12, space=space, settings=KapandjiSettings(seed=5), journal=journal)
     assert first.front == (3, 7)
     assert first.computed == 12
     assert not first.reference["on_front"]
     assert first.reference["dominated_by"][0]["k"] == 7
     # The targets first: 7 (16/16) is chosen over 3, whose TOI is the front's highest.
     assert first.chosen == 7 and first.as_dict()["chosen"]["goal"]["targets"]
-    again = run_axes(spec, 12, space=space, seed=5, journal=journal)
+    again = run_axes(spec, 12, space=space, settings=KapandjiSettings(seed=5), journal=journal)
     assert again.computed == 0 and again.scores == first.scores and again.front == (3, 7)
-    more = run_axes(spec, 15, space=space, seed=5, journal=journal)
+    more = run_axes(spec, 15, space=space, settings=KapandjiSettings(seed=5), journal=journal)
     assert more.computed == 3 and more.scores[:12] == first.scores
     paths = write_axes(more, tmp_path / "out")
     assert [p.name for p in paths] == ["candidates.csv", "front.csv", "front.json", "front.png"]
@@ -172,10 +173,14 @@ def test_local_rounds_close_in_on_a_planted_best_the_first_round_misses(monkeypa
     best = space.around(spec_candidate(spec), np.random.default_rng(99), 40.0, "abd_flex")
     far = AxisCandidate((0.0, 0.0), (90.0, 0.0), (-90.0, 0.0), 45.0, "flex_abd")
     monkeypatch.setattr(axes_module, "axis_task", _planted(best, far))
-    one = run_axes(spec, 20, space=space, seed=5)
+    one = run_axes(spec, 20, space=space, settings=KapandjiSettings(seed=5))
     journal = tmp_path / "journal.sqlite"
-    two = run_axes(spec, 20, space=space, rounds=2, seed=5, journal=journal)
-    three = run_axes(spec, 20, space=space, rounds=3, seed=5, journal=journal)
+    two = run_axes(
+        spec, 20, space=space, rounds=2, settings=KapandjiSettings(seed=5), journal=journal
+    )
+    three = run_axes(
+        spec, 20, space=space, rounds=3, settings=KapandjiSettings(seed=5), journal=journal
+    )
     # A third round extends the two-round journal: only its own 20 are scored.
     assert three.computed == 20 and three.scores[:40] == two.scores
     assert three.candidates[:20] == one.candidates and three.rounds == 3
