@@ -17,6 +17,7 @@ import mujoco
 import numpy as np
 
 from mjhand import __version__
+from mjhand import data as shipped
 from mjhand.hand import DESCRIPTION_FILE, description_text
 from mjhand.io import output_errors
 from mjhand.model import HAND_FILE, SCENE_FILE, HandModel, build_model, scene_xml
@@ -121,8 +122,12 @@ def model_card(hand: HandModel, model: mujoco.MjModel, summary: ModelSummary) ->
     (template ``model_card.md``, :mod:`mjhand.templating`)."""
     geometry = hand.geometry
     spec = geometry.spec
+    notes = None  # a shipped spec's design notes: why its numbers are what they are
+    if spec.builtin is not None and spec.builtin in shipped.names("notes"):
+        notes = shipped.read("notes", spec.builtin).strip()
     return markdown_template("model_card.md").render(
         version=__version__,
+        notes=notes,
         spec=spec,
         summary=summary,
         spec_file=SPEC_FILE,

@@ -65,6 +65,21 @@ def test_model_card_states_the_figures(fresh_build):
         assert name in card
 
 
+def test_a_shipped_spec_s_card_carries_its_design_notes_and_another_none(fresh_build, tmp_path):
+    """The child hand's card says why its thumb axes stay (mjhand/data/notes/child_hand.md);
+    the same hand read from a file is the user's, and its card has no notes of ours."""
+    from mjhand import data as shipped
+    from mjhand.spec import load_hand_spec
+
+    out, _ = fresh_build
+    notes = shipped.read("notes", "child_hand").strip()
+    card = (out / "README.md").read_text()
+    assert "### Design notes" in card and notes in card
+    (tmp_path / "mine.toml").write_text((out / "spec.toml").read_text())
+    mine, _ = build_model_dir(load_hand_spec(tmp_path / "mine.toml"), tmp_path / "mine")
+    assert "### Design notes" not in (mine / "README.md").read_text()
+
+
 def test_build_json(tmp_path, capsys):
     out = tmp_path / "hand"
     assert main(["build", "--out", str(out), "--json"]) == 0

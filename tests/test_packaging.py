@@ -127,10 +127,10 @@ def test_no_function_is_over_80_lines():
     import ast
 
     allowed = {
-        "mjhand/grasp/power.py: plan_grasp",  # to split: the grasp path's last long functions
-        "mjhand/grasp/protocol.py: simulate",  # to split: the grasp path's last long functions
-        "mjhand/grasp/scenario.py: ScenarioReader.scenario",  # to split: the grasp path's last long functions
-        "mjhand/grasp/tripod.py: solve_tripod",  # to split: the grasp path's last long functions
+        "mjhand/grasp/power.py: plan_grasp",  # to split
+        "mjhand/grasp/protocol.py: simulate",  # to split
+        "mjhand/grasp/scenario.py: ScenarioReader.scenario",  # to split
+        "mjhand/grasp/tripod.py: solve_tripod",  # to split
     }
 
     def functions(node, prefix=""):

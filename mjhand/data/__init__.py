@@ -10,6 +10,7 @@
 | ``objects`` | the objects grasped, as MJCF | ``<name>.xml`` |
 | ``gestures`` | the gesture library and its ``sequences/`` | ``<name>.toml`` |
 | ``templates`` | the report's HTML, the model card (:mod:`mjhand.templating`) | ``<path>.j2`` |
+| ``notes`` | a shipped spec's design notes, in its model card | ``<spec name>.md`` |
 
 The gesture library is the repo's top-level ``gestures/``, installed as
 ``mjhand/data/gestures``; run from a source checkout it is read where it stands.
@@ -27,6 +28,7 @@ SUFFIX = {
     "objects": ".xml",
     "gestures": ".toml",
     "templates": ".j2",
+    "notes": ".md",
 }
 _HERE = Path(__file__).resolve().parent
 
