@@ -210,3 +210,20 @@ def test_cli_refuses_a_pulp_range_upside_down_and_writes_nothing(tmp_path, capsy
         "mjhand thumb-axes: error: --pulp 80 30: LO above HI; accepted: LO <= HI, in 0..90 deg"
     ]
     assert not out.exists()
+
+
+def test_the_documented_clinical_8_thumb_scores_what_the_docs_say():
+    # docs/kapandji.md and docs/thumb_axes/clinical_8.toml: a thumb of the local search
+    # reaching clinical positions 1-8 with the pad facing the index, at 9 of the 16 targets.
+    from mjhand.metrics.kapandji import run_kapandji
+    from mjhand.model import build_model
+    from mjhand.spec import load_hand_spec
+
+    from conftest import REPO
+
+    spec = load_hand_spec(REPO / "docs" / "thumb_axes" / "clinical_8.toml")
+    model = build_model(spec).compile(scene=True)
+    result = run_kapandji(model)
+    assert (result.kapandji_score, result.reached) == (8, 9)
+    first = dict(result.clinical)[1]
+    assert axes_module._pinch_deg(model, spec, first.q) <= axes_module.PINCH_CONE_DEG
