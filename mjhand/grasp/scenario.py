@@ -169,15 +169,8 @@ class ScenarioReader(Reader):
 
     def scenario(self, data: dict) -> Scenario:
         """The scenario of the parsed TOML ``data``."""
-        name = self.name
-        keys = ("name", "description", "object", "support", "hand", "approach")
-        optional = ("view", "contacts", "pinch", "design_goal", "object_pose", "power")
         power = self.power(data["power"]) if "power" in data else None
-        self.table(
-            {k: v for k, v in data.items() if k not in optional},
-            "scenario",
-            (*keys, "close") if power else (*keys, "preshape", "close"),
-        )
+        self.fields(data, power)
         view = None
         if "view" in data:
             view = self.direction(
@@ -187,16 +180,7 @@ class ScenarioReader(Reader):
         forbidden: tuple[str, ...] = ()
         if "contacts" in data:
             required, forbidden = self.contacts(data["contacts"])
-        goal = data.get("design_goal", False)
-        if not isinstance(goal, bool):
-            raise self.fail("design_goal", f" = {goal!r}: accepted: true, false")
-        if data["name"] != name:
-            raise self.fail("name", f" = {data['name']!r}: accepted: {name!r} (the file name)")
-        objects = object_names()
-        if data["object"] not in objects:
-            raise self.fail("object", f" = {data['object']!r}: accepted: {', '.join(objects)}")
-        if data["support"] not in ("table", "fixture"):
-            raise self.fail("support", f" = {data['support']!r}: accepted: table, fixture")
+        goal = self.identity(data)
         hand = self.table(data["hand"], "hand", ("xaxis", "yaxis"))
         plan, moved = None, ()
         if "pinch" in data:
@@ -204,6 +188,57 @@ class ScenarioReader(Reader):
         rest = () if power else tuple(a for a in ACTUATOR_NAMES if a not in moved)
         if power and plan:
             raise self.fail("power", ": accepted: [power] or [pinch], not both")
+        solved, place, pose = self.object_pose(data, plan, power)
+        approach = self.table(data["approach"], "approach", ("start_offset_mm", "duration_s"))
+        close = data["close"]
+        if not isinstance(close, dict):
+            raise self.fail("close", f" = {close!r}: expected a table")
+        return Scenario(
+            name=self.name,
+            description=str(data["description"]),
+            object=data["object"],
+            support=data["support"],
+            **self.poses(hand, pose, solved=solved, given=not (plan or power or place)),
+            **self.timing(approach, close, data, power, rest),
+            view=view,
+            required=required,
+            forbidden=forbidden,
+            pinch=plan,
+            design_goal=goal,
+            power=power,
+            place=place,
+        )
+
+    def fields(self, data: dict, power: str | None) -> None:
+        """The scenario's top-level keys: a power grasp has no ``preshape`` (it is solved)."""
+        keys = ("name", "description", "object", "support", "hand", "approach")
+        optional = ("view", "contacts", "pinch", "design_goal", "object_pose", "power")
+        self.table(
+            {k: v for k, v in data.items() if k not in optional},
+            "scenario",
+            (*keys, "close") if power else (*keys, "preshape", "close"),
+        )
+
+    def identity(self, data: dict) -> bool:
+        """Check ``design_goal``, ``name`` (the scenario's own), ``object`` and ``support``;
+        returns ``design_goal``."""
+        goal = data.get("design_goal", False)
+        if not isinstance(goal, bool):
+            raise self.fail("design_goal", f" = {goal!r}: accepted: true, false")
+        if data["name"] != self.name:
+            raise self.fail("name", f" = {data['name']!r}: accepted: {self.name!r} (the file name)")
+        objects = object_names()
+        if data["object"] not in objects:
+            raise self.fail("object", f" = {data['object']!r}: accepted: {', '.join(objects)}")
+        if data["support"] not in ("table", "fixture"):
+            raise self.fail("support", f" = {data['support']!r}: accepted: table, fixture")
+        return goal
+
+    def object_pose(
+        self, data: dict, plan: PinchPlan | None, power: str | None
+    ) -> tuple[bool, str | None, dict | None]:
+        """``[object_pose]``, what of it the grasp does not solve: whether the whole pose is
+        solved (a tripod), the ``place`` rule, and the table read (``None`` if solved)."""
         # A tripod solves the pen's whole pose (its axis along the pads): no [object_pose].
         # A sphere pinch solves the centre: the axes only. Otherwise: the centre and the axes.
         solved = plan is not None and len(plan.pads) == 3
@@ -227,25 +262,20 @@ class ScenarioReader(Reader):
             if solved
             else self.table(data["object_pose"], "object_pose", pose_keys, optional_pose)
         )
-        approach = self.table(data["approach"], "approach", ("start_offset_mm", "duration_s"))
-        close = data["close"]
-        if not isinstance(close, dict):
-            raise self.fail("close", f" = {close!r}: expected a table")
-        return Scenario(
-            name=name,
-            description=str(data["description"]),
-            object=data["object"],
-            support=data["support"],
-            R_world_hand=self.frame(
+        return solved, place, pose
+
+    def poses(self, hand: dict, pose: dict | None, solved: bool, given: bool) -> dict:
+        """The hand's frame and the object's pose in it (``given``: its centre too, else
+        solved on each hand; ``solved``: its orientation too): :class:`Scenario` fields."""
+        return {
+            "R_world_hand": self.frame(
                 self.direction(hand["xaxis"], "hand.xaxis"),
                 self.direction(hand["yaxis"], "hand.yaxis"),
                 "hand",
                 other_is_y=True,
             ),
-            p_hand_object=None
-            if plan or power or place
-            else self.position(pose["pos_mm"], "object_pose.pos_mm"),
-            R_hand_object=None
+            "p_hand_object": self.position(pose["pos_mm"], "object_pose.pos_mm") if given else None,
+            "R_hand_object": None
             if solved
             else self.frame(
                 self.direction(pose["xaxis"], "object_pose.xaxis"),
@@ -253,20 +283,21 @@ class ScenarioReader(Reader):
                 "object_pose",
                 other_is_y=False,
             ),
-            start_offset=self.position(approach["start_offset_mm"], "approach.start_offset_mm"),
-            approach_time=self.seconds(approach["duration_s"], "approach.duration_s", 0.0),
-            preshape={} if power else self.targets(data["preshape"], "preshape", names=rest),
-            close=self.targets(close, "close", ("duration_s", "squeeze_s"), names=rest),
-            close_time=self.seconds(close["duration_s"], "close.duration_s", 0.01),
-            squeeze_time=self.seconds(close["squeeze_s"], "close.squeeze_s", 0.0),
-            view=view,
-            required=required,
-            forbidden=forbidden,
-            pinch=plan,
-            design_goal=goal,
-            power=power,
-            place=place,
-        )
+        }
+
+    def timing(
+        self, approach: dict, close: dict, data: dict, power: str | None, rest: tuple[str, ...]
+    ) -> dict:
+        """The ``approach`` and ``close`` tables' values and ``[preshape]`` (the targets of the
+        actuators ``rest``; a power grasp's are solved): :class:`Scenario` fields."""
+        return {
+            "start_offset": self.position(approach["start_offset_mm"], "approach.start_offset_mm"),
+            "approach_time": self.seconds(approach["duration_s"], "approach.duration_s", 0.0),
+            "preshape": {} if power else self.targets(data["preshape"], "preshape", names=rest),
+            "close": self.targets(close, "close", ("duration_s", "squeeze_s"), names=rest),
+            "close_time": self.seconds(close["duration_s"], "close.duration_s", 0.01),
+            "squeeze_time": self.seconds(close["squeeze_s"], "close.squeeze_s", 0.0),
+        }
 
     def power(self, value: Any) -> str:
         """``[power]``: the power grasp solved on each hand, one of :data:`GRASPS`."""
