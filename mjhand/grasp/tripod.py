@@ -10,6 +10,8 @@ centre and orientation there.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from mjhand.grasp.clearance import MIN_CLEARANCE, hand_clearance
@@ -73,10 +75,36 @@ def solve_tripod(
     """
     if tuple(pads) != TRIPOD:
         raise PinchError(f"tripod pads {list(pads)!r}: accepted: {', '.join(TRIPOD)}")
-    radius, half = diameter / 2.0, length / 2.0
+    radius = diameter / 2.0
     chains = [chain_of(geometry, pad) for pad in pads]
     u0, q_rest = rest_pose(geometry, others)
+    pen = _Pen(geometry, chains, pads, radius, length / 2.0, q_rest)
     grids, points, normals = pad_grids(geometry, chains, pads, radius)
+    t, i, m, centre, axis = _thumb_between(points, diameter)
+    starts = _clear_starts(pen, grids, normals, t, i, m, centre, axis)
+
+    def from_start(x0: np.ndarray):
+        return pen.evaluator(expand(geometry, u0, pads, x0))
+
+    pose, x = refine(
+        geometry, chains, pads, u0, q_rest, starts, from_start, "tripod", ftol=TRIPOD_FTOL
+    )
+    press = pose.press / np.linalg.norm(pose.press)
+    return Pinch(
+        targets=x,
+        centre=pose.centre,
+        clearance=float(pose.clearance),
+        opposition_deg=float(pose.opposition),
+        axis=pose.axis,
+        R_hand_object=np.column_stack([press, np.cross(pose.axis, press), pose.axis]),
+    )
+
+
+def _thumb_between(points, diameter: float):
+    """The grid poses whose thumb point lies on the line of the index's and the middle's
+    points (within :data:`~mjhand.grasp.pads.GAP_TOLERANCE`), :data:`BETWEEN` them: the
+    thumb's pose ``t``, the index's ``i`` and the middle's ``m`` (one entry a candidate), the
+    pen's centre and axis there."""
     thumb, index, middle = points
     # Every (index, middle) pair k and thumb pose t: where the thumb's point falls along the
     # fingers' line (s, as a fraction of the way from the index) and how far off it.
@@ -96,27 +124,59 @@ def solve_tripod(
             "their line)"
         )
     centre = index[i[k]] + along[t, k, None] * axis[k]
-    qs = [grids[0][t], grids[1][i[k]], grids[2][m[k]]]
-    own, clear = hand_clearance(geometry, chains, qs, q_rest, centre, radius, half * axis[k])
-    angle = np.minimum(
-        angles(normals[0][t], normals[1][i[k]]), angles(normals[0][t], normals[2][m[k]])
+    return t, i[k], m[k], centre, axis[k]
+
+
+def _clear_starts(pen: _Pen, grids, normals, t, i, m, centre, axis) -> list:
+    """The refinement's starts: of the candidates (:func:`_thumb_between`), those whose pen
+    is clear of the rest of the hand and of the chains' other links, the most opposed
+    first (:func:`~mjhand.grasp.refine.most_opposed`)."""
+    qs = [grids[0][t], grids[1][i], grids[2][m]]
+    own, clear = hand_clearance(
+        pen.geometry, pen.chains, qs, pen.q_rest, centre, pen.radius, pen.half * axis
     )
+    angle = np.minimum(angles(normals[0][t], normals[1][i]), angles(normals[0][t], normals[2][m]))
     ok = (clear > MIN_CLEARANCE) & (own > 0.0)
     if not ok.any():
         raise PinchError(
             f"tripod: no pose puts the pen on the three pads clear of the rest of the hand "
             f"(most clearance {mm_from_m(clear.max()):.1f} mm)"
         )
-    capsules = [(ch, len(ch.links) - 1, ch.links[-1].radius + radius) for ch in chains]
+    return [(grids[0][t[j]], grids[1][i[j]], grids[2][m[j]]) for j in most_opposed(ok, angle)]
 
-    def evaluator(x0: np.ndarray):
+
+@dataclass(frozen=True)
+class _Pen:
+    """A pen (``radius``, ``half`` its length [m]) on the pads of ``chains``, the hand's other
+    joints at ``q_rest``: what the refinement evaluates at each pose."""
+
+    geometry: HandGeometry
+    chains: list[Chain]
+    pads: tuple[str, ...]
+    radius: float
+    half: float
+    q_rest: np.ndarray
+
+    def points(self, q: np.ndarray):
+        """The pads' axis points (one pen radius out) and their normals at the joints ``q``."""
+        ends = [
+            pad_centres(ch, p, q[None, columns(self.geometry, ch)], self.radius)
+            for ch, p in zip(self.chains, self.pads, strict=True)
+        ]
+        return [e[0][0] for e in ends], [e[1] for e in ends]
+
+    def evaluator(self, x0: np.ndarray):
+        """The evaluation of a pose (:class:`~mjhand.grasp.refine.Pose`) for the refinement
+        started at the joints ``x0``: the pen's axis tangent to the three distal capsules."""
+        geometry, chains, radius, half = self.geometry, self.chains, self.radius, self.half
+        capsules = [(ch, len(ch.links) - 1, ch.links[-1].radius + radius) for ch in chains]
         # The thumb's offset from the fingers' line, on two directions square to the
         # start's line (the offset itself is square to the line: two numbers, not three).
-        start = evaluate_points(x0)[0]
+        start = self.points(x0)[0]
         basis = _square_to(start[2] - start[1])
 
         def evaluate(q: np.ndarray) -> Pose:
-            (pt, pi, pm), (nt, ni, nm) = evaluate_points(q)
+            (pt, pi, pm), (nt, ni, nm) = self.points(q)
             d = (pm - pi) / np.linalg.norm(pm - pi)
             rel = pt - pi
             s = float(rel @ d) / float(np.linalg.norm(pm - pi))
@@ -125,7 +185,7 @@ def solve_tripod(
             c = p + ((pt - p) @ d) * d
             qs = [q[None, columns(geometry, ch)] for ch in chains]
             own, clearance = hand_clearance(
-                geometry, chains, qs, q_rest, c[None], radius, (half * d)[None]
+                geometry, chains, qs, self.q_rest, c[None], radius, (half * d)[None]
             )
             return Pose(
                 miss=basis @ offset,
@@ -139,33 +199,6 @@ def solve_tripod(
             )
 
         return evaluate
-
-    def evaluate_points(q: np.ndarray):
-        ends = [
-            pad_centres(ch, p, q[None, columns(geometry, ch)], radius)
-            for ch, p in zip(chains, pads, strict=True)
-        ]
-        return [e[0][0] for e in ends], [e[1] for e in ends]
-
-    starts = [
-        (grids[0][t[j]], grids[1][i[k[j]]], grids[2][m[k[j]]]) for j in most_opposed(ok, angle)
-    ]
-
-    def from_start(x0: np.ndarray):
-        return evaluator(expand(geometry, u0, pads, x0))
-
-    pose, x = refine(
-        geometry, chains, pads, u0, q_rest, starts, from_start, "tripod", ftol=TRIPOD_FTOL
-    )
-    press = pose.press / np.linalg.norm(pose.press)
-    return Pinch(
-        targets=x,
-        centre=pose.centre,
-        clearance=float(pose.clearance),
-        opposition_deg=float(pose.opposition),
-        axis=pose.axis,
-        R_hand_object=np.column_stack([press, np.cross(pose.axis, press), pose.axis]),
-    )
 
 
 def _square_to(d: np.ndarray) -> np.ndarray:
