@@ -128,7 +128,6 @@ def test_no_function_is_over_80_lines():
 
     allowed = {
         "mjhand/grasp/power.py: plan_grasp",  # to split: the grasp path's last long functions
-        "mjhand/grasp/protocol.py: simulate",  # to split: the grasp path's last long functions
     }
 
     def functions(node, prefix=""):

@@ -132,32 +132,8 @@ def simulate(
             second or so: the L-infinity hull of three contacts).
         on_hold: called with the data at the end of the hold, if the run gets there.
     """
-    s = scene.scenario
-    model = scene.model
-    model.actuator_forcerange[:] = np.outer(scene.force_limits * force_scale, [-1.0, 1.0])
-    data = mujoco.MjData(model)
-    data.qpos[:] = scene.qpos_start
-    timeline = {p.name: p for p in phases(s)}
-    dt = model.opt.timestep
-    steps = round(max(p.end for p in timeline.values()) / dt)
-    check = max(1, round(CHECK_PERIOD / dt))
-    ctrl, wrist = controls(scene, np.arange(steps) * dt)
-    mujoco.mj_forward(model, data)
-    carry_phase = "settle" if s.support == "fixture" else "lift"
-    carry_start = round(timeline[carry_phase].start / dt)
-    lift_start = round(timeline["lift"].start / dt)
-    hold_end = round(timeline["hold"].end / dt)
-    has_object = scene.object_body >= 0
-
-    reference = None
-    z_reference = 0.0
-    max_slip = max_deg = slip = 0.0
-    lifted_off = False
-    failure = None
-    contacts, per_chain, thumb = dict.fromkeys(CHAINS, 0), dict.fromkeys(CHAINS, 0.0), []
-    wrong_chains = None
-    grasp_quality = None
-    peak = np.zeros(model.nu)
+    run = _Run(scene, force_scale)
+    timeline, dt = run.timeline, run.dt
     next_frame = 0.0
     phase_names = list(timeline)
     phase = phase_names[0]
@@ -166,88 +142,159 @@ def simulate(
         t = step * dt
         while t >= timeline[phase].end and phase != phase_names[-1]:
             phase = phase_names[phase_names.index(phase) + 1]
-        if step == lift_start and with_quality and has_object:
+        run.events(step, with_quality)
+        run.check(step, t, phase)
+        if on_hold is not None and step == run.hold_end:
+            on_hold(run.data)
+        if on_frame is not None and t >= next_frame - 1e-9:
+            on_frame(run.data, phase)
+            next_frame += 1.0 / fps
+        if run.failure is not None or step == run.steps:
+            break
+        step = run.advance(step, next_frame if on_frame is not None else None)
+    return run.result(force_scale)
+
+
+class _Run:
+    """One run of the protocol on a scene: the simulation, its events, its checks and what
+    they measured so far (:func:`simulate` drives it)."""
+
+    def __init__(self, scene: Scene, force_scale: float | np.ndarray):
+        self.scene = scene
+        s = scene.scenario
+        model = self.model = scene.model
+        model.actuator_forcerange[:] = np.outer(scene.force_limits * force_scale, [-1.0, 1.0])
+        data = self.data = mujoco.MjData(model)
+        data.qpos[:] = scene.qpos_start
+        timeline = self.timeline = {p.name: p for p in phases(s)}
+        dt = self.dt = model.opt.timestep
+        self.steps = round(max(p.end for p in timeline.values()) / dt)
+        self.check_every = max(1, round(CHECK_PERIOD / dt))
+        self.ctrl, self.wrist = controls(scene, np.arange(self.steps) * dt)
+        mujoco.mj_forward(model, data)
+        self.carry_phase = "settle" if s.support == "fixture" else "lift"
+        self.carry_start = round(timeline[self.carry_phase].start / dt)
+        self.lift_start = round(timeline["lift"].start / dt)
+        self.hold_end = round(timeline["hold"].end / dt)
+        self.has_object = scene.object_body >= 0
+        self.reference = None
+        self.z_reference = 0.0
+        self.max_slip = self.max_deg = self.slip = 0.0
+        self.lifted_off = False
+        self.failure = None
+        self.contacts = dict.fromkeys(CHAINS, 0)
+        self.per_chain, self.thumb = dict.fromkeys(CHAINS, 0.0), []
+        self.wrong_chains = None
+        self.quality = None
+        self.peak = np.zeros(model.nu)
+
+    def events(self, step: int, with_quality: bool) -> None:
+        """The grasp's quality at the start of the lift; at the start of the carry, the
+        fixture released and the object's reference pose taken."""
+        scene, data = self.scene, self.data
+        if step == self.lift_start and with_quality and self.has_object:
             # The contacts of the last step, with the hand alone (not the table).
-            grasp_quality = quality.from_mujoco(
-                model, data, scene.object_body, touching=scene.chain_of_geom
+            self.quality = quality.from_mujoco(
+                self.model, data, scene.object_body, touching=scene.chain_of_geom
             )
-        if step == carry_start:
+        if step == self.carry_start:
             if scene.fixture is not None:
                 data.eq_active[scene.fixture] = 0
-            if has_object:
-                reference = _pose_in_palm(data, scene)
-                z_reference = data.xpos[scene.object_body][2]
-        checked = step % check == 0 or step in (carry_start, hold_end, steps)
-        if reference is not None and checked:
-            p, R = _pose_in_palm(data, scene)
-            slip = float(np.linalg.norm(p - reference[0]))
-            angle = _angle_deg(reference[1].T @ R)
-            max_slip, max_deg = max(max_slip, slip), max(max_deg, angle)
-            touching = touches_support(data, scene)
-            rise = data.xpos[scene.object_body][2] - z_reference
-            if not lifted_off and (scene.fixture is not None or rise > LIFT_OFF):
-                lifted_off = True
-            if lifted_off and touching:
-                failure = f"the object touched the support or the floor at t = {t:.2f} s ({phase})"
-            elif slip >= MAX_SLIP:
-                mm, limit = mm_from_m(slip), mm_from_m(MAX_SLIP)
-                failure = f"slip {mm:.1f} mm >= {limit:g} mm at t = {t:.2f} s ({phase})"
-            elif angle >= MAX_SLIP_DEG:
-                failure = f"slip {angle:.1f} deg >= {MAX_SLIP_DEG:g} deg at t = {t:.2f} s ({phase})"
+            if self.has_object:
+                self.reference = _pose_in_palm(data, scene)
+                self.z_reference = data.xpos[scene.object_body][2]
+
+    def check(self, step: int, t: float, phase: str) -> None:
+        """At a check (every :data:`CHECK_PERIOD`, the carry's start, the hold's end, the
+        last step): the slip, the support contacts and MuJoCo's warnings; at the hold's end
+        (or the failure before it), the forces per chain."""
+        scene, data = self.scene, self.data
+        checked = step % self.check_every == 0 or step in (
+            self.carry_start,
+            self.hold_end,
+            self.steps,
+        )
+        if self.reference is not None and checked:
+            self.check_slip(t, phase)
         # The cheap test first: unstable_reason lists the warnings in 0.4 ms.
         if (
             checked
-            and failure is None
+            and self.failure is None
             and (data.warning.number.any() or not np.isfinite(data.qacc).all())
         ):
-            failure = f"{unstable_reason(data)} at t = {t:.2f} s ({phase})"
-        if has_object and (step == hold_end or (failure is not None and step < hold_end)):
-            contacts, per_chain, thumb = hand_forces(data, scene)
-            wrong_chains = chain_failure(s, per_chain)
-        if on_hold is not None and step == hold_end:
-            on_hold(data)
-        if on_frame is not None and t >= next_frame - 1e-9:
-            on_frame(data, phase)
-            next_frame += 1.0 / fps
-        if failure is not None or step == steps:
-            break
-        # Step to the next check, event or frame, whichever comes first.
-        stop = min((step // check + 1) * check, steps)
-        for event in (carry_start, hold_end):
+            self.failure = f"{unstable_reason(data)} at t = {t:.2f} s ({phase})"
+        if self.has_object and (
+            step == self.hold_end or (self.failure is not None and step < self.hold_end)
+        ):
+            self.contacts, self.per_chain, self.thumb = hand_forces(data, scene)
+            self.wrong_chains = chain_failure(scene.scenario, self.per_chain)
+
+    def check_slip(self, t: float, phase: str) -> None:
+        """The object's slip from its reference pose, and whether it touched the support or
+        the floor after lift-off."""
+        scene, data = self.scene, self.data
+        p, R = _pose_in_palm(data, scene)
+        slip = self.slip = float(np.linalg.norm(p - self.reference[0]))
+        angle = _angle_deg(self.reference[1].T @ R)
+        self.max_slip, self.max_deg = max(self.max_slip, slip), max(self.max_deg, angle)
+        touching = touches_support(data, scene)
+        rise = data.xpos[scene.object_body][2] - self.z_reference
+        if not self.lifted_off and (scene.fixture is not None or rise > LIFT_OFF):
+            self.lifted_off = True
+        if self.lifted_off and touching:
+            self.failure = f"the object touched the support or the floor at t = {t:.2f} s ({phase})"
+        elif slip >= MAX_SLIP:
+            mm, limit = mm_from_m(slip), mm_from_m(MAX_SLIP)
+            self.failure = f"slip {mm:.1f} mm >= {limit:g} mm at t = {t:.2f} s ({phase})"
+        elif angle >= MAX_SLIP_DEG:
+            self.failure = (
+                f"slip {angle:.1f} deg >= {MAX_SLIP_DEG:g} deg at t = {t:.2f} s ({phase})"
+            )
+
+    def advance(self, step: int, next_frame: float | None) -> int:
+        """Step to the next check, event or frame (``next_frame`` [s], ``None``: no frames),
+        whichever comes first, setting the controls at every step; returns that step."""
+        model, data = self.model, self.data
+        check = self.check_every
+        stop = min((step // check + 1) * check, self.steps)
+        for event in (self.carry_start, self.hold_end):
             if step < event < stop:
                 stop = event
-        if on_frame is not None:
-            stop = min(stop, max(step + 1, math.ceil((next_frame - 1e-9) / dt)))
+        if next_frame is not None:
+            stop = min(stop, max(step + 1, math.ceil((next_frame - 1e-9) / self.dt)))
         for i in range(step, stop):
-            data.ctrl[:] = ctrl[i]
-            data.mocap_pos[0] = wrist[i]
+            data.ctrl[:] = self.ctrl[i]
+            data.mocap_pos[0] = self.wrist[i]
             mujoco.mj_step(model, data)
-            np.maximum(peak, np.abs(data.actuator_force), out=peak)
-        step = stop
-    if failure is None and not has_object:
-        # The whole protocol still runs (the benchmark's contact-free baseline).
-        failure = (
-            f"no object in the hand when the lift began (t = {timeline[carry_phase].start:.2f} s)"
+            np.maximum(self.peak, np.abs(data.actuator_force), out=self.peak)
+        return stop
+
+    def result(self, force_scale: float | np.ndarray) -> GraspResult:
+        """The verdict and what the run measured."""
+        failure = self.failure
+        if failure is None and not self.has_object:
+            # The whole protocol still runs (the benchmark's contact-free baseline).
+            start = self.timeline[self.carry_phase].start
+            failure = f"no object in the hand when the lift began (t = {start:.2f} s)"
+        held = failure is None
+        if self.wrong_chains is not None:
+            failure = self.wrong_chains if held else f"{failure}; {self.wrong_chains}"
+        return GraspResult(
+            object=self.scene.scenario.name,
+            passed=failure is None,
+            held=held,
+            max_slip_mm=mm_from_m(self.max_slip),
+            max_slip_deg=self.max_deg,
+            final_slip_mm=mm_from_m(self.slip),
+            contacts=sum(self.contacts.values()),
+            per_chain_contacts=self.contacts,
+            quality=self.quality,
+            normal_force_n=sum(self.per_chain.values()),
+            per_chain_force_n=self.per_chain,
+            warnings=_warnings(self.data),
+            failure=failure,
+            force_scale=force_scale,
+            duration_s=self.data.time,
+            thumb_contacts=self.thumb,
+            peak_torque_nm=self.peak,
         )
-    held = failure is None
-    if wrong_chains is not None:
-        failure = wrong_chains if held else f"{failure}; {wrong_chains}"
-    return GraspResult(
-        object=s.name,
-        passed=failure is None,
-        held=held,
-        max_slip_mm=mm_from_m(max_slip),
-        max_slip_deg=max_deg,
-        final_slip_mm=mm_from_m(slip),
-        contacts=sum(contacts.values()),
-        per_chain_contacts=contacts,
-        quality=grasp_quality,
-        normal_force_n=sum(per_chain.values()),
-        per_chain_force_n=per_chain,
-        warnings=_warnings(data),
-        failure=failure,
-        force_scale=force_scale,
-        duration_s=data.time,
-        thumb_contacts=thumb,
-        peak_torque_nm=peak,
-    )
