@@ -126,9 +126,7 @@ def test_no_function_is_over_80_lines():
     (55 lines) fail here, naming it."""
     import ast
 
-    allowed = {
-        "mjhand/grasp/power.py: plan_grasp",  # to split: the grasp path's last long functions
-    }
+    allowed: set[str] = set()
 
     def functions(node, prefix=""):
         for child in ast.iter_child_nodes(node):

@@ -22,7 +22,8 @@ import mujoco
 import numpy as np
 
 from mjhand.grasp.errors import GraspError
-from mjhand.grasp.power import Plan, chain_of_body, hand_frame_of, plan_grasp
+from mjhand.grasp.extent import chain_of_body, hand_frame_of
+from mjhand.grasp.power import Plan, plan_grasp
 from mjhand.grasp.scenario import Scenario
 from mjhand.grasp.scene import (
     HAND_SOLREF,

@@ -17,8 +17,9 @@ surfaces of the palm and of the fingers. The object's size is its collision geom
   and the little finger's MCP along its axis).
 - ``flat`` (the phone's reading hold: a box): its back :data:`GAP` from the straight
   fingers' palmar surfaces, between their MCPs and tips, its near edge clear of the palm's
-  front; the fingers straight; the thumb's pulp on the screen, :data:`INSET` inside its
-  edges and opposite the middle of the fingers (between the middle's and the ring's MCP).
+  front; the fingers straight; the thumb's pulp on the screen,
+  :data:`~mjhand.grasp.goals.INSET` inside its edges and opposite the middle of the fingers
+  (between the middle's and the ring's MCP).
 
 The thumb's pose is solved on a grid of its joints (:data:`GRID_DEG`, then :data:`FINE_DEG`
 about the best), a follower set by its coupling: the close pose puts the pulp :data:`PRESS`
@@ -44,7 +45,8 @@ import mujoco
 import numpy as np
 
 from mjhand.grasp.errors import PinchError
-from mjhand.grasp.goals import cylinder_goal, narrowed, plane_goal, sphere_goal
+from mjhand.grasp.extent import HandExtent, hand_extent, hand_frame_of
+from mjhand.grasp.goals import object_surface
 from mjhand.grasp.objects import object_xml
 from mjhand.grasp.scenario import GRASPS, Scenario, load_scenario, scenario_names
 from mjhand.model import HandModel
@@ -59,8 +61,6 @@ CLEAR = 0.012
 PRESS = 0.015
 """The thumb's pulp target inside the object's surface in the close pose [m]; the command
 goes on past it by :func:`press_angle`."""
-INSET = 0.010
-"""The thumb's pulp at least this far inside the phone's edges and the can's ends [m]."""
 PAD_CONE_DEG = 50.0
 """The pulp's surface normal within this of facing the object."""
 REACH_TOL = 0.004
@@ -96,34 +96,6 @@ class Plan:
     scenario: Scenario
     preshape: np.ndarray
     close: np.ndarray
-
-
-def hand_frame_of(data: mujoco.MjData) -> tuple[np.ndarray, np.ndarray]:
-    """The hand frame (body ``palm``) in the world: its origin [m] and rotation."""
-    return data.body("palm").xpos.copy(), data.body("palm").xmat.reshape(3, 3).copy()
-
-
-def _corners(model: mujoco.MjModel, data: mujoco.MjData, g: int) -> np.ndarray:
-    """Points bounding geom ``g``, world frame: a mesh's vertices (its bounding box is in
-    its inertial frame, turned from the hand's, and overhangs the shape), else the corners
-    of its bounding box."""
-    if model.geom_type[g] == mujoco.mjtGeom.mjGEOM_MESH:
-        mesh = model.geom_dataid[g]
-        start, count = model.mesh_vertadr[mesh], model.mesh_vertnum[mesh]
-        local = model.mesh_vert[start : start + count]
-    else:
-        centre, half = model.geom_aabb[g, :3], model.geom_aabb[g, 3:]
-        local = centre + (np.array(list(np.ndindex(2, 2, 2))) * 2 - 1) * half
-    return data.geom_xpos[g] + local @ data.geom_xmat[g].reshape(3, 3).T
-
-
-def chain_of_body(model: mujoco.MjModel) -> dict[int, str]:
-    """Each chain link's body id and the chain it belongs to."""
-    out = {}
-    for chain, bodies in CHAIN_BODIES.items():
-        for b in bodies:
-            out[model.body(b).id] = chain
-    return out
 
 
 def _object_shape(name: str) -> tuple[int, np.ndarray]:
@@ -235,55 +207,53 @@ def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> P
             f"the power grasps ({', '.join(GRASPS)})"
         )
     wrap = s.power == "wrap"
-    data = mujoco.MjData(model)
-    data.qpos[:] = home
-    mujoco.mj_forward(model, data)
-    origin, R = hand_frame_of(data)
-
-    def local(p):
-        return (np.asarray(p) - origin) @ R
-
-    mcp = np.array([local(data.xanchor[model.joint(f"{f}_mcp").id]) for f in FINGERS])
-    tip = np.array([local(data.site(f"{f}_tip").xpos) for f in FINGERS])
-    chain_of = chain_of_body(model)
-    palm_z, palm_x, finger_z = [], [], []
-    for g in range(model.ngeom):
-        if not (model.geom_contype[g] or model.geom_conaffinity[g]):
-            continue
-        if model.geom_bodyid[g] == 0:
-            continue
-        chain = chain_of.get(int(model.geom_bodyid[g]), "palm")
-        corners = local(_corners(model, data, g))
-        z = corners[:, 2].min()
-        if chain == "palm":
-            palm_z.append(z)
-            palm_x.append(corners[:, 0].max())
-        elif chain in FINGERS:
-            finger_z.append(z)
+    extent = hand_extent(model, home)
     kind, size = _object_shape(s.object)
+    centre = _object_centre(s, size, extent)
+    q_open, q_shut = _finger_poses(model, home, wrap)
+    thumb = _Thumb(model, q_open)
     ball = kind == mujoco.mjtGeom.mjGEOM_SPHERE
-    R_ho = s.R_hand_object
+    goal, inside = object_surface(wrap, ball, size, centre, s.R_hand_object, extent.mcp)
+    clear = _Clearance(model, _swept(inside, s.start_offset))
     if wrap:
-        radius, half = float(size[0]), 0.0 if ball else float(size[1])
+        _lower_under_thumb(thumb, clear, centre, float(size[0]))
+    concrete = replace(s, p_hand_object=centre.copy())
+    what = f"the {s.object}'s near side" if wrap else f"the {s.object}'s screen"
+    close = _close_pose(thumb, goal, what)
+    pre = _preshape(thumb, close, goal, clear, what)
+    close = _pressed(thumb, close, pre)
+    q_pre = thumb.pose(pre)
+    q_close = _couple(thumb.pose(close), q_shut, thumb.adr, thumb.couplings)
+    return Plan(concrete, q_pre, q_close)
+
+
+def _object_centre(s: Scenario, size: np.ndarray, extent: HandExtent) -> np.ndarray:
+    """Where the object sits, hand frame [m]: a wrap's at its place (:data:`WRAP_PLACES`)
+    beyond the MCPs and below the palm, a flat hold's :data:`GAP` below the fingers."""
+    mcp, tip = extent.mcp, extent.tip
+    if s.power == "wrap":
+        radius = float(size[0])
         offset, gap = WRAP_PLACES[0] if s.wrap_place is None else s.wrap_place
-        centre = np.array(
+        return np.array(
             [
                 mcp[:, 0].mean() + radius * offset,
                 mcp[:, 1].mean(),
-                min(palm_z) - GAP - radius * (1.0 + gap),
+                min(extent.palm_z) - GAP - radius * (1.0 + gap),
             ]
         )
-    else:
-        thickness = float(size[2])
-        # Between the MCPs and the tips, its near edge clear of the palm's front (a phone
-        # wider than short fingers are long overhangs the tips instead).
-        width = float(np.abs(R_ho[0, :] * size).max())
-        along = max((mcp[:, 0].mean() + tip[:, 0].mean()) / 2, max(palm_x) + GAP + width)
-        centre = np.array([along, mcp[:, 1].mean(), min(finger_z)])
-        centre[2] -= GAP + thickness
+    thickness = float(size[2])
+    # Between the MCPs and the tips, its near edge clear of the palm's front (a phone
+    # wider than short fingers are long overhangs the tips instead).
+    width = float(np.abs(s.R_hand_object[0, :] * size).max())
+    along = max((mcp[:, 0].mean() + tip[:, 0].mean()) / 2, max(extent.palm_x) + GAP + width)
+    centre = np.array([along, mcp[:, 1].mean(), min(extent.finger_z)])
+    centre[2] -= GAP + thickness
+    return centre
 
-    # The fingers: open for the approach; closed to their upper limits (a wrap) or kept
-    # straight (a flat hold); the fixed joints at home.
+
+def _finger_poses(model: mujoco.MjModel, home: np.ndarray, wrap: bool):
+    """The fingers open for the approach; closed to their upper limits (a wrap) or kept
+    straight (a flat hold); the fixed joints at home: (open, shut) qpos."""
     q_open, q_shut = home.copy(), home.copy()
     for f in FINGERS:
         for j in FINGER_JOINTS:
@@ -291,75 +261,48 @@ def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> P
             lo, hi = model.jnt_range[jid]
             q_open[model.jnt_qposadr[jid]] = np.clip(0.0, lo, hi)
             q_shut[model.jnt_qposadr[jid]] = hi if wrap else np.clip(0.0, lo, hi)
+    return q_open, q_shut
 
-    thumb = _Thumb(model, q_open)
-    if wrap and ball:
-        u = np.array([-1.0, 0.0, -1.0]) / math.sqrt(2.0)
 
-        def goal(offset):
-            return lambda p: sphere_goal(p, centre, u, radius + offset)
-
-        def inside(points):
-            return np.linalg.norm(points - centre, axis=1) - radius
-    elif wrap:
-        axis = R_ho[:, 2]
-        u = np.array([-1.0, 0.0, -1.0])
-        u = u - (u @ axis) * axis
-        u /= np.linalg.norm(u)
-        span = narrowed(mcp - centre, axis, (INSET - half, half - INSET))
-
-        def goal(offset):
-            return lambda p: cylinder_goal(p, centre, axis, u, radius + offset, span)
-
-        def inside(points):
-            rel = points - centre
-            along = rel @ axis
-            radial = np.linalg.norm(rel - np.outer(along, axis), axis=1)
-            return np.maximum(radial - radius, np.abs(along) - half)
-    else:
-        normal = R_ho[:, 2]
-        ax, ay = float(size[0]) - INSET, float(size[1]) - INSET
-        # The pad opposite the middle of the fingers' support: between the middle's and the
-        # ring's lines (on the index's side a long hand's pad tilts the phone about it).
-        middle = np.array([FINGERS.index("middle"), FINGERS.index("ring")])
-        ax = narrowed(mcp[middle] - centre, R_ho[:, 0], (-ax, ax))
-        ay = (-ay, ay)
-
-        def goal(offset):
-            return lambda p: plane_goal(
-                p, centre, normal, R_ho[:, 0], R_ho[:, 1], ax, ay, thickness + offset
-            )
-
-        def inside(points):
-            rel = (points - centre) @ R_ho
-            return np.max(np.abs(rel) - size, axis=1)
-
-    # The preshape clear of the object all along the approach (the hand comes from
-    # start_offset): the object swept back along it, in the hand frame.
+def _swept(inside, start_offset: np.ndarray):
+    """``inside`` of the object swept back along the approach (the hand comes from
+    ``start_offset``), hand frame: a preshape clear of it is clear all along the approach."""
     sweep = np.linspace(0.0, 1.0, APPROACH_SAMPLES)
 
     def swept(points):
-        return np.min([inside(points + f * s.start_offset) for f in sweep], axis=0)
+        return np.min([inside(points + f * start_offset) for f in sweep], axis=0)
 
-    clear = _Clearance(model, swept)
-    if wrap:
-        # Just clear of the open thumb too: a thumb based below the palm's face lies, open,
-        # below it; the object goes lower until the open thumb clears its approach.
-        open_thumb = thumb.pose(model.jnt_range[thumb.joints][:, 0])
-        for _ in range(round(radius / LOWER_STEP)):
-            if clear.ok(open_thumb):
-                break
-            centre[2] -= LOWER_STEP
-    concrete = replace(s, p_hand_object=centre.copy())
-    free = _Clearance(model, None)
+    return swept
+
+
+def _lower_under_thumb(thumb: _Thumb, clear: _Clearance, centre: np.ndarray, radius: float):
+    """A wrap's ``centre`` lowered in place until the open thumb clears the object's
+    approach: a thumb based below the palm's face lies, open, below it."""
+    open_thumb = thumb.pose(thumb.model.jnt_range[thumb.joints][:, 0])
+    for _ in range(round(radius / LOWER_STEP)):
+        if clear.ok(open_thumb):
+            break
+        centre[2] -= LOWER_STEP
+
+
+def _close_pose(thumb: _Thumb, goal, what: str) -> np.ndarray:
+    """The thumb's close pose: its pulp :data:`PRESS` into ``what``, the thumb clear of the
+    hand; :class:`~mjhand.grasp.errors.PinchError` beyond :data:`REACH_TOL`."""
+    free = _Clearance(thumb.model, None)
     close, reach = _solve(thumb, goal(-PRESS), accept=lambda q: free.ok(thumb.pose(q)))
-    what = f"the {s.object}'s near side" if wrap else f"the {s.object}'s screen"
     if reach > REACH_TOL:
         raise PinchError(
             f"the thumb's pulp comes no closer than {mm_from_m(reach):.1f} mm to {what} "
             f"pressed {mm_from_m(PRESS):g} mm in, facing it within {PAD_CONE_DEG:g} deg, "
             f"the thumb clear of the hand (accepted: {mm_from_m(REACH_TOL):g} mm)"
         )
+    return close
+
+
+def _preshape(thumb: _Thumb, close: np.ndarray, goal, clear: _Clearance, what: str):
+    """The thumb's preshape: its pulp :data:`CLEAR` off ``what``, clear of the object and the
+    hand, nearest ``close`` (facing the object if it can); else ``close`` backed off toward
+    the open thumb; :class:`~mjhand.grasp.errors.PinchError` if neither is clear."""
     for cone in (PAD_CONE_DEG, 180.0):
         pre, reach = _solve(
             thumb,
@@ -381,14 +324,18 @@ def plan_grasp(model: mujoco.MjModel, home: np.ndarray, scenario: Scenario) -> P
                 f"the thumb clear of it and of the hand (nearest {mm_from_m(reach):.1f} mm; "
                 f"accepted: {mm_from_m(PRESHAPE_TOL):g} mm), and the open thumb is not clear"
             )
-    # On past the close pose, away from the preshape, by the actuators' saturating error.
+    return pre
+
+
+def _pressed(thumb: _Thumb, close: np.ndarray, pre: np.ndarray) -> np.ndarray:
+    """The closing command: on past ``close``, away from ``pre``, by the thumb's actuators'
+    saturating error (:func:`press_angle`), within the joints' limits."""
     way = close - pre
     if np.abs(way).max() > 0:
+        model = thumb.model
         lo, hi = model.jnt_range[thumb.joints].T
         close = np.clip(close + press_angle(model, thumb.joints) * way / np.abs(way).max(), lo, hi)
-    q_pre = thumb.pose(pre)
-    q_close = _couple(thumb.pose(close), q_shut, thumb.adr, thumb.couplings)
-    return Plan(concrete, q_pre, q_close)
+    return close
 
 
 def _backed_off(thumb: _Thumb, close: np.ndarray, clear: _Clearance) -> np.ndarray | None:
