@@ -118,20 +118,11 @@ LONGEST_FUNCTION = 80
 
 def test_no_function_is_over_80_lines():
     """No function or method in mjhand/ is over :data:`LONGEST_FUNCTION` lines: a longer one
-    is split into phases whose names say what each does. The allowlist holds the functions of
-    modules other branches are splitting; an entry no longer over the limit fails too, so
-    the list shrinks as they merge.
+    is split into phases whose names say what each does.
 
     Mutation checked: 30 lines of ``pass`` added to mjhand/search/grid.py's ``run_search``
     (55 lines) fail here, naming it."""
     import ast
-
-    allowed = {
-        "mjhand/grasp/power.py: plan_grasp",  # to split
-        "mjhand/grasp/protocol.py: simulate",  # to split
-        "mjhand/grasp/scenario.py: ScenarioReader.scenario",  # to split
-        "mjhand/grasp/tripod.py: solve_tripod",  # to split
-    }
 
     def functions(node, prefix=""):
         for child in ast.iter_child_nodes(node):
@@ -149,8 +140,7 @@ def test_no_function_is_over_80_lines():
         for name, lines in functions(tree)
         if lines > LONGEST_FUNCTION
     }
-    assert not set(long) - allowed, {k: v for k, v in long.items() if k not in allowed}
-    assert not allowed - set(long), ("no longer over the limit", sorted(allowed - set(long)))
+    assert not long, long
 
 
 def test_every_error_class_is_in_the_errors_module():
