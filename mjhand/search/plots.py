@@ -176,8 +176,9 @@ def write_front(result, path: str | Path) -> Path:
         ax.plot(*xy(others), ".", color="#bbbbbb", ms=4, label="dominated")
     front = list(result.front)
     if front:
-        toi = [result.scores[k]["toi"] for k in front]
-        lo, hi = min(toi), max(toi)
+        # The colour scale spans every candidate's TOI: the front's own spread may be tiny.
+        every = [result.scores[k]["toi"] for k in started]
+        lo, hi = min(every), max(every)
         points = None
         for marker, pinch, label in (("o", 0, None), ("D", 1, "lateral pinch held")):
             ks = [k for k in front if result.scores[k]["pinch"] == pinch]
@@ -194,7 +195,9 @@ def write_front(result, path: str | Path) -> Path:
                     lw=0.5,
                     label=label,
                 )
-        fig.colorbar(points, ax=ax, label="TOI (front)")
+        fig.colorbar(
+            points, ax=ax, label="TOI (front; the scale spans every candidate)", format="%.3f"
+        )
         for k, x, y in zip(front, *xy(front), strict=True):
             ax.annotate(
                 f"{result.scores[k]['gestures']}g",
