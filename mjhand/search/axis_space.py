@@ -143,7 +143,7 @@ class AxisSpace:
         centre's (inside the space's range). A flexion axis drawn within about 6 deg of the
         thumb's long axis (which the spec reader refuses) is drawn again from the same
         stream."""
-        angles = []
+        angles: list[tuple[float, float]] = []
         for name in AXES:
             az0, el0 = getattr(centre, name)
             while True:
@@ -158,4 +158,5 @@ class AxisSpace:
             near = (centre.pulp_deg - spread_deg, centre.pulp_deg + spread_deg)
             pulp_deg = (max(lo, near[0]), min(hi, near[1]))
         pulp = rng.uniform(*pulp_deg)
-        return AxisCandidate(*angles, round(float(pulp), 6), order)
+        cmc_abd, cmc_flex, mcp = angles  # one pair per axis of AXES
+        return AxisCandidate(cmc_abd, cmc_flex, mcp, round(float(pulp), 6), order)

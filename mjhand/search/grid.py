@@ -42,7 +42,7 @@ from __future__ import annotations
 
 import hashlib
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Generator
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -60,7 +60,7 @@ from mjhand.search.results import Row, SearchResult
 from mjhand.search.screen import ReachScreen
 from mjhand.search.space import SearchSpace
 from mjhand.search.task import VerifyTask, hardest_first, verify_task
-from mjhand.spec import HandSpec
+from mjhand.spec import HandSpec, ThumbBase
 
 
 def run_search(
@@ -161,7 +161,7 @@ class _Search:
         columns = [TARGETS.index(t) for t in self.targets]
         self.bounds = ReachScreen.of(geometry).bounds(self.bases, progress=progress)[:, columns]
         self.rows = [
-            Row(*map(float, b), screen_mm=round(float(bound.max()), 4))
+            Row.at(ThumbBase(*map(float, b)), screen_mm=round(float(bound.max()), 4))
             for b, bound in zip(self.bases, self.bounds, strict=True)
         ]
         self.threshold = self.space.rsd_threshold_percent
@@ -179,7 +179,7 @@ class _Search:
         self.spent, self.failed_run, self.passes = 0, 0, 0
         self.probed: set[int] = set()
 
-    def verified(self, ks: list[int], stop: bool) -> Iterator[tuple[int, dict]]:
+    def verified(self, ks: list[int], stop: bool) -> Generator[tuple[int, dict], None, None]:
         """Each candidate's verification, in order: from the journal, else computed."""
         tasks = (
             Done((k, self.known[k]))
@@ -222,7 +222,7 @@ class _Search:
             for k, _ in self.verified(list(range(len(self.rows))), stop=False):
                 if self.rows[k].passed:
                     self.opposes([k])
-                    self.rows[k].kept = self.rows[k].rsd_percent < self.threshold
+                    self.rows[k].kept = self.rows[k].measured_rsd_percent < self.threshold
                 bar.advance()
 
     def run_fast(self) -> None:
@@ -235,8 +235,8 @@ class _Search:
         self.measure_and_probe(screened)
         measured = [k for k in screened if rows[k].toi is not None]
         order = sorted(
-            (k for k in measured if rows[k].rsd_percent < self.threshold),
-            key=lambda k: -rows[k].toi,
+            (k for k in measured if rows[k].measured_rsd_percent < self.threshold),
+            key=lambda k: -rows[k].measured_toi,
         )
         found, done = 0, 0
         if self.stopped:
@@ -288,8 +288,8 @@ class _Search:
                         continue
                     best = sorted(
                         # The journal's bases too (served from it): a rerun probes them.
-                        (k for k in part if rows[k].rsd_percent < self.threshold),
-                        key=lambda k: -rows[k].toi,
+                        (k for k in part if rows[k].measured_rsd_percent < self.threshold),
+                        key=lambda k: -rows[k].measured_toi,
                     )[:PROBES]
                     for k, result in self.verified(best, stop=True):
                         self.probed.add(k)

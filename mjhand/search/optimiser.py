@@ -131,7 +131,8 @@ class _Evaluation:
             updating="deferred",
             vectorized=True,
             callback=lambda *_: (
-                stop_at_toi is not None and any(r.kept and r.toi >= stop_at_toi for r in self.rows)
+                stop_at_toi is not None
+                and any(r.kept and r.measured_toi >= stop_at_toi for r in self.rows)
             ),
         )
 
@@ -151,7 +152,7 @@ class _Evaluation:
         bound = self.screen.bounds(np.array([tuple(b) for b in fresh]))[:, self.columns]
         new, hardest = [], {}
         for b, lb in zip(fresh, bound, strict=True):
-            row = Row(*b, screen_mm=round(float(lb.max()), 4))
+            row = Row.at(b, screen_mm=round(float(lb.max()), 4))
             self.rows.append(row)
             new.append(row)
             hardest[b] = hardest_first(self.targets, lb)
@@ -191,6 +192,6 @@ def evaluations_to_reach(result: SearchResult, toi: float, within: float = 0.01)
     """How many evaluations the optimiser took to first hold a feasible base with a TOI
     within ``within`` (relative) of ``toi``; None if it never did."""
     for n, row in enumerate(result.rows, 1):
-        if row.kept and row.toi >= (1.0 - within) * toi:
+        if row.kept and row.measured_toi >= (1.0 - within) * toi:
             return n
     return None

@@ -15,8 +15,8 @@ import numpy as np
 
 def dominates(a: Sequence[float], b: Sequence[float]) -> bool:
     """Whether score vector ``a`` dominates ``b`` (all objectives maximised)."""
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    return bool(np.all(a >= b) and np.any(a > b))
+    u, v = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    return bool(np.all(u >= v) and np.any(u > v))
 
 
 def pareto_front(scores: Sequence[Sequence[float]]) -> list[int]:

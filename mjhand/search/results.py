@@ -39,10 +39,27 @@ class Row:
     """Why a verified base failed before any target, e.g. ``no home pose``."""
     volumes_mm3: dict = field(default_factory=dict, repr=False)
 
+    @classmethod
+    def at(cls, base: ThumbBase, screen_mm: float) -> Row:
+        """The row of candidate ``base``, screened to ``screen_mm``, not yet measured."""
+        return cls(base.x_mm, base.y_mm, base.z_mm, base.theta_deg, screen_mm=screen_mm)
+
     @property
     def base(self) -> ThumbBase:
         """The candidate's thumb base (the row's first four columns)."""
         return ThumbBase(self.x_mm, self.y_mm, self.z_mm, self.theta_deg)
+
+    @property
+    def measured_toi(self) -> float:
+        """The TOI of a row whose opposability was measured (every kept row's was)."""
+        assert self.toi is not None, f"{self.base}: TOI not measured"
+        return self.toi
+
+    @property
+    def measured_rsd_percent(self) -> float:
+        """The sigma_r of a row whose opposability was measured (set with its TOI)."""
+        assert self.rsd_percent is not None, f"{self.base}: sigma_r not measured"
+        return self.rsd_percent
 
     def record(self, verification: dict) -> None:
         """Take a Kapandji verification's figures (see :func:`mjhand.search.task.verify_task`)."""
@@ -117,7 +134,7 @@ class SearchResult:
     def ranking(self) -> list[Row]:
         """Kept candidates by descending TOI (ties: space order), as far as established."""
         kept = [r for r in self.rows if r.kept]
-        return sorted(kept, key=lambda r: -r.toi)[: self.top_count]
+        return sorted(kept, key=lambda r: -r.measured_toi)[: self.top_count]
 
     @property
     def complete(self) -> bool:

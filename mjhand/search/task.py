@@ -9,6 +9,7 @@ follows the thumb, :mod:`mjhand.model.palm`).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -55,7 +56,7 @@ def verify_task(check: VerifyTask) -> tuple[int, dict]:
         stop_on_failure=check.order is not None,
     )
     reached = result.reached
-    out = {
+    out: dict[str, Any] = {
         "checked": len(result.targets),
         "reached": reached,
         "passed": reached == len(check.targets),
