@@ -303,7 +303,7 @@ class ContactIK:
         ]
         # Joints of no chain (a described hand's wrist, finger abduction) stay as given.
         frozen += self._other_dofs
-        constraints = [self._coupling]
+        constraints: list[mink.Task] = [self._coupling]
         if frozen:
             constraints.append(mink.DofFreezingTask(model, dof_indices=frozen))
         collision = self._collision_limit(finger)

@@ -121,9 +121,9 @@ def run_kapandji(
             break
     clinical_results = []
     if clinical:
-        for number, site, finger in CLINICAL_POSITIONS:
+        for number, site, moving in CLINICAL_POSITIONS:
             if site not in results:
-                results[site] = _solve(ik, model, home, finger, site, rng(100 + number))
+                results[site] = _solve(ik, model, home, moving, site, rng(100 + number))
             clinical_results.append((number, results[site]))
     done = tuple(results[f"{n}_target"] for n in all_targets if f"{n}_target" in results)
     return KapandjiResult(thumb_base, done, tuple(clinical_results), settings)
@@ -231,7 +231,8 @@ def _solve(
         return round(float(deg_from_rad(q[model.jnt_qposadr[model.joint(joint).id]])), 6) + 0.0
 
     paper = None
-    if position in POSITIONS:
+    # A finger's own positions (POSITIONS) always name the finger; clinical sites do not.
+    if finger is not None and position in POSITIONS:
         paper = _paper_criterion(ik, q, finger, position, check.error)
     return TargetResult(
         finger=finger or "palm",
@@ -246,7 +247,10 @@ def _solve(
         iterations=solution.iterations,
         seconds=seconds,
         paper=paper,
-        joints_deg={j: angle(j) for j in CHAIN_JOINTS["thumb"] + CHAIN_JOINTS.get(finger, ())},
+        joints_deg={
+            j: angle(j)
+            for j in CHAIN_JOINTS["thumb"] + (CHAIN_JOINTS.get(finger, ()) if finger else ())
+        },
     )
 
 

@@ -129,9 +129,9 @@ class Opposability:
         }
         cells = {}
         for finger in FINGERS:
-            centres = _centres(geometry, geometry.chain(finger), finger_samples)
+            ends = _centres(geometry, geometry.chain(finger), finger_samples)
             cells[finger] = {
-                p: swept_cells(c, radius, self._cell) for p, (c, radius) in centres.items()
+                p: swept_cells(c, radius, self._cell) for p, (c, radius) in ends.items()
             }
         thumb = geometry.chain("thumb")
         centres, radius = _centres(geometry, thumb.in_base_frame(), thumb_samples)["tip"]
@@ -196,7 +196,9 @@ class Opposability:
         counts = np.zeros((len(bases), len(self._group_names)), dtype=np.int64)
         for key in dict.fromkeys(keys):
             rows = np.array([i for i, k in enumerate(keys) if k == key])
-            origin, swept = self._swept(key[0], key[1:])
+            theta_deg, *fraction = key
+            fx, fy, fz = fraction
+            origin, swept = self._swept(theta_deg, (fx, fy, fz))
             corners = whole[rows].astype(np.int64) + origin - 1  # each base's border cell
             # A finger cell c of a base with corner k falls on swept cell c - k. Lay the
             # swept grid (zero outside) over the box of every such difference, so that the
@@ -221,7 +223,7 @@ class Opposability:
 
     def _result(self, counts: np.ndarray) -> OpposabilityResult:
         cell_volume = self.cell_mm**3
-        volumes = {f: {} for f in self._finger_cells}
+        volumes: dict[str, dict[str, float]] = {f: {} for f in self._finger_cells}
         for (f, p), n in zip(self._group_names, counts, strict=True):
             volumes[f][p] = int(n) * cell_volume
         weighted = sum(self._weights[f][p] * v for f, vs in volumes.items() for p, v in vs.items())
@@ -381,7 +383,8 @@ class _ModelSweep:
         mjhand_dofs = 3 if chain == "thumb" else 1
         n = given or (default if len(leaders) <= mjhand_dofs else coarse)
         self.used["thumb" if chain == "thumb" else "finger"] = n
-        axes = [np.linspace(*model.jnt_range[joints[k]], n) for k in leaders]
+        ranges = [model.jnt_range[joints[k]] for k in leaders]
+        axes = [np.linspace(lo, hi, n) for lo, hi in ranges]
         # The links and the bodies between them, from the first joint's (a described
         # thumb's base rotation may turn a body above its first link).
         bodies = chain_path(
@@ -392,7 +395,7 @@ class _ModelSweep:
         parent = int(model.body_parentid[bodies[0]])
         rot = self.palm_rot.T @ data.xmat[parent].reshape(3, 3)
         pos = (data.xpos[parent] - self.palm_pos) @ self.palm_rot
-        marked = {name: [] for name in points}
+        marked: dict[str, list[np.ndarray]] = {name: [] for name in points}
         for q in _coupled_samples(axes, leaders, adr, follows):
             frames = body_frames(model, bodies, joints, q)
             for name, (body, local, _) in points.items():

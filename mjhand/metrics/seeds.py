@@ -107,7 +107,7 @@ def body_frames(
     (the chain's hinge ``joints``' angles, (N, joints) [rad]): rotations (N, 3, 3) and
     origins (N, 3) [m]."""
     n = len(q)
-    frames = {}
+    frames: dict[int, tuple[np.ndarray, np.ndarray]] = {}
     parent_frame = (np.broadcast_to(np.eye(3), (n, 3, 3)), np.zeros((n, 3)))
     for body in bodies:
         prot, ppos = frames.get(int(model.body_parentid[body]), parent_frame)

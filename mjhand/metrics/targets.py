@@ -96,7 +96,7 @@ def _exit_scalar(q: float, r_thick: float, r_thin: float) -> float:
 
 
 def crease_point(
-    q: np.ndarray,
+    q: np.ndarray | float,
     r_proximal: float,
     r_distal: float,
     palmar: np.ndarray,
@@ -108,7 +108,7 @@ def crease_point(
     if np.ndim(q) == 0:
         along, normal = _offset_scalar(float(q), r_proximal, r_distal)
         return along * link + normal * palmar
-    along, normal = np.moveaxis(crease_offset(q, r_proximal, r_distal), -1, 0)
+    along, normal = np.moveaxis(crease_offset(np.asarray(q), r_proximal, r_distal), -1, 0)
     return along[..., None] * link + normal[..., None] * palmar
 
 
@@ -149,6 +149,12 @@ class TargetPoint:
     anchor: np.ndarray | None = None
     """The crease joint's position in the body frame [m] (None: the body origin)."""
 
+    @property
+    def crease_palmar(self) -> np.ndarray:
+        """A crease's palmar direction (:func:`target_point` gives every crease one)."""
+        assert self.palmar is not None, f"{self.name!r} is a site, not a crease"
+        return self.palmar
+
     def local(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
         """The point in its body frame at the current configuration [m]."""
         if self.offset is not None:
@@ -159,7 +165,9 @@ class TargetPoint:
     def crease(self, q: np.ndarray) -> np.ndarray:
         """The crease at joint angles ``q`` (any shape) [rad], body frame, ``q.shape + (3,)``
         [m]."""
-        point = crease_point(q, *self.radii, self.palmar, _X if self.link is None else self.link)
+        point = crease_point(
+            q, *self.radii, self.crease_palmar, _X if self.link is None else self.link
+        )
         return point if self.anchor is None else point + self.anchor
 
     def position(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
@@ -176,7 +184,7 @@ class TargetPoint:
             rot = data.xmat[self.body].reshape(3, 3)
             link = _X if self.link is None else self.link
             jac[:, model.jnt_dofadr[self.joint]] += rot @ crease_derivative(
-                q, *self.radii, self.palmar, link
+                q, *self.radii, self.crease_palmar, link
             )
         return jac
 
@@ -214,10 +222,11 @@ def target_point(model: mujoco.MjModel, name: str) -> TargetPoint:
         if palmar is None:
             palmar = np.cross(axis, link)
         palmar = palmar / np.linalg.norm(palmar)
-        radii = numeric_field(model, f"{joint_name}_radii", 2)
-        if radii is None:
-            radii = (link_radius(model, parent), link_radius(model, body))
-        radii = tuple(float(r) for r in radii)
+        custom = numeric_field(model, f"{joint_name}_radii", 2)
+        r_proximal, r_distal = (
+            (link_radius(model, parent), link_radius(model, body)) if custom is None else custom
+        )
+        radii = (float(r_proximal), float(r_distal))
         return TargetPoint(
             name, body, None, joint, radii, palmar, link, anchor if anchor.any() else None
         )
