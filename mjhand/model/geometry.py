@@ -12,6 +12,7 @@ two hinges (CMC abduction, then CMC flexion), its proximal and distal one each.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import Literal
@@ -307,7 +308,7 @@ def _serial_chain(
     link_names: tuple[str, ...],
     lengths: np.ndarray,
     radii: np.ndarray,
-    joints: list[tuple[Joint, ...]],
+    joints: Sequence[tuple[Joint, ...]],
     sites: list[list[Site]],
 ) -> Chain:
     """Links along x, each hinged at its origin; the base turned about the hand z axis.

@@ -11,6 +11,7 @@ from __future__ import annotations
 from typing import Literal
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from mjhand.model.geometry import MOUNT_POS, MOUNT_ROT, Chain, HandGeometry
 
@@ -105,7 +106,7 @@ def link_frames(chain: Chain, q: np.ndarray) -> list[tuple[np.ndarray, np.ndarra
     return frames
 
 
-def expand_actuated(geometry: HandGeometry, u: np.ndarray) -> np.ndarray:
+def expand_actuated(geometry: HandGeometry, u: ArrayLike) -> np.ndarray:
     """Joint angles (N, 16) from actuated joint angles (N, 7), through the couplings [rad]."""
     u = np.atleast_2d(np.asarray(u, dtype=float))
     index = {name: i for i, name in enumerate(geometry.joint_names)}
@@ -139,10 +140,12 @@ def chain_grid(
     names = [j.name for j in chain.joints]
     leader_of = {c.follower: c for c in geometry.couplings if c.follower in names}
     leaders = [j for j in chain.joints if j.name not in leader_of]
-    counts = [
-        samples if step is None else int(np.ceil((j.range[1] - j.range[0]) / step - 1e-9)) + 1
-        for j in leaders
-    ]
+    if step is not None:
+        counts = [int(np.ceil((j.range[1] - j.range[0]) / step - 1e-9)) + 1 for j in leaders]
+    elif samples is not None:
+        counts = [samples] * len(leaders)
+    else:
+        raise TypeError("chain_grid: accepted: a step or a number of samples")
     axes = [np.linspace(j.range[0], j.range[1], n) for j, n in zip(leaders, counts, strict=True)]
     mesh = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, len(leaders))
     q = np.zeros((mesh.shape[0], len(names)))
