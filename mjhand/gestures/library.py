@@ -220,6 +220,12 @@ class GestureReader(Reader):
         self.model = model
         self.cameras = cameras
 
+    @property
+    def hand(self) -> mujoco.MjModel:
+        """The model a gesture is checked against (only a sequence's reader has none)."""
+        assert self.model is not None, "a gesture is read against a model (load_gesture)"
+        return self.model
+
     def array(self, value: Any, path: str) -> list:
         if not isinstance(value, list):
             raise self.fail(path, f" = {value!r}: expected a list")
@@ -228,7 +234,7 @@ class GestureReader(Reader):
     def angle(self, value: Any, path: str, joint: str) -> float:
         """An angle [deg] inside the range of ``model``'s ``joint``."""
         value = self.number(value, path, unit="deg")
-        lo, hi = deg_from_rad(self.model.joint(joint).range)
+        lo, hi = deg_from_rad(self.hand.joint(joint).range)
         if not lo - 1e-9 <= value <= hi + 1e-9:
             raise self.fail(
                 path, f" = {value!r}: outside the joint range; accepted: {lo:g}..{hi:g} deg"
@@ -237,7 +243,7 @@ class GestureReader(Reader):
 
     def site(self, value: Any, path: str) -> str:
         """The name of one of ``model``'s sites."""
-        model = self.model
+        model = self.hand
         site = mujoco.mjtObj.mjOBJ_SITE
         if not isinstance(value, str) or mujoco.mj_name2id(model, site, value) < 0:
             names = [model.site(i).name for i in range(model.nsite)]
@@ -253,7 +259,7 @@ class GestureReader(Reader):
     # The files' sections ---------------------------------------------------------------
 
     def gesture(self, data: dict) -> Gesture:
-        model = self.model
+        model = self.hand
         self.table(
             data, "", ("name", "description", "fingers", "thumb", "checks"), ("camera", "label")
         )
@@ -389,7 +395,8 @@ class GestureReader(Reader):
             thumb = step.get("thumb")
             if thumb not in (None, "lifted"):
                 raise self.fail(f"{where}.thumb", f" = {thumb!r}: accepted: 'lifted'")
-            steps.append(SequenceStep(gesture, *times, lifted=thumb == "lifted"))
+            transition_s, hold_s = times
+            steps.append(SequenceStep(gesture, transition_s, hold_s, lifted=thumb == "lifted"))
         if not steps:
             raise self.fail("steps", ": empty; accepted: at least one step")
         return Sequence(str(data["name"]), str(data["description"]), tuple(steps), fps, self.source)

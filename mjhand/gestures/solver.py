@@ -148,8 +148,10 @@ class GestureSolver:
         for finger, state in gesture.fingers.items():
             for joint in self.leading[finger]:
                 lo, hi = self.model.joint(f"{finger}_{joint}").range
-                angle = {"extended": lo, "flexed": hi - relax, "contact": (lo + hi) / 2}.get(state)
-                angle = angle if angle is not None else rad_from_deg(state)
+                if isinstance(state, str):  # one of FINGER_STATES (the reader's check)
+                    angle = {"extended": lo, "flexed": hi - relax, "contact": (lo + hi) / 2}[state]
+                else:
+                    angle = rad_from_deg(state)
                 q[self._qadr(f"{finger}_{joint}")] = float(np.clip(angle, lo, hi))
         return q
 
@@ -173,6 +175,7 @@ class GestureSolver:
             found = self._nearest_clear_thumb(gesture, q)
             if found is not None:
                 return found
+        assert extended is not None  # set at k = 0: the loop runs at least once
         return extended
 
     def _nearest_clear_thumb(self, gesture: Gesture, q: np.ndarray) -> np.ndarray | None:
