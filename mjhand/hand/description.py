@@ -206,7 +206,7 @@ def parse_description(text: str, source: str = "<string>", base: Path | None = N
             raise reader.fail(join(path, "reason"), ": empty; say why the pair may overlap")
         exclusions.append(Exclusion((bodies[0], bodies[1]), reason))
     couplings = reader.table(top.get("couplings", {}), "couplings", (), ("tendons",))
-    tendons = ()
+    tendons: tuple[str, ...] = ()
     if "tendons" in couplings:
         tendons = reader.names(couplings["tendons"], "couplings.tendons")
     return HandDescription(
@@ -259,7 +259,7 @@ def _source(reader: _DescriptionReader, value: Any, base: Path | None):
 
 
 def _chain(reader: _DescriptionReader, value: Any, path: str, joints: int, thumb: bool):
-    optional = ("collision", "radius_mm", "palmar", "tip_mm")
+    optional: tuple[str, ...] = ("collision", "radius_mm", "palmar", "tip_mm")
     optional += ("pulp_mm", "pulp_site") if thumb else ()
     table = reader.table(value, path, ("joints", "bodies"), optional)
     collision = radius = palmar = tip = pulp = pulp_site = None

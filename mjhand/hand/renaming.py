@@ -19,7 +19,9 @@ from mjhand.names import FINGER_JOINTS, FINGER_LINKS, THUMB_JOINTS, THUMB_LINKS
 def name_map(d: HandDescription) -> dict[str, dict[str, str]]:
     """Source name -> mjhand name, per kind (``"joint"``, ``"body"``, ``"geom"``): the
     chains' joints and bodies, and their collision geoms as ``<mjhand body>_collision``."""
-    joints, bodies, geoms = {}, {}, {}
+    joints: dict[str, str] = {}
+    bodies: dict[str, str] = {}
+    geoms: dict[str, str] = {}
     for finger, chain in d.fingers.items():
         joints.update(zip(chain.joints, (f"{finger}_{j}" for j in FINGER_JOINTS), strict=True))
         bodies.update(zip(chain.bodies, (f"{finger}_{b}" for b in FINGER_LINKS), strict=True))
@@ -172,16 +174,15 @@ def rename(spec: mujoco.MjSpec, renames: dict[str, dict[str, str]], where: str) 
         mapping = joint if e.type == mujoco.mjtEq.mjEQ_JOINT else body
         e.name1 = mapping.get(e.name1, e.name1)
         e.name2 = mapping.get(e.name2, e.name2)
+    by_transmission = {mujoco.mjtTrn.mjTRN_JOINT: joint, mujoco.mjtTrn.mjTRN_BODY: body}
     for a in spec.actuators:
-        mapping = {mujoco.mjtTrn.mjTRN_JOINT: joint, mujoco.mjtTrn.mjTRN_BODY: body}
-        a.target = mapping.get(a.trntype, {}).get(a.target, a.target)
+        a.target = by_transmission.get(a.trntype, {}).get(a.target, a.target)
     _restore_tendons(spec, fixed_tendons)
+    by_object = {mujoco.mjtObj.mjOBJ_JOINT: joint, mujoco.mjtObj.mjOBJ_BODY: body}
     for s in spec.sensors:
         for attr, kind in (("objname", "objtype"), ("refname", "reftype")):
-            mapping = {mujoco.mjtObj.mjOBJ_JOINT: joint, mujoco.mjtObj.mjOBJ_BODY: body}.get(
-                getattr(s, kind), {}
-            )
-            setattr(s, attr, mapping.get(getattr(s, attr), getattr(s, attr)))
+            names = by_object.get(getattr(s, kind), {})
+            setattr(s, attr, names.get(getattr(s, attr), getattr(s, attr)))
 
 
 def _fixed_tendons(spec: mujoco.MjSpec, joints: dict, geoms: dict, where: str) -> list:

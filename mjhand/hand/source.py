@@ -31,6 +31,7 @@ def load_mjspec(description: HandDescription) -> mujoco.MjSpec:
             return mujoco.MjSpec.from_file(str(d.model))
         except ValueError as exc:
             raise HandError(f"{where}.model {d.model}: does not load: {one_line(exc)}") from None
+    assert d.loader is not None  # a description's source is a model file or a loader
     try:
         function = loader_function(d.loader)
     except MissingModule as exc:
