@@ -244,6 +244,7 @@ def _scan_finger(
             f"0 .. {walk.angle(walk.n_max, sign):g} deg; accepted: hands whose fingers can "
             "clear (a larger breadth or narrower links)"
         )
+    assert kept is not None  # _walk_out keeps a step from the first clear one on
     scanner.set_inclination(name, walk.angle(kept, sign))
     kept_distance, _, _ = scanner.sweep(pairs, -math.inf)
     if collision is None:

@@ -26,6 +26,7 @@ def _read_overrides(links: Mapping | str | Path | None) -> dict[str, dict[str, d
     """``{finger: {"length_mm": {link: mm}, "width_mm": {link: mm}}}``, every level partial."""
     if links is None:
         return {}
+    data: object
     if isinstance(links, str | Path):
         reader = _LinksReader(str(links))
         data = reader.loads(read_text(links, "links", PlacementError))

@@ -10,7 +10,7 @@ from typing import Any
 
 from mjhand import data as shipped
 from mjhand.config import Reader, join, read_text
-from mjhand.errors import SpecError
+from mjhand.errors import MjhandError, SpecError
 from mjhand.names import (
     ACTUATOR_NAMES,
     CMC_ORDERS,
@@ -79,7 +79,7 @@ class SpecReader(Reader):
     """Validates the parsed TOML tree of a spec, naming each field by its path."""
 
     what = "spec"
-    error = SpecError
+    error: type[MjhandError] = SpecError
 
     def joint_range(self, value: Any, path: str) -> Range:
         lo, hi = self.vector(value, path, 2, 180.0, "deg")
@@ -132,7 +132,7 @@ class SpecReader(Reader):
         return tuple(by_name[name] for name in FINGERS)
 
     def finger(self, value: Any, path: str) -> FingerSpec:
-        required = ("name", "base_mm", "orientation_deg", "length_mm", "width_mm")
+        required: tuple[str, ...] = ("name", "base_mm", "orientation_deg", "length_mm", "width_mm")
         required += ("range_deg", "coupling")
         table = self.table(value, path, required)
         name = self.string(table["name"], f"{path}.name")
@@ -186,7 +186,7 @@ class SpecReader(Reader):
         return ratio
 
     def thumb(self, value: Any) -> ThumbSpec:
-        required = ("base_mm", "theta_z_deg", "length_mm", "width_mm", "range_deg")
+        required: tuple[str, ...] = ("base_mm", "theta_z_deg", "length_mm", "width_mm", "range_deg")
         required += ("coupling", "axis", "pulp_deg")
         table = self.table(value, "thumb", required, ("cmc_order",))
         length = ThumbLinks(*self.links(table["length_mm"], "thumb.length_mm", THUMB_LINKS, "mm"))
