@@ -56,7 +56,7 @@ def axes_context(p: Page) -> dict[str, Any]:
     front = []
     for i in range(p.length(*a, "front")):
         record = (*a, "front", i)
-        row = p.values(record, _FRONT_FIELDS)
+        row: dict[str, Any] = p.values(record, _FRONT_FIELDS)
         row["axes"] = [
             (name, p.v(*record, name, "azimuth_deg"), p.v(*record, name, "elevation_deg"))
             for name in _AXES

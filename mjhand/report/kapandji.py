@@ -30,7 +30,7 @@ def kapandji_context(p: Page) -> dict[str, Any]:
     targets = []
     for i in range(p.length(*k, "targets")):
         target = (*k, "targets", i)
-        row = p.values(target, _TARGET_FIELDS)
+        row: dict[str, Any] = p.values(target, _TARGET_FIELDS)
         row["closest_pair"] = p.cell(*target, "closest_pair")
         row["thumb_deg"] = [
             p.v(*target, "q_thumb_deg", j) for j in range(p.length(*target, "q_thumb_deg"))

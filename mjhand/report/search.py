@@ -6,6 +6,8 @@ from __future__ import annotations
 
 from typing import Any
 
+from markupsafe import Markup
+
 from mjhand.report.page import Key, Page
 
 _FACTS = (
@@ -41,7 +43,9 @@ def _failing(p: Page, s: Key) -> list[dict[str, Any]]:
     out = []
     for i in range(p.length(*s, "failing_targets")):
         t = (*s, "failing_targets", i)
-        row = p.values(t, {"target": "target", "bases": "bases", "min_error_mm": "min_error_mm"})
+        row: dict[str, Any] = p.values(
+            t, {"target": "target", "bases": "bases", "min_error_mm": "min_error_mm"}
+        )
         row["pairs"] = [
             (
                 [p.v(*t, "closest_pairs", j, "pair", n) for n in range(2)],
@@ -80,7 +84,9 @@ def search_context(p: Page) -> dict[str, Any]:
         }
     s = ("search",)
     facts = dict(p.items(*s))
-    rows = [(k, None, p.v(*s, k)) for k in _FACTS if facts.get(k, "") != ""]
+    rows: list[tuple[str, Markup | None, Markup]] = [
+        (k, None, p.v(*s, k)) for k in _FACTS if facts.get(k, "") != ""
+    ]
     rows += [
         (k, p.name(*s, k), p.v(*s, k)) for k, v in facts.items() if k not in _FACTS and _scalar(v)
     ]
