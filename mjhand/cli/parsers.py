@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import difflib
 from collections.abc import Callable
+from typing import Any
 
 from mjhand.cli.common import EXIT_BAD_INPUT
 from mjhand.cli.values import Address, HandName, InputPath, Name, Number, OutputPath
@@ -168,12 +169,18 @@ def target_option(metavar: str, help: str) -> argparse.ArgumentParser:
 
 
 def selection_options(
-    metavar: str, all_help: str, help: str | None = None, type: Callable | None = None
+    metavar: str,
+    all_help: str,
+    help: str | None = None,
+    type: Callable[[str], Any] | None = None,
 ) -> argparse.ArgumentParser:
     """The names a command runs on (positional, any number; ``type`` checks each) and
     ``--all``."""
     options = parent()
-    options.add_argument("names", nargs="*", type=type, metavar=metavar, help=help)
+    if type is None:  # left as given (argparse's default, which its stubs do not admit)
+        options.add_argument("names", nargs="*", metavar=metavar, help=help)
+    else:
+        options.add_argument("names", nargs="*", type=type, metavar=metavar, help=help)
     options.add_argument("--all", action="store_true", help=all_help)
     return options
 

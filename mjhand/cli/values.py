@@ -108,8 +108,9 @@ def _unknown(text: str, names: Sequence[str], what: str) -> argparse.ArgumentTyp
     return _refuse(text, f"no such {what}{hint}; accepted: {', '.join(names)}")
 
 
-class Name:
-    """One of the names ``names()`` lists (looked up when a value is given)."""
+class Listed:
+    """A value among the names ``names()`` lists (looked up when a value is given): a
+    :class:`Name`, or a :class:`NameOrFile` (which may be a file instead)."""
 
     def __init__(self, what: str, names: Callable[[], Sequence[str]]):
         self.what, self._names = what, names
@@ -118,13 +119,17 @@ class Name:
     def names(self) -> list[str]:
         return list(self._names())
 
+
+class Name(Listed):
+    """One of the names ``names()`` lists."""
+
     def __call__(self, text: str) -> str:
         if text not in self.names:
             raise _unknown(text, self.names, self.what)
         return text
 
 
-class NameOrFile(Name):
+class NameOrFile(Listed):
     """One of the names ``names()`` lists (kept a string), or a file that exists (made a
     :class:`~pathlib.Path`, read later by the command): ``file`` says what it holds."""
 

@@ -17,7 +17,7 @@ import argparse
 import pytest
 
 from mjhand.cli import build_parser
-from mjhand.cli.values import Address, HandName, InputPath, Name, Number, OutputPath
+from mjhand.cli.values import Address, HandName, InputPath, Listed, Number, OutputPath
 
 from conftest import one_line, tree
 
@@ -80,7 +80,7 @@ def _good(action) -> str:
         return "out" + (kind.suffixes[0] if kind.suffixes else "")
     if isinstance(kind, HandName):
         return kind.names[0]
-    if isinstance(kind, Name):
+    if isinstance(kind, Listed):
         return kind.names[0]
     if action.choices:
         return next(iter(action.choices))
@@ -119,7 +119,7 @@ def _bad(action) -> dict[str, str]:
         return bad
     if isinstance(kind, HandName):
         return {"unknown": "no_such_hand", "empty": "", "folder without hand.toml": "afolder"}
-    if isinstance(kind, Name | Address) or action.choices or kind is None:
+    if isinstance(kind, Listed | Address) or action.choices or kind is None:
         return {"unknown": "no_such_name", "empty": ""}
     raise AssertionError(f"{action.dest}: no bad values for type {kind!r}")
 
@@ -155,7 +155,7 @@ def _cases():
         for parser, level in _levels(words):
             for action in _valued(parser):
                 name = _name(action)
-                typed = isinstance(action.type, Number | InputPath | OutputPath | Name)
+                typed = isinstance(action.type, Number | InputPath | OutputPath | Listed)
                 typed = typed or isinstance(action.type, HandName | Address) or action.choices
                 assert typed or (*level, name) in CHECKED_BY_THE_COMMAND, (words, name)
                 for what, value in _bad(action).items():
