@@ -132,7 +132,8 @@ def run_design(
     stage = _Stages(options)
 
     with stage("placement"):
-        if length_mm is not None:
+        # Both or neither given (checked above).
+        if length_mm is not None and breadth_mm is not None:
             from mjhand.placement import place_fingers, placement_table
 
             placement = place_fingers(length_mm, breadth_mm)

@@ -93,18 +93,20 @@ def hold(
     """Hold ``folder`` for this run; ``fresh``: move what is there aside first, saying so
     through ``log`` (default: a line on stderr)."""
     folder = Path(folder)
-    lock = _Lock(folder)
+    first = _Lock(folder)
+    lock: _Lock | None = first
     try:
         if fresh and any(p.name != FILE for p in folder.iterdir()):
             aside = _aside(folder)
             with output_errors(aside):
                 folder.rename(aside)
-            previous, lock = lock, None
-            previous.folder, previous.path, previous.created = aside, aside / FILE, []
+            # The first lock moved with the folder: released there, the fresh folder locked.
+            lock = None
+            first.folder, first.path, first.created = aside, aside / FILE, []
             try:
                 lock = _Lock(folder)
             finally:
-                previous.release()
+                first.release()
             (log or _stderr)(f"moved the previous {folder} aside to {aside}")
         yield folder
     finally:

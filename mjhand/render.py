@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import contextlib
 import os
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
+from collections.abc import Set as AbstractSet
 from pathlib import Path
 
 import imageio.v3 as iio
@@ -83,8 +84,8 @@ class Renderer:
         self,
         data: mujoco.MjData,
         camera: str | mujoco.MjvCamera,
-        markers: list[tuple[np.ndarray, float]] = (),
-        see_through: set[int] = frozenset(),
+        markers: Sequence[tuple[np.ndarray, float]] = (),
+        see_through: AbstractSet[int] = frozenset(),
     ) -> np.ndarray:
         """An RGB image (height, width, 3) of ``data`` seen from ``camera``.
 

@@ -26,10 +26,14 @@ import os
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import ProcessPoolExecutor
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from mjhand.errors import MjhandError
 from mjhand.lifecycle import watch_parent
+
+if TYPE_CHECKING:
+    # Dask is optional (the distributed extra): imported where a scheduler is asked for.
+    from distributed import Client, LocalCluster
 
 INSTALL_DASK = "pip install 'mjhand[distributed]'"
 
@@ -63,8 +67,8 @@ class Runner:
         self.workers = workers or local_cores()
         self.scheduler = scheduler
         self._pool: ProcessPoolExecutor | None = None
-        self._client = None
-        self._cluster = None
+        self._client: Client | None = None
+        self._cluster: LocalCluster | None = None
         if scheduler is not None:
             self._connect(scheduler)
         elif self.workers > 1:
