@@ -11,6 +11,7 @@ import math
 from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 from mjhand.grasp.described import build_described_scene, position_actuators
 from mjhand.grasp.errors import GraspError, PinchError
@@ -65,7 +66,7 @@ def check_grasp(
     from the same run."""
     (scenario,) = _check_inputs([scenario], force_scale, friction)
     described = isinstance(spec, PreparedHand)
-    if described:
+    if isinstance(spec, PreparedHand):
         position_actuators(spec)  # a hand without them: one line, before any scenario
     hand = spec if isinstance(spec, HandModel | PreparedHand) else build_model(spec)
     # A wrap may sit at several places in the hand (power.WRAP_PLACES), tried in turn: the
@@ -77,7 +78,7 @@ def check_grasp(
     for k, place in enumerate(places):
         trial = scenario if place is None else replace(scenario, wrap_place=place)
         try:
-            if described:
+            if isinstance(hand, PreparedHand):
                 candidate = build_described_scene(hand, trial, friction, with_object)
             else:
                 candidate = build_scene(hand, trial, friction, with_object)
@@ -91,8 +92,10 @@ def check_grasp(
         if result.passed:
             break
     if scene is None or result is None:
+        # No place gave a scene: each raised the PinchError kept last.
+        assert error is not None
         return _without_pose(scenario, error)
-    fields = {
+    fields: dict[str, Any] = {
         "design_goal": scenario.design_goal,
         "pinch": None if scene.pinch is None else scene.pinch.as_dict(),
         "placement": _placement(scene, scenario.power),
@@ -119,7 +122,9 @@ def _placement(scene: Scene, power: str | None) -> dict | None:
     if power is None:
         return None
     solved = scene.scenario
-    placement = {"object_pos_mm": [round(v, 2) for v in mm_from_m(solved.p_hand_object)]}
+    placement: dict[str, Any] = {
+        "object_pos_mm": [round(v, 2) for v in mm_from_m(solved.p_hand_object)]
+    }
     if power == "wrap":
         offset, gap = solved.wrap_place or WRAP_PLACES[0]
         placement.update(wrap_offset_radii=offset, wrap_gap_radii=gap)
@@ -209,7 +214,7 @@ def run_grasps(
     for name in seen:
         if seen.count(name) > 1:
             raise GraspError(f"grasp scenario {name!r}: given twice; accepted: each once")
-    hand = spec if described else build_model(spec)
+    hand = spec if isinstance(spec, PreparedHand) else build_model(spec)
     images = out_dir if images is None else images
     results = []
     for scenario in scenarios:

@@ -61,8 +61,8 @@ def hand_clearance(
             np.tile(centres - half, (len(links), 1)), np.tile(centres + half, (len(links), 1)), a, b
         )
         d = d.reshape(len(links), n) - np.array([v[2] for v in links])[:, None]
-        mine = np.array([v[3] for v in links])
-        own, rest = d[mine].min(axis=0), d[~mine].min(axis=0)
+        on_pad = np.array([v[3] for v in links])
+        own, rest = d[on_pad].min(axis=0), d[~on_pad].min(axis=0)
     if half is None:
         rest = np.minimum(rest, point_distances(geometry.palm, centres))
     else:

@@ -59,6 +59,7 @@ def static_force_scale(
     per_scale = {c: full.per_chain_force_n[c] / full.force_scale for c in CHAINS if c != "palm"}
     if k is None:
         return needed / mu / max(sum(per_scale.values()), 1e-9)
+    assert scales is not None, "static_force_scale: k is given with the current scales"
     others = sum(
         per_scale[c] * min(scales[j] for j, cj in enumerate(chain_of) if cj == c)
         for c in per_scale
@@ -148,6 +149,7 @@ def _holds(
     def holds(x: float) -> float | None:
         trial: float | np.ndarray = x
         if k is not None:
+            assert scales is not None, "_holds: k is given with the current scales"
             trial = scales.copy()
             trial[k] = x
         run = simulate(scene, trial)

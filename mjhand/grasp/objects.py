@@ -29,7 +29,7 @@ def object_extent(obj: mjcf.RootElement, R: np.ndarray) -> tuple[np.ndarray, np.
     model = mujoco.MjModel.from_xml_string(obj.to_xml_string(), obj.get_assets())
     data = mujoco.MjData(model)
     mujoco.mj_forward(model, data)
-    corners = []
+    corners: list[np.ndarray] = []
     for g in range(model.ngeom):
         if not model.geom_contype[g]:
             continue
@@ -38,5 +38,5 @@ def object_extent(obj: mjcf.RootElement, R: np.ndarray) -> tuple[np.ndarray, np.
         for signs in np.ndindex(2, 2, 2):
             local = center + (np.array(signs) * 2 - 1) * half
             corners.append(R @ (data.geom_xpos[g] + R_geom @ local))
-    corners = np.array(corners)
-    return corners.min(axis=0), corners.max(axis=0)
+    points = np.array(corners)
+    return points.min(axis=0), points.max(axis=0)

@@ -272,6 +272,7 @@ def wrench_quality(wrenches: np.ndarray, linf_max_points: int = LINF_MAX_POINTS)
         return GraspQuality(0.0, 0.0, 0.0, len(wrenches))
     linf = linf_hull(wrenches, linf_max_points)
     epsilon_linf = None if linf is False else _inscribed_radius(linf, scale)
+    assert l1 is not None  # a flat hull (None) has epsilon_l1 0, returned above
     return GraspQuality(epsilon_l1, epsilon_linf, float(l1.volume), len(wrenches))
 
 

@@ -40,6 +40,7 @@ def run_rendered(
         raise GraspError(f"video {video}: accepted: a file name ending in .mp4")
     result, still = _rendered(scene, force_scale, "closeup" if image else None, IMAGE_SIZE, video)
     if image is not None:
+        assert still is not None  # rendered from the closeup camera, asked for with image
         write_png(still, Path(image))
     return result
 
@@ -96,7 +97,9 @@ def _rendered(
 def held_image(scene: Scene, camera: str = "closeup", size=IMAGE_SIZE) -> np.ndarray:
     """The object held at the end of the hold phase, seen from ``camera``; when the check
     fails before then (the object slipped), the last moment seen before it failed."""
-    return _rendered(scene, 1.0, camera, size, None)[1]
+    still = _rendered(scene, 1.0, camera, size, None)[1]
+    assert still is not None  # a camera is given, so there is a still
+    return still
 
 
 def write_grasp_renders(

@@ -39,7 +39,9 @@ class GraspResult:
     failure: str | None
     min_force_scale: float | None = None
     min_torque_nm: dict[str, float] | None = None
-    force_scale: float = 1.0
+    force_scale: float | np.ndarray = 1.0
+    """The run's scale on the force limits: one for all, or one per actuator (a torque
+    bisection's run, :func:`~mjhand.grasp.margins.min_torques`)."""
     duration_s: float = 0.0
     """Simulated time until the end of the check or the failure."""
     thumb_contacts: list[dict] = field(default_factory=list)
