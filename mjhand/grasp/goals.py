@@ -98,12 +98,12 @@ def object_surface(wrap: bool, ball: bool, size, centre, R_ho, mcp):
             return np.maximum(radial - radius, np.abs(along) - half)
     else:
         normal, thickness = R_ho[:, 2], float(size[2])
-        ax, ay = float(size[0]) - INSET, float(size[1]) - INSET
+        half_x, half_y = float(size[0]) - INSET, float(size[1]) - INSET
         # The pad opposite the middle of the fingers' support: between the middle's and the
         # ring's lines (on the index's side a long hand's pad tilts the phone about it).
         middle = np.array([FINGERS.index("middle"), FINGERS.index("ring")])
-        ax = narrowed(mcp[middle] - centre, R_ho[:, 0], (-ax, ax))
-        ay = (-ay, ay)
+        ax = narrowed(mcp[middle] - centre, R_ho[:, 0], (-half_x, half_x))
+        ay = (-half_y, half_y)
 
         def goal(offset):
             return lambda p: plane_goal(

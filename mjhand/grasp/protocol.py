@@ -177,15 +177,17 @@ class _Run:
         self.lift_start = round(timeline["lift"].start / dt)
         self.hold_end = round(timeline["hold"].end / dt)
         self.has_object = scene.object_body >= 0
-        self.reference = None
+        self.reference: tuple[np.ndarray, np.ndarray] | None = None
+        """The object's pose at the start of the carry (position, rotation)."""
         self.z_reference = 0.0
         self.max_slip = self.max_deg = self.slip = 0.0
         self.lifted_off = False
-        self.failure = None
+        self.failure: str | None = None
         self.contacts = dict.fromkeys(CHAINS, 0)
-        self.per_chain, self.thumb = dict.fromkeys(CHAINS, 0.0), []
-        self.wrong_chains = None
-        self.quality = None
+        self.per_chain: dict[str, float] = dict.fromkeys(CHAINS, 0.0)
+        self.thumb: list[dict] = []
+        self.wrong_chains: str | None = None
+        self.quality: quality.GraspQuality | None = None
         self.peak = np.zeros(model.nu)
 
     def events(self, step: int, with_quality: bool) -> None:
@@ -234,6 +236,7 @@ class _Run:
         the floor after lift-off."""
         scene, data = self.scene, self.data
         p, R = _pose_in_palm(data, scene)
+        assert self.reference is not None  # taken at the carry's start, before any check
         slip = self.slip = float(np.linalg.norm(p - self.reference[0]))
         angle = _angle_deg(self.reference[1].T @ R)
         self.max_slip, self.max_deg = max(self.max_slip, slip), max(self.max_deg, angle)

@@ -182,7 +182,8 @@ class ScenarioReader(Reader):
             required, forbidden = self.contacts(data["contacts"])
         goal = self.identity(data)
         hand = self.table(data["hand"], "hand", ("xaxis", "yaxis"))
-        plan, moved = None, ()
+        plan: PinchPlan | None = None
+        moved: tuple[str, ...] = ()
         if "pinch" in data:
             plan, moved = self.pinch(data["pinch"], data["object"])
         rest = () if power else tuple(a for a in ACTUATOR_NAMES if a not in moved)
@@ -274,9 +275,11 @@ class ScenarioReader(Reader):
                 "hand",
                 other_is_y=True,
             ),
-            "p_hand_object": self.position(pose["pos_mm"], "object_pose.pos_mm") if given else None,
+            "p_hand_object": self.position(pose["pos_mm"], "object_pose.pos_mm")
+            if given and pose is not None
+            else None,
             "R_hand_object": None
-            if solved
+            if solved or pose is None  # solved: no [object_pose] was read
             else self.frame(
                 self.direction(pose["xaxis"], "object_pose.xaxis"),
                 self.direction(pose["zaxis"], "object_pose.zaxis"),
