@@ -38,6 +38,7 @@ class Parser(argparse.ArgumentParser):
     refused by the command it was given to, with the closest of its flags."""
 
     def error(self, message: str):
+        """Exit with ``EXIT_BAD_INPUT`` and the one line ``<prog>: error: <message>``."""
         self.exit(EXIT_BAD_INPUT, f"{self.prog}: error: {message}\n")
 
     def parse_known_args(self, args=None, namespace=None):

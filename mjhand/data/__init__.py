@@ -30,6 +30,7 @@ SUFFIX = {
     "templates": ".j2",
     "notes": ".md",
 }
+"""The file suffix of each kind of data (the kinds are its keys)."""
 _HERE = Path(__file__).resolve().parent
 
 

@@ -44,6 +44,7 @@ curled)."""
 LIFT_S = 0.5
 """How long a thumb leaving the web space is lifted before it goes [s]."""
 DYNAMIC_TOL_DEG = 3.0
+"""How near each actuated joint comes to the pose under the position actuators [deg]."""
 REACH_S = 1.0
 HOLD_S = 1.0
 

@@ -66,7 +66,9 @@ PAD_CONE_DEG = 50.0
 REACH_TOL = 0.004
 """The pulp within this of its goal [m], else the thumb cannot make the grasp."""
 GRID_DEG = 7.5
+"""The step of the coarse grid over the thumb's joints [deg]."""
 FINE_DEG = 2.5
+"""The step of the fine grid about the coarse grid's best [deg]."""
 LINK_CLEARANCE = 0.002
 """The thumb's capsules this clear of the object in the preshape [m]."""
 PRESHAPE_TOL = CLEAR

@@ -65,7 +65,7 @@ def solve_tripod(
     a little inside a pad's capsule wherever it is not square to the pad's normal (by
     R (1 - cos a), R the pen's and the capsule's radii, a a few degrees: some 0.03 mm); the
     pen's axis is that line moved the least that makes it tangent to the three distal
-    capsules (:func:`_tangent_line`), so the pen rests on the three pads, within
+    capsules (``_tangent_line``), so the pen rests on the three pads, within
     :data:`~mjhand.grasp.refine.EXACT`, beside the pad sites. Its centre is the point of that
     axis nearest the thumb's.
 

@@ -39,6 +39,7 @@ from mjhand.names import CHAIN_BODIES, CHAIN_JOINTS, FINGERS, POSITIONS
 from mjhand.units import m_from_mm, mm_from_m, rad_from_deg
 
 DEFAULT_CELL_MM = 2.0
+"""The default cell size of the opposability grid [mm]."""
 DEFAULT_THUMB_SAMPLES = 48
 """Per thumb DoF (cmc_abd, cmc_flex, mcp): 48^3 = 110,592 configurations."""
 DEFAULT_FINGER_SAMPLES = 181

@@ -34,5 +34,5 @@ def hand_breadth_mm(spec: HandSpec) -> float:
 
 
 def round_mm(value_mm: float) -> float:
-    """``value_mm`` rounded to :data:`_ROUND_DIGITS` decimals (and -0.0 made 0.0) [mm]."""
+    """``value_mm`` rounded to ``_ROUND_DIGITS`` (3) decimals (and -0.0 made 0.0) [mm]."""
     return round(float(value_mm), _ROUND_DIGITS) + 0.0

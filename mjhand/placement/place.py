@@ -101,10 +101,10 @@ def place_fingers(
 
     Args:
         length_mm: wrist to middle fingertip [mm], accepted
-            :data:`~mjhand.placement.checks.LENGTH_RANGE_MM`.
+            :data:`~mjhand.sizes.LENGTH_RANGE_MM`.
         breadth_mm: across the MCP joints [mm], accepted
-            :data:`~mjhand.placement.checks.BREADTH_RANGE_MM`, and ``breadth / length``
-            within :data:`~mjhand.placement.checks.RATIO_RANGE`.
+            :data:`~mjhand.sizes.BREADTH_RANGE_MM`, and ``breadth / length``
+            within :data:`~mjhand.sizes.RATIO_RANGE`.
         links: override table of link lengths and widths (see
             :func:`~mjhand.placement.links.finger_links`).
         base: spec the thumb, palm, materials, actuators, joint dynamics and the fingers'

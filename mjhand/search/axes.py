@@ -22,8 +22,8 @@ previous round's spread (streams ``default_rng([seed, round, j])``).
 Every candidate is scored by the real tests (:func:`axis_task`), no proxy screening any out:
 the hand is built with the axes;
 
-- the contact IK with MuJoCo's collision verdict (:func:`mjhand.metrics.kapandji.
-  run_kapandji`) runs the 16 targets and the clinical positions 1-10;
+- the contact IK with MuJoCo's collision verdict (:func:`mjhand.metrics.kapandji.run_kapandji`)
+  runs the 16 targets and the clinical positions 1-10;
 - the lateral pinch: the card scenario (:mod:`mjhand.grasp`, contact physics) held, with the
   pad facing the index middle phalanx's radial side within :data:`PINCH_CONE_DEG` at
   clinical position 1's pose;

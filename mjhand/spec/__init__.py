@@ -3,8 +3,9 @@
 A spec is a TOML file (see ``mjhand/data/specs/child_hand.toml``, the built-in default) that
 :func:`load_hand_spec` reads into a frozen :class:`HandSpec`. Lengths are in [mm], angles in
 [deg], densities in [kg/m^3], masses in [g], torques in [N m]; :mod:`mjhand.units` turns them
-into SI where the model is built. Every validation error is a :class:`SpecError` whose one-line
-message names the file, the field path, the value and what is accepted.
+into SI where the model is built. Every validation error is a
+:class:`~mjhand.errors.SpecError` whose one-line message names the file, the field path, the
+value and what is accepted.
 
 :mod:`mjhand.spec.types` holds the frozen dataclasses, :mod:`mjhand.spec.reader` reads and
 validates spec files, :mod:`mjhand.spec.writer` writes a spec back as TOML.
