@@ -21,7 +21,8 @@ from mjhand.units import m_from_mm, mm_from_m, rad_from_deg
 HOME_STEP_DEG = 10.0
 """Grid step of the home pose search over the thumb's three DoFs [deg]."""
 HOME_CLEARANCE_MM = 1.0
-"""The home clearance between the thumb's geoms and the rest of the hand [mm]."""
+"""The least distance the home pose keeps between the thumb's geoms and the rest of the hand
+[mm]."""
 _HOME_OFFSET_MM = 5.0
 """How far beside the index's radial surface the home pose aims the pulp [mm]."""
 
