@@ -15,8 +15,9 @@ import os
 os.environ.setdefault("MUJOCO_GL", "egl")
 # One BLAS thread, set before numpy is first imported: the last bits of a large matrix
 # product depend on BLAS's thread count, and the pinch solver's optimum is flat along the
-# pinch family (mjhand.grasp.pinch), so another thread count can give another pose (the pen's
-# tripod moved 2.4 deg). mjhand runs its parallel work in processes and threads of its own.
+# pinch family (mjhand.grasp.pinch.precision), so another thread count can give another pose
+# (the pen's tripod moved 2.4 deg). mjhand runs its parallel work in processes and threads of
+# its own.
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 

@@ -66,7 +66,7 @@ class GraspResult:
     ``None`` when not computed (the bisections' runs)."""
     pinch: dict | None = None
     """For a ``[pinch]`` scenario, the pinch solved on this hand
-    (:meth:`~mjhand.grasp.pads.Pinch.as_dict`)."""
+    (:meth:`~mjhand.grasp.pinch.pads.Pinch.as_dict`)."""
     placement: dict | None = None
     """For a power grasp (``[power]``), where it was solved on this hand: ``object_pos_mm``
     (the object's centre in the hand frame) and, for a wrap, ``wrap_offset_radii`` and

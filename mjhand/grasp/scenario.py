@@ -23,7 +23,7 @@ from mjhand import data as shipped
 from mjhand.config import Reader, join, read_text
 from mjhand.grasp.errors import GraspError
 from mjhand.grasp.objects import object_names, object_xml
-from mjhand.grasp.pads import PADS, TRIPOD
+from mjhand.grasp.pinch.pads import PADS, TRIPOD
 from mjhand.names import ACTUATOR_NAMES
 from mjhand.units import m_from_mm, mm_from_m, rad_from_deg
 
@@ -105,9 +105,9 @@ class Scenario:
 @dataclass(frozen=True)
 class PinchPlan:
     """A scenario's ``[pinch]``: the object between two pads (a sphere), or a pen on the
-    three of a tripod (:data:`mjhand.grasp.pads.TRIPOD`), solved per hand
-    (:func:`mjhand.grasp.pinch.solve_pinch`). Offsets [rad] from the solved pinch, per actuator
-    that moves a pad: the preshape opens the pinch, the close presses past it."""
+    three of a tripod (:data:`mjhand.grasp.pinch.pads.TRIPOD`), solved per hand
+    (:func:`mjhand.grasp.pinch.precision.solve_pinch`). Offsets [rad] from the solved pinch,
+    per actuator that moves a pad: the preshape opens the pinch, the close presses past it."""
 
     pads: tuple[str, ...]
     gap: float

@@ -20,8 +20,8 @@ from dm_control import mjcf
 
 from mjhand.grasp.hook import resolve_hook
 from mjhand.grasp.objects import object_extent, object_xml
-from mjhand.grasp.pads import Pinch
-from mjhand.grasp.pinch import solve_pinch
+from mjhand.grasp.pinch.pads import Pinch
+from mjhand.grasp.pinch.precision import solve_pinch
 from mjhand.grasp.power import resolve_power
 from mjhand.grasp.scenario import Scenario
 from mjhand.grasp.timeline import LIFT_HEIGHT

@@ -28,7 +28,7 @@ the palm are excluded, so it does not shape the cut.
 One shape, used everywhere the palm counts: the MJCF's collision and visual geoms (a box
 where a piece is still a rectangle, else a convex mesh), the mass and inertia (MuJoCo's,
 from the same volume), the palm sites, the camera framing, the model card and the numpy
-distances of :mod:`mjhand.grasp.clearance` (:func:`point_distances`,
+distances of :mod:`mjhand.grasp.pinch.clearance` (:func:`point_distances`,
 :func:`segment_distances`). Lengths in [m].
 """
 

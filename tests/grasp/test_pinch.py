@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from mjhand.errors import MjhandError
-from mjhand.grasp.clearance import MIN_CLEARANCE
 from mjhand.grasp.errors import PinchError
-from mjhand.grasp.pinch import solve_pinch
+from mjhand.grasp.pinch.clearance import MIN_CLEARANCE
+from mjhand.grasp.pinch.precision import solve_pinch
 from mjhand.grasp.protocol import simulate
 from mjhand.grasp.scenario import load_scenario
 from mjhand.grasp.scene import build_scene

@@ -1,9 +1,9 @@
 """A tripod solved for the hand at hand: a pen on the thumb's pad and two fingertips.
 
 A tripod (Feix: precision, pad opposition, the "tripod"; ``pads`` =
-:data:`~mjhand.grasp.pads.TRIPOD`) holds a pen on three pads: :func:`solve_tripod` finds,
-the way :func:`mjhand.grasp.pinch.solve_pinch` finds a two-pad pinch (grids over the three
-chains, then the refinement, :func:`mjhand.grasp.refine.refine`), the pose where the
+:data:`~mjhand.grasp.pinch.pads.TRIPOD`) holds a pen on three pads: :func:`solve_tripod` finds,
+the way :func:`mjhand.grasp.pinch.precision.solve_pinch` finds a two-pad pinch (grids over the three
+chains, then the refinement, :func:`mjhand.grasp.pinch.refine.refine`), the pose where the
 thumb's pad presses the pen between the index's and the middle's, and the pen's axis,
 centre and orientation there.
 """
@@ -14,9 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mjhand.grasp.clearance import MIN_CLEARANCE, hand_clearance
 from mjhand.grasp.errors import PinchError
-from mjhand.grasp.pads import (
+from mjhand.grasp.pinch.clearance import MIN_CLEARANCE, hand_clearance
+from mjhand.grasp.pinch.pads import (
     GAP_TOLERANCE,
     TRIPOD,
     Pinch,
@@ -28,7 +28,7 @@ from mjhand.grasp.pads import (
     pad_grids,
     rest_pose,
 )
-from mjhand.grasp.refine import EXACT, Pose, most_opposed, refine
+from mjhand.grasp.pinch.refine import EXACT, Pose, most_opposed, refine
 from mjhand.model.geometry import Chain, HandGeometry
 from mjhand.model.kinematics import link_frames
 from mjhand.units import mm_from_m
@@ -56,21 +56,21 @@ def solve_tripod(
     """A tripod: a pen (a cylinder ``diameter`` by ``length`` [m]) on the three pads.
 
     Each pad's candidate axis point lies one pen radius out along its normal (as a sphere's
-    centre, :func:`~mjhand.grasp.pads.pad_centres`). The pen's axis is the line through the
+    centre, :func:`~mjhand.grasp.pinch.pads.pad_centres`). The pen's axis is the line through the
     index's and the middle's points; the thumb's point must lie on it, in the middle half
     between them (:data:`BETWEEN`): the thumb presses the pen between the two fingers. Among
     those poses, the one where the thumb's pad faces the fingers' most nearly, the pen (its
-    whole length) :data:`~mjhand.grasp.clearance.MIN_CLEARANCE` from the other fingers and
+    whole length) :data:`~mjhand.grasp.pinch.clearance.MIN_CLEARANCE` from the other fingers and
     the palm, not into the three chains' other links. The axis through the pad points passes
     a little inside a pad's capsule wherever it is not square to the pad's normal (by
     R (1 - cos a), R the pen's and the capsule's radii, a a few degrees: some 0.03 mm); the
     pen's axis is that line moved the least that makes it tangent to the three distal
     capsules (``_tangent_line``), so the pen rests on the three pads, within
-    :data:`~mjhand.grasp.refine.EXACT`, beside the pad sites. Its centre is the point of that
+    :data:`~mjhand.grasp.pinch.refine.EXACT`, beside the pad sites. Its centre is the point of that
     axis nearest the thumb's.
 
     Raises:
-        PinchError: ``pads`` are not :data:`~mjhand.grasp.pads.TRIPOD`, or no pose makes the
+        PinchError: ``pads`` are not :data:`~mjhand.grasp.pinch.pads.TRIPOD`, or no pose makes the
             tripod.
     """
     if tuple(pads) != TRIPOD:
@@ -102,7 +102,7 @@ def solve_tripod(
 
 def _thumb_between(points, diameter: float):
     """The grid poses whose thumb point lies on the line of the index's and the middle's
-    points (within :data:`~mjhand.grasp.pads.GAP_TOLERANCE`), :data:`BETWEEN` them: the
+    points (within :data:`~mjhand.grasp.pinch.pads.GAP_TOLERANCE`), :data:`BETWEEN` them: the
     thumb's pose ``t``, the index's ``i`` and the middle's ``m`` (one entry a candidate), the
     pen's centre and axis there."""
     thumb, index, middle = points
@@ -130,7 +130,7 @@ def _thumb_between(points, diameter: float):
 def _clear_starts(pen: _Pen, grids, normals, t, i, m, centre, axis) -> list:
     """The refinement's starts: of the candidates (:func:`_thumb_between`), those whose pen
     is clear of the rest of the hand and of the chains' other links, the most opposed
-    first (:func:`~mjhand.grasp.refine.most_opposed`)."""
+    first (:func:`~mjhand.grasp.pinch.refine.most_opposed`)."""
     qs = [grids[0][t], grids[1][i], grids[2][m]]
     own, clear = hand_clearance(
         pen.geometry, pen.chains, qs, pen.q_rest, centre, pen.radius, pen.half * axis
@@ -166,7 +166,7 @@ class _Pen:
         return [e[0][0] for e in ends], [e[1] for e in ends]
 
     def evaluator(self, x0: np.ndarray):
-        """The evaluation of a pose (:class:`~mjhand.grasp.refine.Pose`) for the refinement
+        """The evaluation of a pose (:class:`~mjhand.grasp.pinch.refine.Pose`) for the refinement
         started at the joints ``x0``: the pen's axis tangent to the three distal capsules."""
         geometry, chains, radius, half = self.geometry, self.chains, self.radius, self.half
         capsules = [(ch, len(ch.links) - 1, ch.links[-1].radius + radius) for ch in chains]
@@ -238,7 +238,7 @@ def _tangent_line(p: np.ndarray, d: np.ndarray, capsules) -> tuple[np.ndarray, n
     its axis (tangent to the pen's cylinder there): :data:`TANGENT_STEPS` least-norm Newton
     steps on its four degrees of freedom (the point and the direction moved square to
     ``d``). Returns (its point nearest ``p``, its direction); the point NaN when they do not
-    meet it within :data:`~mjhand.grasp.refine.EXACT`."""
+    meet it within :data:`~mjhand.grasp.pinch.refine.EXACT`."""
     basis = _square_to(d)
     a, b, reach = (np.array(v) for v in zip(*capsules, strict=True))
 

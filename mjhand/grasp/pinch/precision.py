@@ -9,22 +9,22 @@ and the object's width between them, and :func:`solve_pinch` finds, on the hand 
   where a sphere of that width touches both pads: its centre lies one radius out along
   each pad's surface normal (each pad site sits on its link's capsule, so the sphere is
   tangent to the capsule there), the two centres within
-  :data:`~mjhand.grasp.pads.GAP_TOLERANCE`;
+  :data:`~mjhand.grasp.pinch.pads.GAP_TOLERANCE`;
 - among those poses, the one whose pads face each other most nearly (the pinch that needs
-  the least friction), with the object :data:`~mjhand.grasp.clearance.MIN_CLEARANCE` or
+  the least friction), with the object :data:`~mjhand.grasp.pinch.clearance.MIN_CLEARANCE` or
   more from the other fingers at their given targets and the palm, and not into the pads'
   own other links;
 - the object's centre, in the hand frame.
 
-The grid is :data:`~mjhand.grasp.pads.STEP_DEG` on every DoF of the two chains (vectorised
+The grid is :data:`~mjhand.grasp.pinch.pads.STEP_DEG` on every DoF of the two chains (vectorised
 forward kinematics, :mod:`mjhand.model.kinematics`); the best grid pose is then refined to
-the exact pinch by least squares on the same actuators (:func:`mjhand.grasp.refine.refine`).
+the exact pinch by least squares on the same actuators (:func:`mjhand.grasp.pinch.refine.refine`).
 Everything is read from the hand's geometry, so a thumb base moved by the search gets its
 own pinch.
 
 A tripod (Feix: precision, pad opposition, the "tripod"; ``pads`` =
-:data:`~mjhand.grasp.pads.TRIPOD`) holds a pen on three pads:
-:func:`mjhand.grasp.tripod.solve_tripod` finds the same way (grids over the three chains,
+:data:`~mjhand.grasp.pinch.pads.TRIPOD`) holds a pen on three pads:
+:func:`mjhand.grasp.pinch.tripod.solve_tripod` finds the same way (grids over the three chains,
 then the refinement) the pose where the thumb's pad presses the pen between the index's
 and the middle's, and the pen's axis, centre and orientation there. :func:`solve_pinch`
 hands it a scenario's three pads.
@@ -34,9 +34,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from mjhand.grasp.clearance import MIN_CLEARANCE, hand_clearance
 from mjhand.grasp.errors import PinchError
-from mjhand.grasp.pads import (
+from mjhand.grasp.pinch.clearance import MIN_CLEARANCE, hand_clearance
+from mjhand.grasp.pinch.pads import (
     GAP_TOLERANCE,
     Pinch,
     angles,
@@ -46,8 +46,8 @@ from mjhand.grasp.pads import (
     pad_grids,
     rest_pose,
 )
-from mjhand.grasp.refine import Pose, most_opposed, refine
-from mjhand.grasp.tripod import solve_tripod
+from mjhand.grasp.pinch.refine import Pose, most_opposed, refine
+from mjhand.grasp.pinch.tripod import solve_tripod
 from mjhand.model.geometry import HandGeometry
 from mjhand.units import mm_from_m
 
@@ -63,9 +63,9 @@ def solve_pinch(
 
     Args:
         geometry: the hand.
-        pads: two pad sites (:data:`~mjhand.grasp.pads.PADS`) on different chains (a
-            sphere), or the three :data:`~mjhand.grasp.pads.TRIPOD` pads (a cylinder:
-            :func:`~mjhand.grasp.tripod.solve_tripod`).
+        pads: two pad sites (:data:`~mjhand.grasp.pinch.pads.PADS`) on different chains (a
+            sphere), or the three :data:`~mjhand.grasp.pinch.pads.TRIPOD` pads (a cylinder:
+            :func:`~mjhand.grasp.pinch.tripod.solve_tripod`).
         gap: the object's width between the pads [m] (a ball's or a pen's diameter).
         others: the targets [rad] of the actuators that do not move the pads: where the rest
             of the hand stands during the pinch.

@@ -1,7 +1,7 @@
 """The pads a pinch presses with, and what a solved pinch is.
 
-Shared by the two-pad pinch (:mod:`mjhand.grasp.pinch`) and the tripod
-(:mod:`mjhand.grasp.tripod`). A pad is a site on the distal link of its chain (:data:`PADS`).
+Shared by the two-pad pinch (:mod:`mjhand.grasp.pinch.precision`) and the tripod
+(:mod:`mjhand.grasp.pinch.tripod`). A pad is a site on the distal link of its chain (:data:`PADS`).
 An object of a given radius rests on it with its centre (for a pen, its axis) one radius out
 along the pad's outward normal (:func:`pad_centres`). The solvers take these points over a
 :data:`STEP_DEG` grid of the chain's DoFs, by vectorised forward kinematics

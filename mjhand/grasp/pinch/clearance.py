@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from mjhand.grasp.pads import columns
+from mjhand.grasp.pinch.pads import columns
 from mjhand.model.geometry import Chain, HandGeometry
 from mjhand.model.kinematics import link_frames
 from mjhand.model.palm import point_distances, segment_distances

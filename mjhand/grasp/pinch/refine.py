@@ -1,6 +1,6 @@
 """The refinement shared by the pinch solvers: from the best grid poses to the exact pinch.
 
-The solvers' grids (:func:`mjhand.grasp.pads.pad_grids`) come within a grid step of a
+The solvers' grids (:func:`mjhand.grasp.pinch.pads.pad_grids`) come within a grid step of a
 pinch. :func:`refine` closes the rest by least squares (SLSQP) on the pads' actuators, from
 the :data:`STARTS` most opposed grid poses (:func:`most_opposed`) in turn. It keeps the
 clearances, makes the opposition as large as they allow, and stops at the first start that
@@ -14,9 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize
 
-from mjhand.grasp.clearance import MIN_CLEARANCE
 from mjhand.grasp.errors import PinchError
-from mjhand.grasp.pads import columns, expand, pinch_actuators
+from mjhand.grasp.pinch.clearance import MIN_CLEARANCE
+from mjhand.grasp.pinch.pads import columns, expand, pinch_actuators
 from mjhand.names import ACTUATOR_NAMES
 from mjhand.units import mm_from_m
 
@@ -39,7 +39,7 @@ class Pose:
     centre: np.ndarray
     between: np.ndarray | None = None
     """A tripod: the thumb's point's margins inside
-    :data:`mjhand.grasp.tripod.BETWEEN` (>= 0 inside)."""
+    :data:`mjhand.grasp.pinch.tripod.BETWEEN` (>= 0 inside)."""
     axis: np.ndarray | None = None
     press: np.ndarray | None = None
 
