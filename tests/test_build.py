@@ -10,8 +10,7 @@ import pytest
 from mjhand.build import IMAGE_CAMERA, IMAGE_SIZE, build_model_dir
 from mjhand.cli import main
 from mjhand.render import Renderer
-
-from conftest import REPO, assert_no_drift, run_cli
+from tests.conftest import REPO, assert_no_drift, run_cli
 
 COMMITTED = REPO / "models" / "child_hand"
 TEXT_FILES = ("hand.xml", "scene.xml", "README.md", "spec.toml", "hand.toml")

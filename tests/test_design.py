@@ -4,13 +4,12 @@ import sqlite3
 
 import mujoco
 import pytest
-from report.pages import check_page
 
 import mjhand.design
 from mjhand.design import STAGES, DesignOptions, run_design
 from mjhand.search import parse_space
-
-from conftest import run_cli
+from tests.conftest import run_cli
+from tests.report.pages import check_page
 
 # A handful of bases around the scaled default's centre, for a 180 x 80 mm hand.
 TINY = """

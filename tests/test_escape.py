@@ -4,9 +4,8 @@ and compare.md (Markdown, :func:`mjhand.escape.markdown_text`) and in the report
 import copy
 import dataclasses
 
-from report.pages import base_summary, summary  # noqa: F401
-
 from mjhand.escape import markdown_text
+from tests.report.pages import base_summary, summary  # noqa: F401
 
 HOSTILE = '<script>alert("x")</script> *bold* [link](http://evil) `code` | cell _em_'
 

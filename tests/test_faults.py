@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from conftest import ENV, one_line, run_cli, tree
+from tests.conftest import ENV, one_line, run_cli, tree
 
 
 @pytest.fixture()

@@ -8,7 +8,7 @@ import sys
 import time
 from pathlib import Path
 
-from conftest import ENV, PADS_ARGS, one_line, same_search_outputs
+from tests.conftest import ENV, PADS_ARGS, one_line, same_search_outputs
 
 
 def search_argv(space: Path, out: Path) -> list[str]:

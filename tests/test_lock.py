@@ -6,11 +6,10 @@ import sys
 import time
 
 import pytest
-from test_lifecycle import search_argv, start
 
 from mjhand.lock import hold
-
-from conftest import ENV, fake_journal, one_line, run_cli, same_search_outputs
+from tests.conftest import ENV, fake_journal, one_line, run_cli, same_search_outputs
+from tests.test_lifecycle import search_argv, start
 
 
 @pytest.fixture()

@@ -167,3 +167,20 @@ def test_every_error_class_is_in_the_errors_module():
                 if bases & errors:
                     elsewhere.append(f"{rel.as_posix()}: {node.name}")
     assert set(elsewhere) == elsewhere_allowed, sorted(elsewhere)
+
+
+def test_the_test_folders_are_packages_mirroring_mjhand():
+    """Each folder of tests/ is a package (its test files may then share basenames, e.g.
+    tests/grasp/test_renders.py and tests/gestures/test_renders.py) and mirrors a package of
+    mjhand/: tests/<path> for mjhand/<path>.
+
+    Mutation checked: a folder tests/nowhere/ with an __init__.py fails the mirror; one
+    without fails the first part."""
+    folders = [p for p in (REPO / "tests").rglob("*") if p.is_dir() and p.name != "__pycache__"]
+    assert [p for p in [REPO / "tests", *folders] if not (p / "__init__.py").is_file()] == []
+    unmirrored = [
+        p.relative_to(REPO).as_posix()
+        for p in folders
+        if not (REPO / "mjhand" / p.relative_to(REPO / "tests") / "__init__.py").is_file()
+    ]
+    assert unmirrored == []

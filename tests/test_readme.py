@@ -7,8 +7,7 @@ import numpy as np
 
 from mjhand.build import summarize
 from mjhand.units import mm_from_m
-
-from conftest import REPO
+from tests.conftest import REPO
 
 README = (REPO / "README.md").read_text()
 DOCS = REPO / "docs"

@@ -8,12 +8,11 @@ import sys
 import time
 
 import pytest
-from test_lifecycle import alive
 
 from mjhand.runner import Runner
 from mjhand.search import VerifyTask, parse_space, run_search, write_search
-
-from conftest import PADS, SMALL_SPACE, run_cli, same_search_outputs
+from tests.conftest import PADS, SMALL_SPACE, run_cli, same_search_outputs
+from tests.test_lifecycle import alive
 
 
 # Dask's LocalCluster is compared with the reference by the worker-kill test below.

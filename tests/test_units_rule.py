@@ -6,7 +6,7 @@ this test catches what ruff cannot: a length or a mass scaled by hand, ``x * 1e-
 import ast
 import tomllib
 
-from conftest import REPO
+from tests.conftest import REPO
 
 SCALES = (1e-3, 1e3)
 """The factors of a millimetre or a gram conversion (0.001 and 1000 are the same numbers)."""

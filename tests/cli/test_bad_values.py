@@ -18,8 +18,7 @@ import pytest
 
 from mjhand.cli import build_parser
 from mjhand.cli.values import Address, HandName, InputPath, Listed, Number, OutputPath
-
-from conftest import one_line, tree
+from tests.conftest import one_line, tree
 
 # Flags whose values only the command knows (names in a file or a model): plain strings,
 # refused by the handler before any model is built. Everything else declares a type.

@@ -6,8 +6,7 @@ import pytest
 
 from mjhand import data as shipped
 from mjhand.grasp.check import check_grasp
-
-from conftest import one_line, tree
+from tests.conftest import one_line, tree
 
 
 def _run(argv: list[str], capsys) -> tuple[int, str, str]:

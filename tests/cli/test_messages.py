@@ -3,7 +3,7 @@ ran, the closest flag when one is misspelt, what was (not) written, and help wit
 
 import pytest
 
-from conftest import REPO, one_line, run_cli, tree
+from tests.conftest import REPO, one_line, run_cli, tree
 
 
 def _refused(argv, capsys) -> str:

@@ -1,8 +1,7 @@
 """docs/cli.md is the parser's own help, every command and subcommand."""
 
 from mjhand.cli.reference import markdown
-
-from conftest import REPO
+from tests.conftest import REPO
 
 
 def test_the_command_reference_is_the_parsers_help():

@@ -9,8 +9,7 @@ import pytest
 
 from mjhand.gestures.library import load_library
 from mjhand.gestures.solver import GestureSolver
-
-from conftest import REPO
+from tests.conftest import REPO
 
 GESTURE_FILES = sorted((REPO / "gestures").glob("*.toml"))
 

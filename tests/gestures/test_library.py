@@ -10,9 +10,8 @@ from mjhand.gestures.library import (
     load_library,
     load_sequence,
 )
-
-import gesture_fixtures
-from conftest import REPO, run_cli
+from tests.conftest import REPO, run_cli
+from tests.gestures import gesture_fixtures
 
 REQUIRED = (
     {"pointing", "thumb_up", "ok"}

@@ -11,8 +11,7 @@ from mjhand.gestures.meaning import PLANE_DEG, RADIAL_DEG, finger_verdict, thumb
 from mjhand.gestures.solver import GestureSolver
 from mjhand.model import build_model
 from mjhand.names import FINGERS
-
-import gesture_fixtures
+from tests.gestures import gesture_fixtures
 
 solver = gesture_fixtures.solver
 

@@ -6,8 +6,7 @@ import pytest
 
 from mjhand.gestures.playback import play_sequence
 from mjhand.render import write_video
-
-import gesture_fixtures
+from tests.gestures import gesture_fixtures
 
 # The shared fixtures (gesture_fixtures.py).
 library = gesture_fixtures.library

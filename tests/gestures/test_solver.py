@@ -13,10 +13,9 @@ from mjhand.gestures.library import Gesture, gesture_dir, load_gesture, load_lib
 from mjhand.gestures.meaning import thumb_verdict
 from mjhand.gestures.solver import GestureSolver
 from mjhand.names import FINGERS
-
-import gesture_fixtures
-from conftest import REPO
-from gesture_fixtures import GESTURE_FILES
+from tests.conftest import REPO
+from tests.gestures import gesture_fixtures
+from tests.gestures.gesture_fixtures import GESTURE_FILES
 
 # The shared fixtures (gesture_fixtures.py).
 library = gesture_fixtures.library

@@ -242,7 +242,7 @@ def test_epsilon_and_volume_of_the_held_grasps(results, repertoire):
 def test_bad_thumb_base_flag(capsys, base, match):
     """One line naming the flag, the value and what is accepted; exit 2. Mutation checked:
     the SpecError passed through unwrapped does not name the flag."""
-    from conftest import run_cli
+    from tests.conftest import run_cli
 
     status, err = run_cli(["grasp", "--all", "--no-margin", "--thumb-base", *base], capsys)
     assert status == 2

@@ -5,8 +5,7 @@ import pytest
 
 from mjhand.grasp.scenario import load_scenario
 from mjhand.grasp.scene import build_scene
-
-from conftest import REPO, assert_no_drift
+from tests.conftest import REPO, assert_no_drift
 
 NEW = ["table_tennis_ball", "tennis_ball"]
 """The repertoire beyond the can and the phone (their verdicts without the bisections)."""

@@ -11,8 +11,7 @@ import pytest
 from mjhand.model.compiled import joint_couplings
 from mjhand.model.contacts import collision_pairs, pair_distances
 from mjhand.names import TARGETS
-
-from conftest import assert_replays
+from tests.conftest import assert_replays
 
 
 def test_the_description_maps_the_shadow_hand(adroit):

@@ -7,8 +7,7 @@ import pytest
 
 from mjhand.hand.description import parse_description
 from mjhand.hand.own import description_text
-
-from conftest import REPO, run_cli
+from tests.conftest import REPO, run_cli
 
 CHILD = REPO / "models" / "child_hand"
 

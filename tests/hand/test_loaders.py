@@ -8,8 +8,7 @@ import pytest
 
 from mjhand.hand import LOADERS, HandError, Loader, load_description, prepare
 from mjhand.hand.own import description_text
-
-from conftest import REPO, one_line, run_cli, tree
+from tests.conftest import REPO, one_line, run_cli, tree
 
 CHILD = REPO / "models" / "child_hand"
 SHIPPED = REPO / "mjhand" / "data" / "hands" / "child_hand.toml"

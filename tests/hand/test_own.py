@@ -2,8 +2,7 @@
 
 from mjhand.hand.own import description_text
 from mjhand.hand.preparation import prepared
-
-from conftest import REPO
+from tests.conftest import REPO
 
 CHILD = REPO / "models" / "child_hand"
 

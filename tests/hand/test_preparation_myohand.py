@@ -16,8 +16,7 @@ from mjhand.hand.preparation import prepared
 from mjhand.metrics.ik import ContactIK
 from mjhand.metrics.kapandji import run_kapandji
 from mjhand.model.contacts import collision_pairs, pair_distances
-
-from conftest import assert_replays
+from tests.conftest import assert_replays
 
 TARGETS = ["index_pip", "index_dip", "index_tip"]
 """One finger (one seed grid: the test stays short): a crease the human model misses (its

@@ -16,8 +16,7 @@ from mjhand.metrics.ik import ContactIK
 from mjhand.metrics.kapandji import run_kapandji
 from mjhand.metrics.targets import target_point
 from mjhand.names import FINGER_JOINTS, FINGERS
-
-from conftest import REPO
+from tests.conftest import REPO
 
 CHILD = REPO / "models" / "child_hand"
 

@@ -6,8 +6,7 @@ import numpy as np
 
 from mjhand.metrics.ik_tasks import CouplingTask
 from mjhand.model.compiled import joint_couplings
-
-from conftest import assert_jacobian_matches_finite_differences
+from tests.conftest import assert_jacobian_matches_finite_differences
 
 
 def _efc_equality(model, q):

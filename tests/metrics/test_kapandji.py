@@ -12,8 +12,7 @@ from mjhand.metrics.kapandji import run_kapandji, thumb_base_of
 from mjhand.metrics.kapandji_results import KapandjiSettings
 from mjhand.model.mjcf import build_model
 from mjhand.names import FINGERS, POSITIONS
-
-from conftest import run_cli
+from tests.conftest import run_cli
 
 
 @pytest.fixture(scope="module")
@@ -195,8 +194,7 @@ def test_committed_kapandji_render_matches_a_fresh_one(scene_model, tmp_path):
     import imageio.v3 as iio
 
     from mjhand.metrics.kapandji import render_kapandji
-
-    from conftest import REPO, assert_no_drift
+    from tests.conftest import REPO, assert_no_drift
 
     result = run_kapandji(scene_model, targets=["index_tip"])
     (path, _) = render_kapandji(scene_model, result, tmp_path / "fresh")

@@ -10,8 +10,7 @@ from mjhand.cli import main
 from mjhand.metrics.cells import swept_cells
 from mjhand.metrics.opposability import Opposability, thumb_opposability
 from mjhand.model.geometry import hand_geometry
-
-from conftest import run_cli
+from tests.conftest import run_cli
 
 
 @pytest.fixture(scope="module")

@@ -6,8 +6,7 @@ import pytest
 
 from mjhand.metrics.ik_tasks import ContactTask
 from mjhand.metrics.targets import crease_offset, crease_point, target_point
-
-from conftest import assert_jacobian_matches_finite_differences
+from tests.conftest import assert_jacobian_matches_finite_differences
 
 R = 7e-3
 

@@ -12,8 +12,7 @@ from mjhand.placement.measures import hand_breadth_mm, hand_length_mm
 from mjhand.placement.place import place_fingers
 from mjhand.spec import load_hand_spec
 from mjhand.units import mm_from_m, rad_from_deg
-
-from conftest import run_cli
+from tests.conftest import run_cli
 
 CHILD_LENGTH = 127.5
 CHILD_BREADTH = 63.2

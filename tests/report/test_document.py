@@ -9,11 +9,11 @@ from pathlib import Path
 
 import pytest
 
+from mjhand import report
+
 # The fixtures base_summary and summary, found by pytest here (hence F401, and F811 where a
 # test takes one).
-from report.pages import base_summary, check_page, section_markup, summary  # noqa: F401
-
-from mjhand import report
+from tests.report.pages import base_summary, check_page, section_markup, summary  # noqa: F401
 
 
 def test_the_report_shows_every_section_link_and_number(summary, tmp_path):  # noqa: F811

@@ -5,12 +5,12 @@ from pathlib import Path
 
 import pytest
 
-# The fixtures base_summary and summary, found by pytest here (hence F401, and F811 where a
-# test takes one).
-from report.pages import base_summary, check_page, summary  # noqa: F401
-
 from mjhand import report
 from mjhand.report import publish
+
+# The fixtures base_summary and summary, found by pytest here (hence F401, and F811 where a
+# test takes one).
+from tests.report.pages import base_summary, check_page, summary  # noqa: F401
 
 
 def _leftovers(out: Path) -> list[str]:

@@ -218,8 +218,7 @@ def test_the_documented_clinical_8_thumb_scores_what_the_docs_say():
     from mjhand.metrics.kapandji import run_kapandji
     from mjhand.model import build_model
     from mjhand.spec import load_hand_spec
-
-    from conftest import REPO
+    from tests.conftest import REPO
 
     spec = load_hand_spec(REPO / "docs" / "thumb_axes" / "clinical_8.toml")
     model = build_model(spec).compile(scene=True)

@@ -10,8 +10,7 @@ from mjhand.cli import main
 from mjhand.metrics.opposability import Opposability
 from mjhand.model.geometry import hand_geometry
 from mjhand.search import parse_space, run_search, top_table, write_search
-
-from conftest import PADS, SMALL_SPACE
+from tests.conftest import PADS, SMALL_SPACE
 
 
 @pytest.fixture(scope="module")

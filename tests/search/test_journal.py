@@ -12,8 +12,7 @@ import pytest
 
 from mjhand.cli import main
 from mjhand.search.journal import FILE as JOURNAL
-
-from conftest import (
+from tests.conftest import (
     PADS_ARGS,
     SMALL_SPACE,
     fake_journal,

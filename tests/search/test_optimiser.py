@@ -4,8 +4,7 @@ finds a base within 1 % of the grid's best."""
 from mjhand.cli import main
 from mjhand.search import parse_space
 from mjhand.search.optimiser import run_optimiser
-
-from conftest import PADS, PADS_ARGS, SMALL_SPACE, same_search_outputs
+from tests.conftest import PADS, PADS_ARGS, SMALL_SPACE, same_search_outputs
 
 
 def test_the_optimiser_is_deterministic_and_writes_the_same_format(tmp_path, space_file, capsys):

@@ -3,8 +3,7 @@
 import pytest
 
 from mjhand.search import default_space
-
-from conftest import SMALL_SPACE, run_cli
+from tests.conftest import SMALL_SPACE, run_cli
 
 
 def test_the_default_space_has_the_issues_40131_bases(spec):

@@ -12,8 +12,7 @@ from mjhand.errors import SpecError
 from mjhand.names import ACTUATOR_NAMES, FINGERS
 from mjhand.spec.reader import builtin_spec_names, default_spec, load_hand_spec, parse_spec
 from mjhand.spec.writer import spec_text
-
-from conftest import run_cli
+from tests.conftest import run_cli
 
 
 def test_default_is_the_papers_child_hand(spec):

@@ -4,10 +4,9 @@ import imageio.v3 as iio
 import pytest
 
 from mjhand.gestures.renders import render_gesture
-
-import gesture_fixtures
-from conftest import REPO, assert_no_drift
-from gesture_fixtures import GESTURE_FILES
+from tests.conftest import REPO, assert_no_drift
+from tests.gestures import gesture_fixtures
+from tests.gestures.gesture_fixtures import GESTURE_FILES
 
 # The shared fixtures (gesture_fixtures.py).
 library = gesture_fixtures.library
