@@ -1,4 +1,4 @@
-"""The thumb-axis search (issue 27): which joint axes and pulp give the thumb the most.
+"""The thumb-axis search: which joint axes and pulp give the thumb the most.
 
 The paper fixes the thumb's joint axes and searches its base (:mod:`mjhand.search.grid`);
 here the base, the lengths, the widths, the 0..90 deg ranges and the coupling stay the

@@ -97,7 +97,7 @@ def test_grid_points_equal_the_full_forward_kinematics(hand):
 
 
 def test_the_cmc_order_turns_the_flexion_hinge_first_and_the_fk_follows_it(spec):
-    # Axes with a home pose in either order (a thumb-axes candidate, issue 27).
+    # Axes with a home pose in either order (a thumb-axes candidate).
     from mjhand.model import build_model
     from mjhand.search.axis_space import AxisCandidate
 

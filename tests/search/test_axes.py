@@ -93,7 +93,7 @@ def test_the_real_tests_put_today_s_axes_on_a_front_the_others_are_worse_than(re
     today, worse, none = result.scores
     assert (today["reached"], today["clinical"], today["gestures"]) == (16, 0, 19)
     assert today["gestures_failed"] == []
-    # The card fails and the pad faces away from the index (issue 27).
+    # The card fails and the pad faces away from the index (docs/kapandji.md).
     assert today["pinch"] == 0 and not today["card"] and today["pinch_deg"] > 90
     assert result.candidates[1].cmc_order == "flex_abd"
     assert worse["reached"] < 16 and worse["gestures"] < 19 and worse["toi"] < today["toi"]
