@@ -89,7 +89,7 @@ class DesignOptions:
     writes every scenario's video."""
     axes_candidates: int = 0
     """Thumb-axis sets the ``thumb_axes`` stage scores at the chosen base (0: not run; each
-    costs about 3 s of a core)."""
+    costs about 8 s of a core: the card's simulation and the 19 gesture checks included)."""
     torque_margins: bool = True
     """Bisect the force limits of each grasp the hand is designed for (``design_goal``: the
     motor requirement) for the smallest torques that hold, most of the grasp stage's time;

@@ -48,7 +48,7 @@ def add_parser(commands) -> None:
         default=0,
         metavar="N",
         help="also score N thumb-axis sets at the chosen base (mjhand thumb-axes, one round; "
-        "about 3 s of a core each; default 0: not run)",
+        "about 8 s of a core each; default 0: not run)",
     )
     design = commands.add_parser(
         "design",
